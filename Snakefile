@@ -1,0 +1,23 @@
+# eccpta: eccentric MBHBs resolved by the 10-yr MeerKAT PTA and the 30-yr SKA PTA.
+# Reproduce the study:  snakemake --cores 2        (config/config.yaml = the paper)
+# A quick subset:       snakemake --cores 2 --configfile=config/quick.yaml
+from snakemake.utils import min_version
+
+min_version("9.0")
+
+
+configfile: "config/config.yaml"
+
+
+# Every rule file appends its final products to ALL_TARGETS; `rule all` builds them.
+ALL_TARGETS = []
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/provenance.smk"
+
+
+rule all:
+    default_target: True
+    input:
+        ALL_TARGETS,

@@ -1,0 +1,79 @@
+"""Provenance records and atomic file output.
+
+Every result file carries where it came from: the eccpta version, the git commit of the
+working tree it was made in, the versions of the numerical libraries, and the config.
+Outputs are written to a temporary file in the target folder and renamed into place, so an
+interrupted job never leaves a truncated file behind.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import hashlib
+import json
+import os
+import subprocess
+import tempfile
+from pathlib import Path
+
+import numpy as np
+import scipy
+
+from . import __version__
+
+
+def git_commit(cwd=None) -> str:
+    """The git commit hash of ``cwd`` (with ``-dirty`` if it has changes), or 'unknown'."""
+    try:
+        out = subprocess.run(
+            ["git", "describe", "--always", "--dirty", "--abbrev=40"],
+            cwd=cwd,
+            capture_output=True,
+            text=True,
+            timeout=10,
+            check=True,
+        )
+        return out.stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+
+
+def config_digest(config) -> str:
+    """SHA-256 of the config serialised as canonical JSON."""
+    return hashlib.sha256(json.dumps(config, sort_keys=True, default=str).encode()).hexdigest()
+
+
+def provenance(config=None, **extra) -> dict:
+    """A JSON-serialisable provenance record (versions, git commit, config and its digest)."""
+    record = {
+        "eccpta_version": __version__,
+        "git_commit": git_commit(),
+        "numpy_version": np.__version__,
+        "scipy_version": scipy.__version__,
+    }
+    if config is not None:
+        record["config"] = config
+        record["config_sha256"] = config_digest(config)
+    record.update(extra)
+    return record
+
+
+@contextlib.contextmanager
+def atomic_output(path):
+    """Yield a temporary path next to ``path``; rename it to ``path`` only on success."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    os.close(fd)
+    try:
+        yield Path(tmp)
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+
+
+def write_json(path, obj):
+    """Write ``obj`` as indented, key-sorted JSON, atomically."""
+    with atomic_output(path) as tmp:
+        tmp.write_text(json.dumps(obj, indent=2, sort_keys=True, default=str) + "\n")

@@ -1,0 +1,52 @@
+"""Input checks that raise ``ValueError`` naming the offending parameter."""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def require_finite(**values):
+    """Raise ValueError if any named value contains NaN or inf."""
+    for name, value in values.items():
+        if not np.all(np.isfinite(np.asarray(value, dtype=float))):
+            raise ValueError(f"{name} must be finite, got {value!r}")
+
+
+def require_positive(**values):
+    """Raise ValueError unless every named value is finite and > 0."""
+    require_finite(**values)
+    for name, value in values.items():
+        if not np.all(np.asarray(value, dtype=float) > 0):
+            raise ValueError(f"{name} must be > 0, got {value!r}")
+
+
+def require_eccentricity(e, name="e"):
+    """Raise ValueError unless every eccentricity is finite and in [0, 1)."""
+    require_finite(**{name: e})
+    arr = np.asarray(e, dtype=float)
+    if np.any(arr < 0) or np.any(arr >= 1):
+        raise ValueError(f"{name} must lie in [0, 1), got {e!r}")
+
+
+SOURCE_KEYS = ("zeta", "fk", "e", "inc", "psi", "l0", "gamma", "ra", "dec")
+
+
+def check_source(source):
+    """Validate a source mapping (keys of :data:`SOURCE_KEYS`) and return it as floats.
+
+    Raises
+    ------
+    ValueError
+        If a key is missing, a value is non-finite, ``zeta <= 0``, ``fk <= 0``,
+        ``e`` outside [0, 1) or ``dec`` outside [-pi/2, pi/2]; the message names the key.
+    """
+    missing = [k for k in SOURCE_KEYS if k not in source]
+    if missing:
+        raise ValueError(f"source is missing keys {missing}; needs {list(SOURCE_KEYS)}")
+    out = {k: float(source[k]) for k in SOURCE_KEYS}
+    require_finite(**out)
+    require_positive(zeta=out["zeta"], fk=out["fk"])
+    require_eccentricity(out["e"])
+    if abs(out["dec"]) > np.pi / 2:
+        raise ValueError(f"dec must lie in [-pi/2, pi/2] rad, got {out['dec']!r}")
+    return out

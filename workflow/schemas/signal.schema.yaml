@@ -1,0 +1,35 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: Conventions of the residual, strain and SNR calculations (equations.md Sect. 2b, 5, 6).
+type: object
+additionalProperties: false
+properties:
+  subtract_t0:
+    type: boolean
+    default: false
+    description: Subtract the residual at the start of the data, s(t0) (the paper's literal form).
+  harmonics_below_band:
+    type: boolean
+    default: false
+    description: Count harmonics with n f_k < 1/T (noise from background bin 0 = [0, 1/T)).
+  harmonics_above_nyquist:
+    type: boolean
+    default: false
+    description: Count harmonics with n f_k >= 1/(2 dt) against pulsar noise only (no background).
+  nmax_factor:
+    type: number
+    exclusiveMinimum: 0
+    default: 4
+    description: Highest harmonic n_max = ceil(nmax_factor * n_peak(e)) (Hamers 2021 n_peak).
+  threshold_definition:
+    enum: [zeta_pi_fk, zeta_pi_f2, h_s]
+    default: zeta_pi_fk
+    description: >
+      Threshold amplitude h for the h_th cut: 2 zeta (pi f_k)^(2/3) (zeta_pi_fk, default),
+      2 zeta (2 pi f_k)^(2/3) (zeta_pi_f2), or sqrt(32/5) zeta (2 pi f_k)^(2/3) (h_s).
+  background_psd:
+    enum: [bin_centre, variance_preserving]
+    default: bin_centre
+    description: >
+      S_h of a bin: h_c^2(f_i)/(12 pi^2 f_i^3) at the bin centre (bin_centre, the paper), or
+      the sum of h_c,n^2/(12 pi^2 f_n^3) over the bin's contributions (variance_preserving).
+required: []

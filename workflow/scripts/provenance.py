@@ -1,0 +1,8 @@
+"""Write the run's provenance record (versions, git commit, validated config)."""
+
+import sys
+
+from eccpta.provenance import provenance, write_json
+
+sys.stderr = open(snakemake.log[0], "w")  # noqa: F821 (snakemake object)
+write_json(snakemake.output[0], provenance(config=snakemake.params.config))  # noqa: F821
