@@ -31,6 +31,10 @@ def require_eccentricity(e, name="e"):
 SOURCE_KEYS = ("zeta", "fk", "e", "inc", "psi", "l0", "gamma", "ra", "dec")
 
 
+class CheckedSource(dict):
+    """A source mapping that :func:`check_source` has already validated (floats only)."""
+
+
 def check_source(source):
     """Validate a source mapping (keys of :data:`SOURCE_KEYS`) and return it as floats.
 
@@ -40,10 +44,12 @@ def check_source(source):
         If a key is missing, a value is non-finite, ``zeta <= 0``, ``fk <= 0``,
         ``e`` outside [0, 1) or ``dec`` outside [-pi/2, pi/2]; the message names the key.
     """
+    if isinstance(source, CheckedSource):
+        return source
     missing = [k for k in SOURCE_KEYS if k not in source]
     if missing:
         raise ValueError(f"source is missing keys {missing}; needs {list(SOURCE_KEYS)}")
-    out = {k: float(source[k]) for k in SOURCE_KEYS}
+    out = CheckedSource((k, float(source[k])) for k in SOURCE_KEYS)
     require_finite(**out)
     require_positive(zeta=out["zeta"], fk=out["fk"])
     require_eccentricity(out["e"])

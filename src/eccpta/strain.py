@@ -1,0 +1,76 @@
+"""Characteristic strain per harmonic and the threshold amplitude (equations.md Sect. 5a, 5d).
+
+    h_c,n^2 = 4 (A^2 + B^2)/2 zeta^2 (2 pi f_k)^(4/3) g(n, e) / (n/2)^2 * n f_k T,
+    A = 1 + cos^2 i,  B = -2 cos i
+
+(the paper's Eq. 22 with its misprints corrected). Its orientation average is
+``<h_n^2> f_n T`` with ``<h_n^2> = 32/5 zeta^2 (2 pi f_k)^(4/3) g(n, e) (2/n)^2``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .harmonics import g_ne
+from .validation import require_eccentricity, require_finite, require_positive
+
+#: the threshold-amplitude definitions of equations.md 5d, as multiples of zeta f_k^(2/3)
+THRESHOLD_DEFINITIONS = {
+    "zeta_pi_fk": 2 * np.pi ** (2 / 3),  # 2 zeta (pi f_k)^(2/3)          (default)
+    "zeta_pi_f2": 2 * (2 * np.pi) ** (2 / 3),  # 2 zeta (pi f_2)^(2/3), f_2 = 2 f_k
+    "h_s": np.sqrt(32 / 5) * (2 * np.pi) ** (2 / 3),  # sqrt(32/5) zeta (2 pi f_k)^(2/3)
+}
+
+
+def threshold_amplitude(zeta, fk, definition="zeta_pi_fk"):
+    """Amplitude h compared with h_th to pick SNR candidates (dimensionless).
+
+    Parameters
+    ----------
+    zeta : array_like
+        Amplitude parameter [s^(2/3)].
+    fk : array_like
+        Observed Keplerian frequency [Hz].
+    definition : {"zeta_pi_fk", "zeta_pi_f2", "h_s"}
+        ``2 zeta (pi fk)^(2/3)`` (default, equations.md 5d option 2), ``2 zeta (2 pi fk)^(2/3)``
+        or the sky-averaged ``h_s = sqrt(32/5) zeta (2 pi fk)^(2/3)``.
+    """
+    if definition not in THRESHOLD_DEFINITIONS:
+        raise ValueError(f"threshold definition must be one of {sorted(THRESHOLD_DEFINITIONS)}, got {definition!r}")
+    require_positive(zeta=zeta, fk=fk)
+    return THRESHOLD_DEFINITIONS[definition] * np.asarray(zeta) * np.asarray(fk) ** (2 / 3)
+
+
+def orientation_factor(inc):
+    """(A^2 + B^2)/2 with A = 1 + cos^2 i, B = -2 cos i; its average over cos i is 8/5."""
+    require_finite(inc=inc)
+    c2 = np.cos(np.asarray(inc, dtype=float)) ** 2
+    return ((1 + c2) ** 2 + 4 * c2) / 2
+
+
+def mean_square_strain(zeta, fk, e, n):
+    """Orientation-averaged mean-square strain of harmonic n, <h_n^2> (dimensionless).
+
+    ``32/5 zeta^2 (2 pi fk)^(4/3) g(n, e) (2/n)^2``; all arguments broadcast together.
+    """
+    require_positive(zeta=zeta, fk=fk)
+    require_eccentricity(e)
+    n = np.asarray(n)
+    return 32 / 5 * np.asarray(zeta) ** 2 * (2 * np.pi * np.asarray(fk)) ** (4 / 3) * g_ne(n, e) * (2.0 / n) ** 2
+
+
+def hc2_harmonic(zeta, fk, e, inc, n, span):
+    """Characteristic strain squared h_c,n^2 of harmonic n (boxed form of equations.md 5a).
+
+    Parameters
+    ----------
+    zeta, fk, e, inc : array_like
+        Source amplitude [s^(2/3)], observed Keplerian frequency [Hz], eccentricity, inclination [rad].
+    n : array_like of int
+        Harmonic numbers; all arguments broadcast together.
+    span : float
+        Observing span T [s] (the frequency resolution is 1/T).
+    """
+    require_positive(span=span)
+    ratio = orientation_factor(inc) / (8 / 5)  # (A^2+B^2)/2 relative to its orientation average
+    return ratio * mean_square_strain(zeta, fk, e, n) * np.asarray(n) * np.asarray(fk) * span

@@ -1,0 +1,201 @@
+"""SNR: closed-form integrals (I17-I19, I12), white-noise consistency (I20), harmonic vs
+brute-force time-domain SNR, the harmonic-set rule, and invariances."""
+
+import numpy as np
+import pytest
+from scipy.integrate import quad
+
+from eccpta.background import Background
+from eccpta.constants import DAY, YR
+from eccpta.harmonics import n_max
+from eccpta.pta import PTA
+from eccpta.signal import residuals
+from eccpta.snr import harmonic_integrals, harmonic_selection, snr, snr2_per_harmonic
+from eccpta.strain import mean_square_strain
+
+T30, DT = 30 * YR, 14 * DAY
+
+
+def quad_integral(P, Q, x0, omega, span, offset):
+    def s2(t):
+        s = P * np.sin(x0 + omega * t) + Q * np.cos(x0 + omega * t)
+        return (s - (P * np.sin(x0) + Q * np.cos(x0)) * offset) ** 2
+
+    edges = np.linspace(0, span, int(np.ceil(omega * span / np.pi)) + 2)
+    return sum(quad(s2, a, b, epsabs=0, epsrel=1e-13, limit=200)[0] for a, b in zip(edges[:-1], edges[1:]))
+
+
+@pytest.mark.parametrize("nft", [0.05, 0.3, 0.8, 1.0, 3.7, 50.2])
+@pytest.mark.parametrize("offset", [False, True])
+def test_closed_form_matches_quadrature(nft, offset):
+    """I17: the closed-form I_n (with and without the s(t0) offset) equals adaptive quadrature."""
+    P, Q, x0, span = 1.3, -0.7, 2.1, 1.0
+    omega = 2 * np.pi * nft / span
+    closed = harmonic_integrals(np.array([P]), np.array([Q]), np.array([x0]), np.array([omega]), span, subtract_t0=offset)[0]
+    assert closed == pytest.approx(quad_integral(P, Q, x0, omega, span, offset), rel=1e-12)
+
+
+def test_limits_of_the_integral(rng):
+    """I18: (a) |I/(R^2 T/2) - 1| <= 1/(2 pi n f T), tight; (b) n f T -> 0: I -> s(t0)^2 T;
+    (c) integer n f T: I = R^2 T / 2 exactly."""
+    m = 20_000
+    P, Q, x0 = rng.normal(size=m), rng.normal(size=m), rng.uniform(0, 2 * np.pi, m)
+    nft = rng.uniform(0.05, 20, m)
+    omega = 2 * np.pi * nft
+    I = harmonic_integrals(P, Q, x0, omega, 1.0)
+    dev = np.abs(I / ((P**2 + Q**2) / 2) - 1) * np.pi * nft
+    assert dev.max() <= 0.5 + 1e-12
+    assert dev.max() > 0.49
+    tiny = harmonic_integrals(P[:100], Q[:100], x0[:100], np.full(100, 2 * np.pi * 1e-4), 1.0)
+    s0 = P[:100] * np.sin(x0[:100]) + Q[:100] * np.cos(x0[:100])
+    big = np.abs(s0) > 0.5 * np.hypot(P[:100], Q[:100])  # relative slope correction <= 2 omega T
+    np.testing.assert_allclose(tiny[big], s0[big] ** 2, rtol=2e-3)
+    whole = harmonic_integrals(P[:100], Q[:100], x0[:100], 2 * np.pi * rng.integers(1, 40, 100).astype(float), 1.0)
+    np.testing.assert_allclose(whole, (P[:100] ** 2 + Q[:100] ** 2) / 2, rtol=0, atol=1e-12)
+
+
+def test_offset_doubles_the_power_on_average(rng):
+    """I12: for n f T >> 1 the s(t0) offset raises I_n by 2 on average, within [1, 3]."""
+    m = 20_000
+    R, delta, x0 = 1.0, rng.uniform(0, 2 * np.pi, m), rng.uniform(0, 2 * np.pi, m)
+    P, Q = R * np.cos(delta), R * np.sin(delta)
+    omega = np.full(m, 2 * np.pi * 200.25)
+    ratio = harmonic_integrals(P, Q, x0, omega, 1.0, subtract_t0=True) / harmonic_integrals(P, Q, x0, omega, 1.0)
+    assert ratio.mean() == pytest.approx(2.0, abs=0.02)
+    assert ratio.min() > 0.99 and ratio.max() < 3.01
+
+
+def _one_pulsar(span):
+    return PTA([0.7], [0.2], span, DT, 1e-7)
+
+
+@pytest.mark.parametrize("fkt, bound", [(1.5, 0.5 / 1.5), (5.25, 0.5 / 5.25), (20.6, 0.5 / 20.6)])
+def test_harmonic_orthogonality(fkt, bound):
+    """I19: sum_n I_n / int (sum_n s_n)^2 -> 1 as f_k T grows: |r - 1| < 0.5/(f_k T)."""
+    span = 1.0
+    src = dict(zeta=1.0, fk=fkt / span, e=0.6, inc=0.9, psi=0.3, l0=1.2, gamma=0.5, ra=2.0, dec=0.4)
+    t = np.linspace(0, span, 200_001)
+    s = residuals(t, src, [0.7], [0.2])[0]
+    total = np.sum((s[1:] ** 2 + s[:-1] ** 2) / 2 * np.diff(t))
+    pta = PTA([0.7], [0.2], span, 1e-9, 1.0)
+    n, snr2 = snr2_per_harmonic(src, pta, harmonics_below_band=True, harmonics_above_nyquist=True)
+    ratio = snr2.sum() / (2 / pta.white_psd[0]) / total
+    assert abs(ratio - 1) < bound
+
+
+@pytest.mark.parametrize("ft", [3.0, 7.3, 20.0])
+def test_white_noise_consistency(ft):
+    """I20: (2/S_w) int s^2 dt = sum_i s(t_i)^2 / sigma^2 for S_w = 2 dt sigma^2 (30 yr, 14 d)."""
+    src = dict(zeta=1e-12, fk=ft / T30 / 2, e=0.0, inc=0.5, psi=0.2, l0=0.3, gamma=0.9, ra=1.0, dec=0.1)
+    sigma = 1e-7
+    toas = np.arange(int(T30 / DT)) * DT
+    td = np.sum(residuals(toas, src, [2.0], [-0.3]) ** 2) / sigma**2
+    t = np.linspace(0, toas[-1] + DT, 100_001)
+    s = residuals(t, src, [2.0], [-0.3])[0]
+    integral = np.sum((s[1:] ** 2 + s[:-1] ** 2) / 2 * np.diff(t))
+    assert 2 / (2 * DT * sigma**2) * integral == pytest.approx(td, rel=2e-3)
+
+
+@pytest.mark.parametrize("fkt, e", [(5.5, 0.0), (5.5, 0.3), (5.5, 0.7), (19.0, 0.5)])
+def test_harmonic_snr_matches_time_domain(fkt, e, rng):
+    """Harmonic SNR equals sqrt(sum_i s(t_i)^2 / sigma^2) on the TOAs within 2% for f_k T > 5."""
+    ra, dec = rng.uniform(0, 2 * np.pi, 20), np.arcsin(rng.uniform(-1, 1, 20))
+    pta = PTA(ra, dec, T30, DT, 1e-7)
+    toas = np.arange(int(np.floor(T30 / DT))) * DT
+    for _ in range(5):
+        src = dict(zeta=1e-12, fk=fkt / T30, e=e, inc=rng.uniform(0, np.pi), psi=rng.uniform(0, np.pi),
+                   l0=rng.uniform(0, 2 * np.pi), gamma=rng.uniform(0, 2 * np.pi), ra=rng.uniform(0, 2 * np.pi),
+                   dec=np.arcsin(rng.uniform(-1, 1)))
+        n, _ = snr2_per_harmonic(src, pta)
+        np.testing.assert_array_equal(n, np.arange(1, n_max(e) + 1))  # every emitted harmonic is in band
+        td = np.sqrt(np.sum(residuals(toas, src, ra, dec) ** 2) / 1e-14)
+        assert snr(src, pta) == pytest.approx(td, rel=0.02)
+
+
+def test_harmonic_snr_is_not_time_domain_snr_below_one_cycle(rng):
+    """For f_k T < 1 the harmonics are not orthogonal over the span: the harmonic sum (with the
+    harmonics below 1/T switched on) misestimates the time-domain SNR by up to ~20%, in either
+    direction (equations.md 6, caveat i); by default those harmonics do not count at all."""
+    ra, dec = rng.uniform(0, 2 * np.pi, 20), np.arcsin(rng.uniform(-1, 1, 20))
+    pta = PTA(ra, dec, T30, DT, 1e-7)
+    toas = np.arange(int(np.floor(T30 / DT))) * DT
+    devs = []
+    for _ in range(20):
+        src = dict(zeta=1e-12, fk=0.3 / T30, e=0.6, inc=rng.uniform(0, np.pi), psi=rng.uniform(0, np.pi),
+                   l0=rng.uniform(0, 2 * np.pi), gamma=rng.uniform(0, 2 * np.pi), ra=rng.uniform(0, 2 * np.pi),
+                   dec=np.arcsin(rng.uniform(-1, 1)))
+        td = np.sqrt(np.sum(residuals(toas, src, ra, dec) ** 2) / 1e-14)
+        devs.append(snr(src, pta, harmonics_below_band=True) / td - 1)
+        assert snr(src, pta) < snr(src, pta, harmonics_below_band=True)
+    assert np.max(np.abs(devs)) > 0.05
+
+
+def test_sky_averaged_snr_normalisation(rng):
+    """Per pulsar, <SNR_n^2> = T h_n^2 / (12 pi^2 f_n^2 S) over sky and orientation (I16 + Sect. 6)."""
+    pta = PTA([1.0], [0.3], T30, DT, 1e-7)
+    e, fk = 0.5, 10 / T30
+    vals = []
+    for _ in range(3000):
+        src = dict(zeta=1e-12, fk=fk, e=e, inc=np.arccos(rng.uniform(-1, 1)), psi=rng.uniform(0, np.pi),
+                   l0=rng.uniform(0, 2 * np.pi), gamma=rng.uniform(0, 2 * np.pi), ra=rng.uniform(0, 2 * np.pi),
+                   dec=np.arcsin(rng.uniform(-1, 1)))
+        vals.append(snr(src, pta) ** 2)
+    n = np.arange(1, 18)
+    n = n[(n * fk * T30 >= 1) & (n * fk * T30 < pta.n_bins + 1)]
+    expected = np.sum(T30 * mean_square_strain(1e-12, fk, e, n) / (12 * np.pi**2 * (n * fk) ** 2 * pta.white_psd[0]))
+    assert np.mean(vals) == pytest.approx(expected, rel=0.05)
+
+
+def test_harmonic_set_rule():
+    """A harmonic counts iff 1 <= floor(n f_k T) <= N; the switches add bin 0 and bins > N."""
+    bins = np.array([0, 1, 5, 390, 391, 1000])
+    np.testing.assert_array_equal(harmonic_selection(bins, 390), [0, 1, 1, 1, 0, 0])
+    np.testing.assert_array_equal(harmonic_selection(bins, 390, below_band=True), [1, 1, 1, 1, 0, 0])
+    np.testing.assert_array_equal(harmonic_selection(bins, 390, above_nyquist=True), [0, 1, 1, 1, 1, 1])
+    pta = _one_pulsar(T30)
+    src = dict(zeta=1e-12, fk=0.4 / T30, e=0.5, inc=0.3, psi=0.2, l0=0.1, gamma=0.4, ra=0.5, dec=0.2)
+    n, _ = snr2_per_harmonic(src, pta)
+    np.testing.assert_array_equal(n, np.arange(3, 18))  # n = 1, 2 have n f_k T < 1
+    src_hi = dict(src, fk=300 / T30)
+    n_hi, _ = snr2_per_harmonic(src_hi, pta)
+    np.testing.assert_array_equal(n_hi, [1])  # 2 f_k T = 600 > N = 390
+    assert snr2_per_harmonic(dict(src, fk=0.01 / T30), pta)[0].size == 0
+
+
+def test_invariances_and_scaling(source, white_pta):
+    base = snr(source, white_pta)
+    assert base > 0
+    for key, shift in (("psi", np.pi), ("gamma", np.pi), ("l0", 2 * np.pi)):
+        assert snr(dict(source, **{key: source[key] + shift}), white_pta) == pytest.approx(base, rel=1e-10)
+    assert snr(dict(source, zeta=3 * source["zeta"]), white_pta) == pytest.approx(3 * base, rel=1e-12)
+
+
+def test_background_lowers_snr_and_must_match_the_array(source, white_pta):
+    bg = Background.from_binaries([1e-10], [source["fk"]], [source["e"]], [0.3], white_pta.span, white_pta.cadence)
+    assert snr(source, white_pta, bg) < snr(source, white_pta)
+    assert snr(source, white_pta, bg, background_psd="variance_preserving") < snr(source, white_pta)
+    other = Background.empty(30 * YR, white_pta.cadence)
+    with pytest.raises(ValueError, match="does not belong"):
+        snr(source, white_pta, other)
+    with pytest.raises(ValueError, match="background_psd"):
+        snr(source, white_pta, bg, background_psd="mean")
+
+
+def test_offset_switch_raises_snr(source, white_pta):
+    """The paper's literal s(t0) offset adds power (I12) for a source with many cycles."""
+    src = dict(source, fk=20 / white_pta.span)
+    assert snr(src, white_pta, subtract_t0=True) > snr(src, white_pta)
+
+
+@pytest.mark.parametrize("nft, surviving", [(0.5, 0.008), (1.0, 0.234), (2.0, 0.895), (5.0, 0.987)])
+def test_timing_fit_absorbs_harmonics_below_one_cycle(nft, surviving, rng):
+    """I21: fraction of int s_n^2 left after a least-squares quadratic (1, t, t^2) fit,
+    averaged over phase: why harmonics with n f_k T < 1 are excluded by default."""
+    t = np.linspace(0, 1, 4001)
+    design = np.vander(t, 3)
+    fractions = []
+    for phase in rng.uniform(0, 2 * np.pi, 400):
+        s = np.sin(2 * np.pi * nft * t + phase)
+        resid = s - design @ np.linalg.lstsq(design, s, rcond=None)[0]
+        fractions.append(np.sum(resid**2) / np.sum(s**2))
+    assert np.mean(fractions) == pytest.approx(surviving, abs=0.01)
