@@ -28,7 +28,7 @@ import numpy as np
 
 from .geometry import antenna_patterns, unit_vector
 from .harmonics import bessel_terms, n_max
-from .validation import check_source
+from .validation import check_source, require_finite
 
 
 @dataclass(frozen=True)
@@ -108,7 +108,8 @@ def harmonic_phasors(phase, nmax, block=16):
 
     Harmonics n = mB + k (k = 1..B) use the angle-addition formula from directly evaluated
     cos/sin(k l) and cos/sin(mB l): about (B + 2 nmax / B) n_t trigonometric evaluations
-    instead of 2 nmax n_t, with rounding errors of a few 1e-16 (no accumulation).
+    instead of 2 nmax n_t. Rounding errors do not accumulate; they are those of evaluating
+    cos(n l) directly (about |n l| * 1e-16).
     """
     phase = np.asarray(phase, dtype=float)
     block = min(block, nmax)
@@ -149,6 +150,7 @@ def residuals(t, source, psr_ra, psr_dec, *, subtract_t0=False, nmax=None):
     """
     src = check_source(source)
     t = np.atleast_1d(np.asarray(t, dtype=float))
+    require_finite(t=t, psr_ra=psr_ra, psr_dec=psr_dec)
     splus, scross = residual_polarisations(t, src, nmax=nmax, subtract_t0=subtract_t0)
     p = unit_vector(np.atleast_1d(psr_ra), np.atleast_1d(psr_dec))
     fplus, fcross = antenna_patterns(src["ra"], src["dec"], src["psi"], p)

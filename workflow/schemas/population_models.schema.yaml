@@ -1,0 +1,101 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: >
+  The MBHB population-model library (paper Sect. 4.1; docs/population_models.md): grids of the
+  galaxy merger rate and of the MBH-pair density, and the A_yr selection of the models.
+  Defaults mirror eccpta.population.DEFAULTS (a test checks they agree).
+type: object
+additionalProperties: false
+properties:
+  cosmology:
+    type: object
+    description: Flat Lambda-CDM (astropy FlatLambdaCDM, Tcmb0 = 0) of the paper (Planck 2013).
+    additionalProperties: false
+    default: {H0: 67.3, Om0: 0.315, Ob0: 0.045}
+    properties:
+      H0:
+        type: number
+        exclusiveMinimum: 0
+        default: 67.3
+        description: Hubble constant [km/s/Mpc].
+      Om0:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 0.315
+        description: Matter density parameter today.
+      Ob0:
+        type: number
+        minimum: 0
+        maximum: 1
+        default: 0.045
+        description: Baryon density parameter today.
+  z_max:
+    type: number
+    exclusiveMinimum: 0
+    default: 1.3
+    description: Upper redshift of the galaxy merger rate (paper, z < 1.3).
+  n_z:
+    type: integer
+    minimum: 1
+    default: 130
+    description: Number of equal redshift cells on [0, z_max] (midpoint rule).
+  log10_mstar_min:
+    type: number
+    default: 10.0
+    description: Lower stellar mass of the primary galaxy, log10 M* [Msun] (paper, M* > 1e10).
+  log10_mstar_max:
+    type: number
+    default: 12.5
+    description: Upper end of the stellar-mass grid, log10 M* [Msun].
+  n_log10_mstar:
+    type: integer
+    minimum: 1
+    default: 100
+    description: Number of equal log10 M* cells.
+  n_q_star:
+    type: integer
+    minimum: 1
+    default: 32
+    description: Number of log-spaced stellar mass-ratio cells on [q_min, 1].
+  log10_mbh_min:
+    type: number
+    default: 2.0
+    description: Lowest node of the log10 M_BH grid [Msun] (scatter convolution grid).
+  log10_mbh_max:
+    type: number
+    default: 11.5
+    description: Highest node of the log10 M_BH grid [Msun].
+  d_log10_mbh:
+    type: number
+    exclusiveMinimum: 0
+    default: 0.025
+    description: Spacing of the log10 M_BH grid [dex].
+  n_bulge_fraction_nodes:
+    type: integer
+    minimum: 1
+    default: 8
+    description: Gauss-Legendre nodes for the late-type bulge fraction, uniform in [0.1, 0.3].
+  gsmf_systematic_dex:
+    type: number
+    minimum: 0
+    default: 0.1
+    description: Stellar-mass systematic [dex] entering the upper/lower GSMF variants (paper, 0.1).
+  log10_a_yr_range:
+    type: array
+    items: {type: number}
+    minItems: 2
+    maxItems: 2
+    default: [-15.0, -14.5]
+    description: Inclusive selection range of log10 A_yr (paper, 1e-15 to 10^-14.5).
+  n_models:
+    type: integer
+    minimum: 1
+    default: 108
+    description: Number of models to select (paper, 108).
+  complete_if_short:
+    type: boolean
+    default: true
+    description: >
+      If fewer than n_models candidates lie in range, complete the set with the candidates
+      nearest to the range (flagged in_range = false).
+required: []

@@ -1,0 +1,19 @@
+"""Build the population-model library: candidates.csv, models.csv and a provenance sidecar."""
+
+import sys
+
+from eccpta.model_library import build_library, table_csv
+from eccpta.provenance import atomic_output, provenance, write_json
+
+sys.stderr = open(snakemake.log[0], "w")  # noqa: F821 (snakemake object)
+
+section = snakemake.params.section  # noqa: F821
+out = snakemake.output  # noqa: F821
+candidates, models, summary = build_library(section)
+with atomic_output(out.candidates) as tmp:
+    tmp.write_text(table_csv(candidates))
+with atomic_output(out.models) as tmp:
+    tmp.write_text(table_csv(models))
+write_json(out.provenance, provenance(config={"population_models": section}, summary=summary))
+print(f"{summary['n_candidates']} candidates, {summary['n_in_range']} in range, "
+      f"{summary['n_selected']} selected ({summary['n_completed']} completed)", file=sys.stderr)
