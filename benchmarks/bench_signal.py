@@ -4,23 +4,30 @@ Targets (issue 2): residuals of one e = 0.9 source (205 harmonics) on 200 pulsar
 <= 5 ms; SNR of one source on 200 pulsars with a background <= 1 ms.
 
     python benchmarks/bench_signal.py [--repeat 200]
+
+BLAS runs single-threaded (as in the workflow, where Snakemake sets OPENBLAS_NUM_THREADS to a
+job's threads): multi-threaded BLAS on small matrices only measures contention.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import time
 
-import numpy as np
-from scipy.special import jv
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+os.environ.setdefault("OMP_NUM_THREADS", "1")
 
-from eccpta.background import Background
-from eccpta.constants import DAY, YR
-from eccpta.geometry import antenna_patterns
-from eccpta.harmonics import n_max
-from eccpta.pta import PTA
-from eccpta.signal import residuals
-from eccpta.snr import snr
+import numpy as np  # noqa: E402 (after the thread settings)
+from scipy.special import jv  # noqa: E402
+
+from eccpta.background import Background  # noqa: E402
+from eccpta.constants import DAY, YR  # noqa: E402
+from eccpta.geometry import antenna_patterns  # noqa: E402
+from eccpta.harmonics import bessel_table, n_max  # noqa: E402
+from eccpta.pta import PTA  # noqa: E402
+from eccpta.signal import residuals  # noqa: E402
+from eccpta.snr import snr  # noqa: E402
 
 
 def median_time(func, repeat):
@@ -94,17 +101,29 @@ def main(argv=None):
                                   rng.uniform(0, 0.9, m), np.arccos(rng.uniform(-1, 1, m)), pta.span, pta.cadence)
     rows = []
     src = dict(zeta=1e-11, fk=5e-9, e=0.9, inc=0.7, psi=0.3, l0=1.0, gamma=2.0, ra=1.0, dec=0.3)
-    fast = median_time(lambda: residuals(t, src, ra, dec), args.repeat)
     slow = median_time(lambda: literal_residuals(t, src, pta), 1)
     assert np.allclose(residuals(t, src, ra, dec), literal_residuals(t, src, pta), rtol=1e-9, atol=1e-20)
-    rows.append(("residuals, 200 psr x 783 TOAs, e=0.9 (205 harmonics)", fast, 5e-3, slow))
+
+    def cold_residuals():
+        bessel_table.cache_clear()
+        return residuals(t, src, ra, dec)
+
+    rows.append(("residuals, 200 psr x 783 TOAs, e=0.9 (205 harmonics), new", median_time(cold_residuals, args.repeat), 5e-3, slow))
+    warm = median_time(lambda: residuals(t, src, ra, dec), args.repeat)
+    rows.append(("residuals, same, repeat (cached Bessel)", warm, 5e-3, slow))
     for e in (0.1, 0.5, 0.9):
         s = dict(src, e=e)
-        fast = median_time(lambda: snr(s, pta, bg), args.repeat)
         slow = median_time(lambda: literal_snr(s, pta, bg), 1)
         assert np.isclose(snr(s, pta, bg), literal_snr(s, pta, bg), rtol=1e-9)
-        rows.append((f"SNR, 200 psr + background, e={e} (f_k = 5 nHz)", fast, 1e-3, slow))
-    print(f"{'figure':58s} {'median':>10s} {'target':>8s} {'literal loop':>13s} {'speed-up':>9s}")
+
+        def cold():
+            bessel_table.cache_clear()  # a source never seen before: Bessel terms computed
+            return snr(s, pta, bg)
+
+        rows.append((f"SNR, 200 psr + background, e={e}, new source", median_time(cold, args.repeat), 1e-3, slow))
+        warm = median_time(lambda: snr(s, pta, bg), args.repeat)
+        rows.append((f"SNR, 200 psr + background, e={e}, repeat (cached Bessel)", warm, 1e-3, slow))
+    print(f"{'figure (f_k = 5 nHz)':58s} {'median':>10s} {'target':>8s} {'literal loop':>13s} {'speed-up':>9s}")
     for name, fast, target, slow in rows:
         flag = "ok" if fast <= target else "OVER"
         print(f"{name:58s} {fast * 1e3:8.3f}ms {target * 1e3:6.1f}ms {slow * 1e3:11.1f}ms {slow / fast:8.0f}x {flag}")

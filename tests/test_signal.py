@@ -7,7 +7,7 @@ from scipy.special import jv
 
 from eccpta.geometry import unit_vector
 from eccpta.harmonics import n_max
-from eccpta.signal import harmonic_coefficients, harmonic_phasors, residual_polarisations, residuals, strain
+from eccpta.signal import harmonic_coefficients, harmonic_series, polarisation_harmonics, residual_polarisations, residuals, strain
 
 
 def kepler_quadrupole_waveform(t, e, inc, gamma, l0):
@@ -87,12 +87,12 @@ def _single_harmonic(t, src, n):
 
 
 def test_circular_limit_harmonics_vanish():
-    """I3: harmonics 1, 3 and 4 vanish at e = 0."""
+    """I3: every harmonic but n = 2 has exactly zero coefficients at e = 0."""
     src = dict(zeta=1e-12, fk=5e-9, e=0.0, inc=0.8, psi=0.0, l0=0.5, gamma=1.3, ra=0.0, dec=0.0)
-    t = np.linspace(0, 5e8, 200)
-    for n in (1, 3, 4):
-        sp, sx = _single_harmonic(t, src, n)
-        assert np.abs(sp).max() < 1e-30 and np.abs(sx).max() < 1e-30
+    ph = polarisation_harmonics(src, np.arange(1, 9))
+    coeffs = np.stack([ph.p_plus, ph.p_cross, ph.q_plus, ph.q_cross])
+    assert np.all(np.delete(coeffs, 1, axis=1) == 0.0)
+    assert np.all(coeffs[:, 1] != 0.0)
 
 
 def test_first_and_third_harmonics_are_linear_in_e():
@@ -123,12 +123,13 @@ def test_paper_literal_residual_coefficient_fails():
     assert sp[0] == pytest.approx(2 * zeta * B, rel=1e-12)
 
 
-def test_harmonic_phasors_match_direct_trigonometry(rng):
+@pytest.mark.parametrize("nmax", [1, 2, 8, 205, 213])
+def test_harmonic_series_matches_direct_sum(nmax, rng):
     phase = rng.uniform(0, 50, 300)
-    cos_nl, sin_nl = harmonic_phasors(phase, 213)
-    n = np.arange(1, 214)[:, None]
-    np.testing.assert_allclose(cos_nl, np.cos(n * phase), atol=1e-11)
-    np.testing.assert_allclose(sin_nl, np.sin(n * phase), atol=1e-11)
+    a, b = rng.normal(size=(3, nmax)), rng.normal(size=(3, nmax))
+    n = np.arange(1, nmax + 1)[:, None]
+    direct = a @ np.sin(n * phase) + b @ np.cos(n * phase)
+    np.testing.assert_allclose(harmonic_series(phase, a, b), direct, rtol=0, atol=1e-11 * np.abs(direct).max())
 
 
 def test_residuals_api(source, rng):

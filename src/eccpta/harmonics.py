@@ -15,6 +15,8 @@ five orders are evaluated directly, which is exact: J_k(0) = delta_k0.
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 from scipy.special import jv
 
@@ -60,6 +62,19 @@ def bessel_terms(n, e):
     A = jm2 - 2 * j0 + jp2
     B = jm2 - 2 * e * jm1 + (2 / n) * j0 + 2 * e * jp1 - jp2
     return A, B, j0
+
+
+@lru_cache(maxsize=4096)
+def bessel_table(e, nmax):
+    """A_n, B_n, J_n(ne) for n = 1..nmax at one eccentricity, cached (read-only arrays).
+
+    A source's SNR is evaluated many times with the same e (iterative subtraction, several
+    arrays), so its Bessel terms are computed once.
+    """
+    terms = bessel_terms(np.arange(1, int(nmax) + 1), float(e))
+    for arr in terms:
+        arr.flags.writeable = False
+    return terms
 
 
 def g_ne(n, e):

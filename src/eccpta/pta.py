@@ -31,10 +31,13 @@ def powerlaw_psd(f, log10_A, gamma):
     ndarray, shape (n_psr, n_f)
     """
     f = np.asarray(f, dtype=float)
-    log10_A = np.atleast_1d(np.asarray(log10_A, dtype=float))[:, None]
-    gamma = np.atleast_1d(np.asarray(gamma, dtype=float))[:, None]
-    psd = 10.0 ** (2 * log10_A) / (12 * np.pi**2) * (f[None, :] / F_YR) ** (-gamma) * YR**3
-    return np.where(np.isfinite(psd), psd, 0.0)
+    log10_A = np.atleast_1d(np.asarray(log10_A, dtype=float))
+    gamma = np.atleast_1d(np.asarray(gamma, dtype=float))
+    psd = np.zeros((log10_A.size, f.size))
+    on = np.isfinite(log10_A) & np.isfinite(gamma)
+    amp = 10.0 ** (2 * log10_A[on, None]) / (12 * np.pi**2) * YR**3
+    psd[on] = amp * np.exp(-gamma[on, None] * np.log(f / F_YR)[None, :])
+    return psd
 
 
 class PTA:
@@ -185,3 +188,268 @@ class PTA:
             f"PTA(n_psr={self.n_psr}, span={self.span / YR:.3g} yr, cadence={self.cadence / 86400:.3g} d, "
             f"red-noise pulsars={int(self.has_red_noise.sum())})"
         )
+
+
+# ============================================================================ the two arrays
+# MPTA (paper Sect. 4.2 i) and SKA (Sect. 4.2 ii). Choices and substitutes: docs/arrays.md.
+
+#: Defaults of the two arrays; workflow/schemas/arrays.schema.yaml carries the same values
+#: (tests/test_arrays.py checks that they agree).
+MPTA_DEFAULTS = {"span_yr": 10.0, "cadence_days": 14.0, "white_noise": "tres"}
+SKA_DEFAULTS = {
+    "n_psr": 200,
+    "span_yr": 30.0,
+    "cadence_days": 14.0,
+    "sigma_w_ns": 100.0,
+    "red_fraction": 0.3,
+    "red_log10_A_min": -15.0,
+    "red_log10_A_max": -14.0,
+    "red_fit_gamma_min": 3.0,
+}
+#: Defaults of the SKA pulsar pool (arrays.ska_pool in the config); the base seed is the
+#: config's top-level ``seed`` (config/config.yaml).
+SKA_POOL_DEFAULTS = {"size": 100_000, "chunk": 200_000, "base_seed": 20240917}
+#: SeedSequence key of an SKA draw: SeedSequence([*seed, SKA_DRAW_SEED_KEY])
+SKA_DRAW_SEED_KEY = 314_002
+#: white-noise options of :func:`mpta`
+MPTA_WHITE_NOISE = ("tres", "efac_equad", "efac_equad_ecorr")
+
+
+def _data_path(name):
+    from importlib import resources
+
+    return resources.files("eccpta") / "data" / name
+
+
+def read_mpta_table(path=None):
+    """The MPTA DR1 pulsar table (shipped copy of shared/data/mpta_pulsars.csv).
+
+    Parameters
+    ----------
+    path : str or Path, optional
+        Default: ``eccpta/data/mpta_pulsars.csv``.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per pulsar (78); the provenance comment lines are skipped.
+    """
+    import pandas as pd
+
+    if path is None:
+        with _data_path("mpta_pulsars.csv").open() as fh:
+            return pd.read_csv(fh, comment="#")
+    return pd.read_csv(path, comment="#")
+
+
+def mpta_white_noise(table, white_noise="tres"):
+    """Per-pulsar white-noise rms sigma_w [s] of the MPTA pulsars.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        :func:`read_mpta_table`.
+    white_noise : {"tres", "efac_equad", "efac_equad_ecorr"}
+        ``tres`` (default): the tempo2 post-fit weighted rms ``tres_us_par`` of the DR1-era par
+        files. ``efac_equad``: sigma^2 = (EFAC sigma_TOA)^2 + 10^(2 log10_tnequad) with the
+        unofficial MPTAGW white-noise values (enterprise convention) and sigma_TOA =
+        ``tres_us_par`` (per-TOA uncertainties are not available; the rms stands in for the
+        typical TOA error). ``efac_equad_ecorr``: additionally + 10^(2 log10_ecorr) where an
+        ECORR value exists (epoch-correlated jitter counts in full for one TOA per epoch).
+        Pulsars without MPTAGW values keep sigma_w = ``tres_us_par``.
+
+    Returns
+    -------
+    ndarray, shape (n_psr,)
+    """
+    if white_noise not in MPTA_WHITE_NOISE:
+        raise ValueError(f"white_noise must be one of {MPTA_WHITE_NOISE}, got {white_noise!r}")
+    tres = table["tres_us_par"].to_numpy(dtype=float) * 1e-6
+    if white_noise == "tres":
+        return tres
+    efac = table["wn_efac_mptagw"].to_numpy(dtype=float)
+    equad = 10.0 ** table["wn_log10_tnequad_mptagw"].to_numpy(dtype=float)
+    var = (efac * tres) ** 2 + equad**2
+    if white_noise == "efac_equad_ecorr":
+        ecorr = 10.0 ** table["wn_log10_ecorr_mptagw"].to_numpy(dtype=float)
+        var = var + np.where(np.isfinite(ecorr), ecorr**2, 0.0)
+    sigma = np.sqrt(var)
+    return np.where(np.isfinite(sigma), sigma, tres)
+
+
+def mpta(*, span_yr=MPTA_DEFAULTS["span_yr"], cadence_days=MPTA_DEFAULTS["cadence_days"],
+         white_noise=MPTA_DEFAULTS["white_noise"]):
+    """The MeerKAT PTA: the 78 MPTA DR1 pulsars (Miles et al. 2023), 10 yr, 14-d cadence.
+
+    Positions are the ICRS ``raj_deg``/``decj_deg`` of the shipped table. No red or DM noise:
+    the Miles et al. (2023) Table A1 values were not found, so none is invented
+    (docs/arrays.md; the paper finds the MPTA curves almost identical with and without it).
+
+    Parameters
+    ----------
+    span_yr : float
+        Time span [yr].
+    cadence_days : float
+        Cadence [d].
+    white_noise : str
+        See :func:`mpta_white_noise`.
+
+    Returns
+    -------
+    PTA
+    """
+    from .constants import DAY
+
+    table = read_mpta_table()
+    return PTA(
+        np.deg2rad(table["raj_deg"].to_numpy(dtype=float)),
+        np.deg2rad(table["decj_deg"].to_numpy(dtype=float)),
+        float(span_yr) * YR,
+        float(cadence_days) * DAY,
+        mpta_white_noise(table, white_noise),
+        names=table["psr"].tolist(),
+    )
+
+
+def read_red_noise_table(path=None):
+    """The shipped red-noise table (EPTA DR2 names, values NOT FOUND; PPTA DR3 substitute rows)."""
+    import pandas as pd
+
+    if path is None:
+        with _data_path("red_noise_epta_names_ppta_dr3_values.csv").open() as fh:
+            return pd.read_csv(fh, comment="#")
+    return pd.read_csv(path, comment="#")
+
+
+def red_noise_relation(gamma_min=SKA_DEFAULTS["red_fit_gamma_min"], table=None):
+    """Least-squares line gamma = slope log10 A + intercept through pulsars with gamma > gamma_min.
+
+    The paper fits EPTA DR2full red noise (Antoniadis et al. 2023, Table 4); those values were
+    not found, so the fit uses the table's PPTA DR3 single-pulsar maximum-likelihood values
+    (Reardon et al. 2023), flagged ``PPTA_DR3_substitute``. Rows without values are skipped.
+
+    Parameters
+    ----------
+    gamma_min : float
+        Only pulsars with red_gamma > gamma_min enter the fit.
+    table : pandas.DataFrame, optional
+        Default: :func:`read_red_noise_table`.
+
+    Returns
+    -------
+    dict
+        ``slope``, ``intercept``, ``n`` (pulsars fitted), ``rms`` (residual rms of gamma),
+        ``pulsars`` (names), ``source`` (the pta label of the rows used).
+    """
+    t = read_red_noise_table() if table is None else table
+    a = t["red_log10_A"].to_numpy(dtype=float)
+    g = t["red_gamma"].to_numpy(dtype=float)
+    sel = np.isfinite(a) & np.isfinite(g) & (g > gamma_min)
+    if sel.sum() < 2:
+        raise ValueError(f"fewer than 2 pulsars with red_gamma > {gamma_min} (gamma_min)")
+    slope, intercept = np.polyfit(a[sel], g[sel], 1)
+    resid = g[sel] - (slope * a[sel] + intercept)
+    return {
+        "slope": float(slope),
+        "intercept": float(intercept),
+        "n": int(sel.sum()),
+        "rms": float(np.sqrt(np.mean(resid**2))),
+        "pulsars": t["psr"][sel].tolist(),
+        "source": sorted(set(t["pta"][sel])),
+    }
+
+
+def default_ska_pool():
+    """The SKA pool of :data:`SKA_POOL_DEFAULTS`, built on first use and cached in memory.
+
+    It is deterministic (seeded chunks, shipped DM table), so a library user needs no
+    Snakemake run; the rule ``arrays_ska_pool`` writes the same pool for the configured
+    settings to ``results/arrays/ska_pool.h5``.
+    """
+    from .msp_population import _cached_default_pool
+
+    d = SKA_POOL_DEFAULTS
+    return _cached_default_pool(d["size"], d["base_seed"], d["chunk"])
+
+
+def _seed_entropy(seed, name="seed"):
+    vals = np.atleast_1d(np.asarray(seed))
+    if vals.ndim != 1 or vals.size == 0 or not np.issubdtype(vals.dtype, np.integer) or np.any(vals < 0):
+        raise ValueError(f"{name} must be a non-negative int or a non-empty sequence of them, got {seed!r}")
+    return [int(v) for v in vals]
+
+
+def ska(seed, *, red_noise=True, pool=None, n_psr=SKA_DEFAULTS["n_psr"], span_yr=SKA_DEFAULTS["span_yr"],
+        cadence_days=SKA_DEFAULTS["cadence_days"], sigma_w_ns=SKA_DEFAULTS["sigma_w_ns"],
+        red_fraction=SKA_DEFAULTS["red_fraction"],
+        red_log10_A_range=(SKA_DEFAULTS["red_log10_A_min"], SKA_DEFAULTS["red_log10_A_max"]),
+        relation=None):
+    """One 30-yr SKA PTA: ``n_psr`` pulsars drawn from the pool of SKA-detectable MSPs.
+
+    The draw uses ``default_rng(SeedSequence([*seed, SKA_DRAW_SEED_KEY]))``: first the pulsars
+    (without replacement), then the red-noise pulsars (``round(red_fraction n_psr)`` of them),
+    then their log10 A ~ U(red_log10_A_range); gamma = slope log10 A + intercept
+    (:func:`red_noise_relation`). ``red_noise=False`` gives the same pulsars with white noise
+    only (the paper's "SKA white only").
+
+    Parameters
+    ----------
+    seed : int or sequence of int
+        E.g. ``[config seed, population id]``.
+    red_noise : bool
+    pool : MSPPool or str or Path, optional
+        The pool (or an HDF5 file written by the pool rule); default: :func:`default_ska_pool`.
+    n_psr : int
+    span_yr, cadence_days : float
+        [yr], [d].
+    sigma_w_ns : float
+        White-noise rms [ns].
+    red_fraction : float
+        Fraction of pulsars with red noise, in [0, 1].
+    red_log10_A_range : (float, float)
+        Uniform range of log10 A_red.
+    relation : dict, optional
+        ``{"slope", "intercept"}``; default: :func:`red_noise_relation`.
+
+    Returns
+    -------
+    PTA
+    """
+    from .constants import DAY
+    from .msp_population import MSPPool
+
+    entropy = _seed_entropy(seed)
+    if pool is None:
+        pool = default_ska_pool()
+    elif not isinstance(pool, MSPPool):
+        pool = MSPPool.from_hdf5(pool)
+    n_psr = int(n_psr)
+    if not 0 < n_psr <= len(pool):
+        raise ValueError(f"n_psr must be in [1, pool size {len(pool)}], got {n_psr}")
+    if not 0.0 <= red_fraction <= 1.0:
+        raise ValueError(f"red_fraction must lie in [0, 1], got {red_fraction!r}")
+    lo, hi = (float(v) for v in red_log10_A_range)
+    if not (np.isfinite(lo) and np.isfinite(hi) and lo <= hi):
+        raise ValueError(f"red_log10_A_range must be finite with min <= max, got {red_log10_A_range!r}")
+    rel = red_noise_relation() if relation is None else relation
+    rng = np.random.default_rng(np.random.SeedSequence([*entropy, SKA_DRAW_SEED_KEY]))
+    idx = rng.choice(len(pool), size=n_psr, replace=False)
+    n_red = int(round(red_fraction * n_psr))
+    red_idx = rng.choice(n_psr, size=n_red, replace=False)
+    log10_a = rng.uniform(lo, hi, size=n_red)
+    red_a = np.full(n_psr, np.nan)
+    red_g = np.full(n_psr, np.nan)
+    red_a[red_idx] = log10_a
+    red_g[red_idx] = rel["slope"] * log10_a + rel["intercept"]
+    pta = PTA(
+        np.deg2rad(pool["ra_deg"][idx]),
+        np.deg2rad(pool["dec_deg"][idx]),
+        float(span_yr) * YR,
+        float(cadence_days) * DAY,
+        float(sigma_w_ns) * 1e-9,
+        red_log10_A=red_a if red_noise else None,
+        red_gamma=red_g if red_noise else None,
+        names=[f"SKA{int(i):06d}" for i in idx],
+    )
+    pta.pool_index = idx
+    return pta

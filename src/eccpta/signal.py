@@ -27,7 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .geometry import antenna_patterns, unit_vector
-from .harmonics import bessel_terms, n_max
+from .harmonics import bessel_table, bessel_terms, n_max
 from .validation import check_source, require_finite
 
 
@@ -67,7 +67,7 @@ def polarisation_harmonics(source, n) -> PolarisationHarmonics:
     src = check_source(source)
     n = np.atleast_1d(np.asarray(n))
     e = src["e"]
-    A, B, J = bessel_terms(n, e)
+    A, B, J = (v[n - 1] for v in bessel_table(e, int(n.max())))
     amp = src["zeta"] * (2 * np.pi * src["fk"]) ** (-1.0 / 3.0)
     alpha = -amp * B
     beta = amp * np.sqrt(1 - e**2) * A
@@ -103,28 +103,38 @@ def harmonic_coefficients(source, psr_unit_vectors, n):
     return polarisation_harmonics(src, n).combine(fplus, fcross)
 
 
-def harmonic_phasors(phase, nmax, block=16):
-    """cos(n l) and sin(n l) for n = 1..nmax, each of shape (nmax, n_t).
+def harmonic_series(phase, sin_coeffs, cos_coeffs):
+    """Trigonometric sums sum_n a_n sin(n l) + b_n cos(n l) over n = 1..nmax.
 
-    Harmonics n = mB + k (k = 1..B) use the angle-addition formula from directly evaluated
-    cos/sin(k l) and cos/sin(mB l): about (B + 2 nmax / B) n_t trigonometric evaluations
-    instead of 2 nmax n_t. Rounding errors do not accumulate; they are those of evaluating
-    cos(n l) directly (about |n l| * 1e-16).
+    Parameters
+    ----------
+    phase : array_like, shape (n_t,)
+        l [rad].
+    sin_coeffs, cos_coeffs : array_like, shape (n_series, nmax)
+        a_n and b_n for each series.
+
+    Returns
+    -------
+    ndarray, shape (n_series, n_t)
+
+    Writing n = mB + k (block size B ~ sqrt(nmax)) and w_n = a_n + i b_n, the sum is
+    Im sum_m e^(i mB l) [sum_k w_(mB+k) e^(i k l)]: one small matrix product and
+    (B + nmax/B) n_t trigonometric evaluations instead of 2 nmax n_t. Every phase factor is
+    evaluated directly, so rounding does not accumulate.
     """
     phase = np.asarray(phase, dtype=float)
-    block = min(block, nmax)
-    x = np.outer(np.arange(1, block + 1), phase)
-    cb, sb = np.cos(x), np.sin(x)
-    n_blocks = -(-nmax // block)
-    cos_nl = np.empty((n_blocks * block, phase.size))
-    sin_nl = np.empty_like(cos_nl)
-    cos_nl[:block], sin_nl[:block] = cb, sb
-    for m in range(1, n_blocks):
-        cm, sm = np.cos(m * block * phase), np.sin(m * block * phase)
-        rows = slice(m * block, (m + 1) * block)
-        np.subtract(cm * cb, sm * sb, out=cos_nl[rows])
-        np.add(sm * cb, cm * sb, out=sin_nl[rows])
-    return cos_nl[:nmax], sin_nl[:nmax]
+    w = np.atleast_2d(sin_coeffs) + 1j * np.atleast_2d(cos_coeffs)
+    n_series, nmax = w.shape
+    block = max(1, int(np.ceil(np.sqrt(nmax + 1))))
+    n_blocks = -(-(nmax + 1) // block)
+    padded = np.zeros((n_series, n_blocks * block), dtype=complex)
+    padded[:, 1 : nmax + 1] = w  # index = n; n = 0 carries no power
+    k_phase = np.outer(np.arange(block), phase)
+    m_phase = np.outer(np.arange(n_blocks) * block, phase)
+    e_k = np.cos(k_phase) + 1j * np.sin(k_phase)  # (B, n_t)
+    e_m = np.cos(m_phase) + 1j * np.sin(m_phase)  # (M, n_t)
+    inner = padded.reshape(n_series * n_blocks, block) @ e_k  # (n_series * M, n_t)
+    return (inner.reshape(n_series, n_blocks, -1) * e_m[None]).sum(axis=1).imag
 
 
 def residuals(t, source, psr_ra, psr_dec, *, subtract_t0=False, nmax=None):
@@ -154,7 +164,7 @@ def residuals(t, source, psr_ra, psr_dec, *, subtract_t0=False, nmax=None):
     splus, scross = residual_polarisations(t, src, nmax=nmax, subtract_t0=subtract_t0)
     p = unit_vector(np.atleast_1d(psr_ra), np.atleast_1d(psr_dec))
     fplus, fcross = antenna_patterns(src["ra"], src["dec"], src["psi"], p)
-    return np.outer(fplus, splus) + np.outer(fcross, scross)
+    return np.stack([fplus, fcross], axis=1) @ np.stack([splus, scross])
 
 
 def strain(t, source, *, nmax=None):
@@ -199,9 +209,11 @@ def residual_polarisations(t, source, *, nmax=None, subtract_t0=False):
     src = check_source(source)
     t = np.atleast_1d(np.asarray(t, dtype=float))
     ph = polarisation_harmonics(src, harmonic_numbers(src["e"], nmax))
-    cos_nl, sin_nl = harmonic_phasors(src["l0"] + 2 * np.pi * src["fk"] * t, ph.n.size)
-    splus = ph.p_plus @ sin_nl + ph.q_plus @ cos_nl
-    scross = ph.p_cross @ sin_nl + ph.q_cross @ cos_nl
+    splus, scross = harmonic_series(
+        src["l0"] + 2 * np.pi * src["fk"] * t,
+        np.stack([ph.p_plus, ph.p_cross]),
+        np.stack([ph.q_plus, ph.q_cross]),
+    )
     if subtract_t0:
         x0 = ph.n * src["l0"]
         splus -= ph.p_plus @ np.sin(x0) + ph.q_plus @ np.cos(x0)

@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 
 def require_finite(**values):
     """Raise ValueError if any named value contains NaN or inf."""
     for name, value in values.items():
-        if not np.all(np.isfinite(np.asarray(value, dtype=float))):
+        ok = math.isfinite(value) if isinstance(value, float) else np.isfinite(np.asarray(value, dtype=float)).all()
+        if not ok:
             raise ValueError(f"{name} must be finite, got {value!r}")
 
 

@@ -1,0 +1,138 @@
+"""Figures of the arrays: Fig. 1 (sky map), Fig. 2 (sensitivity curves), catalogue comparison.
+
+All functions draw on a new matplotlib figure and return it; :func:`save` writes PNG and PDF
+with fixed metadata so the bytes are reproducible.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .constants import YR
+
+MPTA_COLOUR = "tab:blue"
+SKA_COLOUR = "tab:orange"
+
+
+def _plt():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def save(fig, png, pdf):
+    """Save ``fig`` as PNG and PDF (PDF without CreationDate, so the bytes are reproducible)."""
+    fig.savefig(png, dpi=150, format="png", metadata={"Software": None})
+    fig.savefig(pdf, format="pdf", metadata={"CreationDate": None})
+    _plt().close(fig)
+
+
+def _mollweide_lon(ra_rad):
+    """Mollweide x coordinate of RA: RA = 0 at the centre, increasing to the left."""
+    lon = np.mod(np.asarray(ra_rad) + np.pi, 2 * np.pi) - np.pi
+    return -lon
+
+
+def fig1_sky(mpta_ra, mpta_dec, pool_ra, pool_dec):
+    """Fig. 1: equatorial Mollweide map of the MPTA pulsars and of the SKA pool.
+
+    Parameters
+    ----------
+    mpta_ra, mpta_dec : array_like, shape (78,)
+        [rad].
+    pool_ra, pool_dec : array_like, shape (n_pool,)
+        [rad].
+    """
+    plt = _plt()
+    fig, axes = plt.subplots(2, 1, figsize=(7.0, 7.5), subplot_kw={"projection": "mollweide"})
+    for ax, ra, dec, colour, label, size in (
+        (axes[0], mpta_ra, mpta_dec, MPTA_COLOUR, f"MPTA ({np.size(mpta_ra)} pulsars)", 12),
+        (axes[1], pool_ra, pool_dec, SKA_COLOUR, f"SKA pool ({np.size(pool_ra)} pulsars)", 0.3),
+    ):
+        ax.scatter(_mollweide_lon(ra), dec, s=size, c=colour, alpha=0.9 if size > 1 else 0.3,
+                   linewidths=0, rasterized=size < 1, label=label)
+        ticks = np.radians(np.arange(-150, 181, 30))
+        ax.set_xticks(ticks)
+        ax.set_xticklabels([f"{int(round(np.mod(-np.degrees(t), 360) / 15)) % 24}h" for t in ticks], fontsize=7)
+        ax.grid(True, lw=0.4)
+        ax.set_title(label, fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
+def fig2_sensitivity(curves, curve="gwb", background=None):
+    """Fig. 2: hasasia sensitivity h_c(f) of the MPTA and SKA, white only and white + red.
+
+    Parameters
+    ----------
+    curves : dict
+        {"mpta": read_curves(...), "ska": read_curves(...)} (:func:`eccpta.sensitivity.read_curves`).
+    curve : {"gwb", "det"}
+        Which hasasia curve to show.
+    background : dict, optional
+        ``{"freqs": (n_f,), "e0": (n_e0,), "hc_mean": (n_e0, n_f)}`` mean background h_c to
+        overlay (from the population workflow); none is drawn when omitted.
+    """
+    if curve not in ("gwb", "det"):
+        raise ValueError(f"curve must be 'gwb' or 'det', got {curve!r}")
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(6.4, 4.6))
+    for name, colour, label in (("mpta", MPTA_COLOUR, "MPTA"), ("ska", SKA_COLOUR, "SKA")):
+        c = curves[name]
+        f = c["freqs"]
+        span_yr = float(c["attrs"]["span_yr"])
+        ax.loglog(f, c["white"][f"hc_{curve}"], color=colour, alpha=0.4, lw=1.2,
+                  label=f"{label} {span_yr:.0f} yr, white noise")
+        red_label = f"{label} {span_yr:.0f} yr, white + red noise"
+        if not bool(c["attrs"]["red_noise_available"]):
+            red_label += " (no red-noise values: = white)"
+        ax.loglog(f, c["red"][f"hc_{curve}"], color=colour, lw=1.6, label=red_label)
+        ax.axvline(1.0 / (span_yr * YR), color=colour, ls="--", lw=0.9)
+    if background is not None:
+        cmap = plt.get_cmap("viridis")
+        e0 = np.atleast_1d(background["e0"])
+        for i, e in enumerate(e0):
+            ax.loglog(background["freqs"], background["hc_mean"][i], color=cmap(i / max(len(e0) - 1, 1)),
+                      lw=1.2, label=f"mean background, e0 = {e:g}")
+    ax.set_xlabel("frequency f [Hz]")
+    ax.set_ylabel("characteristic strain $h_c$")
+    kind = "stochastic (HD)" if curve == "gwb" else "deterministic"
+    ax.set_title(f"hasasia {kind} sensitivity", fontsize=10)
+    ax.grid(True, which="both", lw=0.3, alpha=0.5)
+    ax.legend(fontsize=7, loc="upper left")
+    fig.tight_layout()
+    return fig
+
+
+def fig_catalogue_comparison(catalogue, pool_b, pool_dm, like_b, like_dm, best_gain, stats):
+    """CDFs of |b| and log10 DM: known MSPs, the SKA pool and the catalogue-like survey."""
+    plt = _plt()
+    fig, axes = plt.subplots(1, 2, figsize=(9.0, 3.8))
+    sets = (
+        (f"known MSPs (galmsps, {catalogue['dm'].size})", catalogue["b_deg"], catalogue["dm"], "k", "-"),
+        (f"SKA pool ({np.size(pool_b)})", pool_b, pool_dm, SKA_COLOUR, "-"),
+        (f"same model, G = {best_gain:.3g} K/Jy ({np.size(like_b)})", like_b, like_dm, "tab:green", "--"),
+    )
+    for label, b, dm, colour, ls in sets:
+        for ax, v in ((axes[0], np.abs(b)), (axes[1], np.log10(dm))):
+            v = np.sort(v)
+            ax.step(v, np.arange(1, v.size + 1) / v.size, where="post", color=colour, ls=ls, label=label)
+    axes[0].set_xlabel("|b| [deg]")
+    axes[1].set_xlabel("log10 DM [pc cm$^{-3}$]")
+    for ax in axes:
+        ax.set_ylabel("cumulative fraction")
+        ax.grid(True, lw=0.3)
+    axes[0].set_title(
+        f"KS: pool {stats['pool']['abs_b']['ks']:.2f}, G-survey {stats['catalogue_like']['abs_b']['ks']:.2f}",
+        fontsize=9,
+    )
+    axes[1].set_title(
+        f"KS: pool {stats['pool']['log10_dm']['ks']:.2f}, G-survey {stats['catalogue_like']['log10_dm']['ks']:.2f}",
+        fontsize=9,
+    )
+    axes[1].legend(fontsize=7, loc="upper left")
+    fig.tight_layout()
+    return fig

@@ -1,0 +1,103 @@
+# The two pulsar timing arrays (paper Sect. 3.3, 4.2; docs/arrays.md): the SKA pulsar pool,
+# its comparison with the known-MSP catalogue, the hasasia sensitivity curves of the 10-yr
+# MPTA and one 30-yr SKA draw, and Figs 1 and 2.
+
+
+rule arrays_ska_pool:
+    """Pool of SKA-detectable simulated MSPs (seeded chunks; eccpta.msp_population.build_pool)."""
+    output:
+        pool="results/arrays/ska_pool.h5",
+    log:
+        "results/logs/arrays/ska_pool.log",
+    benchmark:
+        "results/benchmarks/arrays/ska_pool.tsv"
+    params:
+        seed=config["seed"],
+        arrays=config["arrays"],
+    script:
+        "../scripts/arrays_ska_pool.py"
+
+
+rule arrays_catalogue_comparison:
+    """|b| and DM of the pool and of a catalogue-like survey vs PsrPopPy's known Galactic MSPs."""
+    input:
+        pool=rules.arrays_ska_pool.output.pool,
+    output:
+        json="results/arrays/catalogue_comparison.json",
+        png="results/arrays/fig_catalogue_comparison.png",
+        pdf="results/arrays/fig_catalogue_comparison.pdf",
+    log:
+        "results/logs/arrays/catalogue_comparison.log",
+    benchmark:
+        "results/benchmarks/arrays/catalogue_comparison.tsv"
+    params:
+        seed=config["seed"],
+        arrays=config["arrays"],
+    script:
+        "../scripts/arrays_catalogue_comparison.py"
+
+
+rule arrays_sensitivity:
+    """hasasia curves (white only; white + red) of the MPTA or of the SKA draw curve_draw."""
+    input:
+        # the SKA draw needs the pool; the MPTA needs only the shipped table
+        pool=lambda wc: rules.arrays_ska_pool.output.pool if wc.array == "ska" else [],
+    output:
+        h5="results/arrays/sensitivity_{array}.h5",
+    log:
+        "results/logs/arrays/sensitivity_{array}.log",
+    benchmark:
+        "results/benchmarks/arrays/sensitivity_{array}.tsv"
+    wildcard_constraints:
+        array="mpta|ska",
+    params:
+        seed=config["seed"],
+        arrays=config["arrays"],
+    script:
+        "../scripts/arrays_sensitivity.py"
+
+
+rule arrays_fig1:
+    """Fig. 1: Mollweide sky map (equatorial) of the MPTA pulsars and the SKA pool."""
+    input:
+        pool=rules.arrays_ska_pool.output.pool,
+    output:
+        png=report("results/arrays/fig1_sky.png", caption="../report/fig1.rst", category="Arrays"),
+        pdf="results/arrays/fig1_sky.pdf",
+    log:
+        "results/logs/arrays/fig1.log",
+    params:
+        arrays=config["arrays"],
+    script:
+        "../scripts/arrays_fig1.py"
+
+
+rule arrays_fig2:
+    """Fig. 2: sensitivity curves with 1/T lines (+ the mean background when configured)."""
+    input:
+        mpta="results/arrays/sensitivity_mpta.h5",
+        ska="results/arrays/sensitivity_ska.h5",
+        # optional mean background per e0 (population workflow); none until configured
+        background=lambda wc: config["arrays"]["fig2"]["background"] or [],
+    output:
+        png=report("results/arrays/fig2_sensitivity.png", caption="../report/fig2.rst", category="Arrays"),
+        pdf="results/arrays/fig2_sensitivity.pdf",
+    log:
+        "results/logs/arrays/fig2.log",
+    params:
+        arrays=config["arrays"],
+    script:
+        "../scripts/arrays_fig2.py"
+
+
+ALL_TARGETS.extend(
+    [
+        rules.arrays_ska_pool.output.pool,
+        rules.arrays_catalogue_comparison.output.json,
+        rules.arrays_catalogue_comparison.output.png,
+        "results/arrays/sensitivity_mpta.h5",
+        "results/arrays/sensitivity_ska.h5",
+        rules.arrays_fig1.output.png,
+        rules.arrays_fig2.output.png,
+    ]
+)

@@ -1,0 +1,163 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: >
+  The two pulsar timing arrays (MPTA and SKA), the SKA pulsar pool, the comparison of the pool's
+  population model with the known-MSP catalogue, and the hasasia sensitivity curves
+  (paper Sect. 3.3, 4.2; docs/arrays.md). The defaults equal eccpta.pta.MPTA_DEFAULTS,
+  SKA_DEFAULTS and SKA_POOL_DEFAULTS (checked by tests/test_arrays.py).
+type: object
+additionalProperties: false
+properties:
+  mpta:
+    type: object
+    description: The 10-yr MeerKAT PTA of the 78 MPTA DR1 pulsars.
+    additionalProperties: false
+    default: {}
+    properties:
+      span_yr:
+        type: number
+        exclusiveMinimum: 0
+        default: 10.0
+        description: Observing span T [yr].
+      cadence_days:
+        type: number
+        exclusiveMinimum: 0
+        default: 14.0
+        description: Cadence between observations of one pulsar [d].
+      white_noise:
+        enum: [tres, efac_equad, efac_equad_ecorr]
+        default: tres
+        description: >
+          sigma_w per pulsar: tres = tempo2 post-fit rms tres_us_par; efac_equad =
+          sqrt((EFAC tres)^2 + EQUAD^2) from the unofficial MPTAGW values; efac_equad_ecorr
+          adds ECORR^2 where present.
+  ska:
+    type: object
+    description: One 30-yr SKA PTA drawn from the pool per MBHB population.
+    additionalProperties: false
+    default: {}
+    properties:
+      n_psr:
+        type: integer
+        minimum: 1
+        default: 200
+        description: Pulsars per SKA draw.
+      span_yr:
+        type: number
+        exclusiveMinimum: 0
+        default: 30.0
+        description: Observing span T [yr].
+      cadence_days:
+        type: number
+        exclusiveMinimum: 0
+        default: 14.0
+        description: Cadence [d].
+      sigma_w_ns:
+        type: number
+        exclusiveMinimum: 0
+        default: 100.0
+        description: White-noise rms of every SKA pulsar [ns].
+      red_fraction:
+        type: number
+        minimum: 0
+        maximum: 1
+        default: 0.3
+        description: Fraction of the pulsars of a draw that carry red noise.
+      red_log10_A_min:
+        type: number
+        default: -15.0
+        description: Lower end of the uniform log10 A_red distribution.
+      red_log10_A_max:
+        type: number
+        default: -14.0
+        description: Upper end of the uniform log10 A_red distribution.
+      red_fit_gamma_min:
+        type: number
+        default: 3.0
+        description: Only pulsars with gamma > this enter the log10 A - gamma fit.
+      curve_draw:
+        type: integer
+        minimum: 0
+        default: 0
+        description: >
+          Population id of the SKA draw (seed [seed, curve_draw]) whose sensitivity curves are
+          stored and shown in Fig. 2.
+  ska_pool:
+    type: object
+    description: The pool of SKA-detectable simulated MSPs (seeded by the top-level seed).
+    additionalProperties: false
+    default: {}
+    properties:
+      size:
+        type: integer
+        minimum: 1
+        default: 100000
+        description: Number of detected pulsars kept in the pool (paper 1e5).
+      chunk:
+        type: integer
+        minimum: 1
+        default: 200000
+        description: MSPs simulated per seeded chunk (changing it changes the pool).
+  comparison:
+    type: object
+    description: >
+      Check of the population model against PsrPopPy's catalogue of known Galactic MSPs,
+      observed with a survey of fitted effective depth (docs/arrays.md).
+    additionalProperties: false
+    default: {}
+    properties:
+      n_sim:
+        type: integer
+        minimum: 1000
+        default: 1000000
+        description: MSPs simulated for the catalogue-like survey.
+      log10_gain_min:
+        type: number
+        default: -3.0
+        description: Lowest log10 of the effective gain [K/Jy] tried in the depth fit.
+      log10_gain_max:
+        type: number
+        default: 0.0
+        description: Highest log10 of the effective gain [K/Jy] tried in the depth fit.
+      n_gain:
+        type: integer
+        minimum: 2
+        default: 31
+        description: Number of log-spaced gains tried.
+      ks_tolerance:
+        type: number
+        exclusiveMinimum: 0
+        default: 0.15
+        description: Largest accepted KS distance (|b| and log10 DM) for the catalogue-like survey.
+  curves:
+    type: object
+    description: hasasia sensitivity curves.
+    additionalProperties: false
+    default: {}
+    properties:
+      n_freq:
+        type: integer
+        minimum: 2
+        default: 300
+        description: Number of log-spaced frequencies.
+      f_min_factor:
+        type: number
+        exclusiveMinimum: 0
+        default: 0.2
+        description: Lowest frequency = f_min_factor / T (hasasia's default 1/(5T)); the highest is 1/(2 dt).
+  fig2:
+    type: object
+    description: Fig. 2 (sensitivity curves).
+    additionalProperties: false
+    default: {}
+    properties:
+      curve:
+        enum: [gwb, det]
+        default: gwb
+        description: Curve shown, hasasia GWBSensitivityCurve (gwb) or DeterSensitivityCurve (det).
+      background:
+        type: [string, "null"]
+        default: null
+        description: >
+          Optional HDF5 of the mean background h_c per e0 (datasets freqs, e0, hc_mean) to
+          overlay, from the population workflow; null = none.
+required: []
