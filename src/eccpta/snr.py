@@ -69,17 +69,90 @@ def harmonic_selection(bins, n_bins, *, below_band=False, above_nyquist=False):
     return mask
 
 
-def snr2_per_harmonic(
-    source,
-    pta,
-    background=None,
-    *,
-    subtract_t0=False,
-    harmonics_below_band=False,
-    harmonics_above_nyquist=False,
-    nmax_factor=4.0,
-    background_psd="bin_centre",
-):
+class SourceResponse:
+    """Everything of one source's SNR in one PTA that does not depend on the GW background.
+
+    Parameters
+    ----------
+    source : mapping
+        Source parameters (see :mod:`eccpta.signal`).
+    pta : eccpta.pta.PTA
+    subtract_t0, harmonics_below_band, harmonics_above_nyquist, nmax_factor
+        Conventions; see the module docstring and config/config.yaml ``signal``.
+
+    Attributes
+    ----------
+    n : ndarray of int, shape (n_h,)
+        The harmonics that count.
+    f : ndarray, shape (n_h,)
+        Their frequencies n f_k [Hz].
+    bins : ndarray of int, shape (n_h,)
+        Their background bins floor(n f_k T).
+
+    ``snr2(sh)`` then costs one weighted sum per harmonic; when every pulsar has the same
+    noise (white noise of one level) the sum over pulsars is precomputed.
+    """
+
+    def __init__(
+        self,
+        source,
+        pta,
+        *,
+        subtract_t0=False,
+        harmonics_below_band=False,
+        harmonics_above_nyquist=False,
+        nmax_factor=4.0,
+    ):
+        src = check_source(source)
+        self.span, self.cadence = pta.span, pta.cadence
+        n = harmonic_numbers(src["e"], nmax_factor=nmax_factor)
+        bins = harmonic_bin(n * src["fk"], pta.span)
+        keep = harmonic_selection(
+            bins, pta.n_bins, below_band=harmonics_below_band, above_nyquist=harmonics_above_nyquist
+        )
+        self.n, self.bins = n[keep], bins[keep]
+        self.f = self.n * src["fk"]
+        if self.n.size == 0:
+            return
+        self._basis = pattern_basis_integrals(
+            polarisation_harmonics(src, self.n), src["l0"], src["fk"], pta.span, subtract_t0=subtract_t0
+        )
+        fplus, fcross = antenna_patterns(src["ra"], src["dec"], src["psi"], pta.unit_vectors)
+        self._patterns = np.stack([fplus**2, fplus * fcross, fcross**2])  # (3, n_psr)
+        noise = pta.noise_psd(self.f)  # (n_psr, n_h)
+        self._common_noise = noise[0] if np.all(noise == noise[0]) else None
+        if self._common_noise is not None:
+            self._pattern_sums = self._patterns.sum(axis=1)
+        else:
+            self._pulsar_noise = noise
+
+    def check_background(self, background):
+        """Raise ValueError unless ``background`` belongs to this response's span and cadence."""
+        if not np.isclose(background.span, self.span) or not np.isclose(background.cadence, self.cadence):
+            raise ValueError(
+                f"background (span {background.span} s, cadence {background.cadence} s) does not belong "
+                f"to this PTA (span {self.span} s, cadence {self.cadence} s)"
+            )
+
+    def snr2(self, sh=None):
+        """Per-harmonic SNR^2 summed over pulsars, shape (n_h,).
+
+        Parameters
+        ----------
+        sh : array_like, shape (n_h,), optional
+            Background PSD S_h at each harmonic [s^2/Hz]; None: no background.
+        """
+        if self.n.size == 0:
+            return np.zeros(0)
+        sh = np.zeros(self.n.size) if sh is None else np.asarray(sh, dtype=float)
+        if self._common_noise is not None:
+            weights = self._pattern_sums[:, None] / (self._common_noise + sh)[None, :]
+        else:
+            weights = self._patterns @ (1.0 / (self._pulsar_noise + sh[None, :]))  # (3, n_h)
+        return 2 * (self._basis * weights).sum(axis=0)
+
+
+def snr2_per_harmonic(source, pta, background=None, *, background_psd="bin_centre", **conventions):
     """Per-harmonic SNR^2 summed over the pulsars of ``pta``.
 
     Parameters
@@ -91,8 +164,11 @@ def snr2_per_harmonic(
         GW background added to each pulsar's noise (None: no background). It must belong to
         the same span and cadence as ``pta``; remove the source's own contribution first
         (:meth:`~eccpta.background.Background.without`).
-    subtract_t0, harmonics_below_band, harmonics_above_nyquist, nmax_factor, background_psd
-        Conventions; see the module docstring and config/config.yaml ``signal``.
+    background_psd : {"bin_centre", "variance_preserving"}
+        How a bin's S_h is formed (:meth:`~eccpta.background.Background.bin_psd`).
+    **conventions
+        ``subtract_t0``, ``harmonics_below_band``, ``harmonics_above_nyquist``, ``nmax_factor``
+        (see :class:`SourceResponse`).
 
     Returns
     -------
@@ -101,36 +177,13 @@ def snr2_per_harmonic(
     snr2 : ndarray, shape (n_sel,)
         Their SNR^2.
     """
-    src = check_source(source)
     if background_psd not in PSD_MODES:
         raise ValueError(f"background_psd must be one of {PSD_MODES}, got {background_psd!r}")
-    if background is not None and (
-        not np.isclose(background.span, pta.span) or not np.isclose(background.cadence, pta.cadence)
-    ):
-        raise ValueError(
-            f"background (span {background.span} s, cadence {background.cadence} s) does not belong "
-            f"to this PTA (span {pta.span} s, cadence {pta.cadence} s)"
-        )
-    n = harmonic_numbers(src["e"], nmax_factor=nmax_factor)
-    keep = harmonic_selection(
-        harmonic_bin(n * src["fk"], pta.span),
-        pta.n_bins,
-        below_band=harmonics_below_band,
-        above_nyquist=harmonics_above_nyquist,
-    )
-    n = n[keep]
-    if n.size == 0:
-        return n, np.zeros(0)
-    f = n * src["fk"]
-    basis = pattern_basis_integrals(
-        polarisation_harmonics(src, n), src["l0"], src["fk"], pta.span, subtract_t0=subtract_t0
-    )
-    fplus, fcross = antenna_patterns(src["ra"], src["dec"], src["psi"], pta.unit_vectors)
-    noise = pta.noise_psd(f)
-    if background is not None:
-        noise = noise + background.psd(f, background_psd)[None, :]
-    weights = np.stack([fplus**2, fplus * fcross, fcross**2]) @ (1.0 / noise)  # (3, n_h)
-    return n, 2 * (basis * weights).sum(axis=0)
+    response = SourceResponse(source, pta, **conventions)
+    if background is None:
+        return response.n, response.snr2()
+    response.check_background(background)
+    return response.n, response.snr2(background.psd(response.f, background_psd))
 
 
 def pattern_basis_integrals(harmonics, l0, fk, span, *, subtract_t0=False):

@@ -1,0 +1,177 @@
+"""Resolving individual binaries by iterative SNR evaluation and background subtraction
+(paper Sect. 4.3; equations.md Sect. 5c, 6).
+
+Candidates are the binaries with threshold amplitude h > h_th. The SNR of candidate j uses
+the population's binned background with j's own contributions removed (self-exclusion) and
+with the contributions of every source already resolved removed. A candidate whose SNR
+exceeds the array's threshold is resolved; the procedure repeats until no candidate is left
+above threshold.
+
+Removing background can only raise an SNR, so the map R -> {j : SNR_j(B - R - j) > threshold}
+is monotone, and any procedure that adds only candidates above threshold and stops when none
+is left reaches its least fixed point. The one-at-a-time procedure in rank order (the paper's)
+and the fast form used here — resolve every candidate above threshold at once, subtract them
+all, re-evaluate — therefore give the same set (tested against each other). The reported SNR of
+a resolved source is evaluated once more against the final background (all *other* resolved
+sources subtracted), which does not depend on the order either.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .background import PSD_MODES, Background, harmonic_contributions
+from .snr import SourceResponse
+from .strain import hc2_harmonic
+from .validation import SOURCE_KEYS, require_positive
+
+#: conventions of config ``signal`` that the SNR takes
+SNR_CONVENTIONS = ("subtract_t0", "harmonics_below_band", "harmonics_above_nyquist", "nmax_factor")
+
+
+@dataclass(frozen=True)
+class Resolution:
+    """Outcome of :func:`resolve_sources`.
+
+    Attributes
+    ----------
+    index : ndarray of int
+        Row positions (in the candidates' ranking order) of the resolved binaries in the input table.
+    snr : ndarray
+        Their final SNRs.
+    harmonics, snr2 : list of ndarray
+        Per resolved source, the harmonics that count and their SNR^2.
+    n_candidates, n_iterations : int
+        Candidates examined and passes of the fast form.
+    background : Background
+        The background left after subtracting every resolved source.
+    """
+
+    index: np.ndarray
+    snr: np.ndarray
+    harmonics: list
+    snr2: list
+    n_candidates: int
+    n_iterations: int
+    background: Background
+
+
+class _Candidates:
+    """Per-candidate SNR responses and own background contributions."""
+
+    def __init__(self, table, background, pta, nmax_factor, conventions):
+        self.responses = []
+        for row in table[list(SOURCE_KEYS)].itertuples(index=False):
+            response = SourceResponse(dict(zip(SOURCE_KEYS, row)), pta, nmax_factor=nmax_factor, **conventions)
+            response.check_background(background)
+            self.responses.append(response)
+        size = background.hc2.size
+        self.own_hc2 = np.zeros((len(table), size))
+        self.own_sh = np.zeros((len(table), size))
+        for binary, b, h, f in harmonic_contributions(
+            table["zeta"].to_numpy(float), table["fk"].to_numpy(float), table["e"].to_numpy(float),
+            table["inc"].to_numpy(float), background.span, background.cadence, nmax_factor=nmax_factor,
+        ):
+            np.add.at(self.own_hc2, (binary, b), h)
+            np.add.at(self.own_sh, (binary, b), h / (12 * np.pi**2 * f**3))
+
+    def snr2(self, j, hc2, sh_vp, centres, mode):
+        """Per-harmonic SNR^2 of candidate j against background (hc2, sh_vp) minus itself."""
+        r = self.responses[j]
+        if r.n.size == 0:
+            return np.zeros(0)
+        inside = r.bins < hc2.size  # harmonics above the last bin see no background
+        b = np.minimum(r.bins, hc2.size - 1)
+        if mode == "bin_centre":
+            level = np.clip(hc2[b] - self.own_hc2[j, b], 0.0, None) / (12 * np.pi**2 * centres[b] ** 3)
+        else:
+            level = np.clip(sh_vp[b] - self.own_sh[j, b], 0.0, None)
+        return r.snr2(np.where(inside, level, 0.0))
+
+
+def resolve_sources(binaries, background, pta, *, snr_threshold, h_threshold, background_psd="bin_centre",
+                    nmax_factor=4.0, **conventions):
+    """Resolve the binaries of one population in one PTA (fast form, see the module docstring).
+
+    Parameters
+    ----------
+    binaries : pandas.DataFrame
+        The population: columns of :data:`eccpta.validation.SOURCE_KEYS` and ``h`` (threshold
+        amplitude), e.g. from :func:`eccpta.population.draw_population`.
+    background : eccpta.background.Background
+        The binned background of *all* binaries of the population for this array's span.
+    pta : eccpta.pta.PTA
+    snr_threshold : float
+        A source is resolved when its SNR exceeds this value (3 for MPTA, 5 for SKA).
+    h_threshold : float
+        Only binaries with h > h_threshold are candidates.
+    background_psd : {"bin_centre", "variance_preserving"}
+    nmax_factor : float
+    **conventions
+        ``subtract_t0``, ``harmonics_below_band``, ``harmonics_above_nyquist`` (config ``signal``).
+
+    Returns
+    -------
+    Resolution
+    """
+    require_positive(snr_threshold=snr_threshold, h_threshold=h_threshold)
+    if background_psd not in PSD_MODES:
+        raise ValueError(f"background_psd must be one of {PSD_MODES}, got {background_psd!r}")
+    unknown = set(conventions) - set(SNR_CONVENTIONS)
+    if unknown:
+        raise ValueError(f"unknown SNR conventions {sorted(unknown)}; expected {list(SNR_CONVENTIONS)}")
+    missing = [c for c in (*SOURCE_KEYS, "h") if c not in binaries.columns]
+    if missing:
+        raise ValueError(f"binaries lacks columns {missing}")
+    h = binaries["h"].to_numpy(float)
+    strain2 = rank_strain(binaries)
+    order = np.flatnonzero(h > h_threshold)
+    order = order[np.argsort(-strain2[order], kind="stable")]
+    table = binaries.iloc[order]
+    cands = _Candidates(table, background, pta, nmax_factor, conventions)
+    hc2, sh = background.hc2.copy(), background.sh_vp.copy()
+    centres = background.bin_centres
+    resolved = np.zeros(len(table), dtype=bool)
+    iterations = 0
+    while True:
+        iterations += 1
+        todo = np.flatnonzero(~resolved)
+        snr2 = np.array([cands.snr2(j, hc2, sh, centres, background_psd).sum() for j in todo])
+        new = todo[snr2 > snr_threshold**2] if todo.size else todo
+        if new.size == 0:
+            break
+        resolved[new] = True
+        hc2 = np.clip(hc2 - cands.own_hc2[new].sum(axis=0), 0.0, None)
+        sh = np.clip(sh - cands.own_sh[new].sum(axis=0), 0.0, None)
+    final = np.flatnonzero(resolved)
+    per_harmonic = []
+    for j in final:  # against the final background: every other resolved source subtracted
+        per_harmonic.append(cands.snr2(j, hc2 + cands.own_hc2[j], sh + cands.own_sh[j], centres, background_psd))
+    return Resolution(
+        index=order[final],
+        snr=np.sqrt([p.sum() for p in per_harmonic]),
+        harmonics=[cands.responses[j].n for j in final],
+        snr2=per_harmonic,
+        n_candidates=len(table),
+        n_iterations=iterations,
+        background=Background(background.span, background.cadence, hc2, sh),
+    )
+
+
+def rank_strain(binaries):
+    """Ranking amplitude of each binary: its n = 2 characteristic strain squared per unit span,
+    (A^2 + B^2)/2 zeta^2 (2 pi f_k)^(4/3) g(2, e) 2 f_k (the factor T is common to all)."""
+    return hc2_harmonic(
+        binaries["zeta"].to_numpy(float), binaries["fk"].to_numpy(float), binaries["e"].to_numpy(float),
+        binaries["inc"].to_numpy(float), 2, 1.0,
+    )
+
+
+def resolved_table(binaries, resolution):
+    """The resolved binaries as a DataFrame: the input columns plus ``snr`` and ``f2`` = 2 f_k."""
+    out = binaries.iloc[resolution.index].copy()
+    out["snr"] = resolution.snr
+    out["f2"] = 2 * out["fk"]
+    return out.reset_index(drop=True)

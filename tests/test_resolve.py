@@ -1,0 +1,130 @@
+"""Iterative resolve-and-subtract: order independence (fast form = one-at-a-time), self-exclusion,
+monotonicity, empty and single-loud-binary populations."""
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from eccpta.background import Background
+from eccpta.constants import DAY, YR
+from eccpta.pta import PTA
+from eccpta.resolve import rank_strain, resolve_sources, resolved_table
+from eccpta.snr import SourceResponse, snr
+from eccpta.strain import threshold_amplitude
+
+SPAN, CAD = 10 * YR, 14 * DAY
+
+
+def array(rng, n=20):
+    return PTA(rng.uniform(0, 2 * np.pi, n), np.arcsin(rng.uniform(-1, 1, n)), SPAN, CAD, 1e-7)
+
+
+def population(rng, m, log_zeta=(-12.0, -9.8), fk=(1e-9, 2e-8), e_max=0.8):
+    pop = pd.DataFrame(
+        dict(
+            zeta=10 ** rng.uniform(*log_zeta, m), fk=10 ** rng.uniform(np.log10(fk[0]), np.log10(fk[1]), m),
+            e=rng.uniform(0, e_max, m), inc=np.arccos(rng.uniform(-1, 1, m)), psi=rng.uniform(0, np.pi, m),
+            l0=rng.uniform(0, 2 * np.pi, m), gamma=rng.uniform(0, 2 * np.pi, m), ra=rng.uniform(0, 2 * np.pi, m),
+            dec=np.arcsin(rng.uniform(-1, 1, m)),
+        )
+    )
+    pop["h"] = threshold_amplitude(pop["zeta"], pop["fk"])
+    return pop
+
+
+def background_of(pop):
+    return Background.from_binaries(pop["zeta"], pop["fk"], pop["e"], pop["inc"], SPAN, CAD)
+
+
+def one_at_a_time(pop, bg, pta, threshold, h_th):
+    """The paper's procedure, literally: in rank order, resolve the first candidate above
+    threshold, subtract it, and start again from the top of the remaining ranking."""
+    cand = np.flatnonzero(pop["h"].to_numpy() > h_th)
+    cand = list(cand[np.argsort(-rank_strain(pop)[cand], kind="stable")])
+    current, resolved = bg, []
+    while True:
+        for j in cand:
+            row = pop.iloc[j]
+            own = current.without(row.zeta, row.fk, row.e, row.inc)
+            if snr(row.to_dict(), pta, own) > threshold:
+                resolved.append(j)
+                cand.remove(j)
+                current = own
+                break
+        else:
+            return sorted(resolved)
+
+
+@pytest.mark.parametrize("seed", [1, 3, 7])
+def test_fast_form_equals_one_at_a_time(seed):
+    rng = np.random.default_rng(seed)
+    pop, pta = population(rng, 150), array(rng)
+    bg = background_of(pop)
+    res = resolve_sources(pop, bg, pta, snr_threshold=5.0, h_threshold=1e-16)
+    reference = one_at_a_time(pop, bg, pta, 5.0, 1e-16)
+    assert len(reference) >= 3  # the subtraction matters in these populations
+    assert sorted(res.index.tolist()) == reference
+    assert np.all(res.snr > 5.0)
+
+
+def test_subtraction_resolves_more_than_a_single_pass(rng):
+    """Somewhere in these populations lowering the background lets a further source through."""
+    gained = 0
+    for seed in (1, 3, 7):
+        r = np.random.default_rng(seed)
+        pop, pta = population(r, 150), array(r)
+        res = resolve_sources(pop, background_of(pop), pta, snr_threshold=5.0, h_threshold=1e-16)
+        gained += res.n_iterations > 2
+    assert gained >= 1
+
+
+def test_self_exclusion(rng):
+    """A lone loud source is not masked by its own background."""
+    pop = population(rng, 1, log_zeta=(-9.5, -9.5))
+    pta = array(rng)
+    res = resolve_sources(pop, background_of(pop), pta, snr_threshold=5.0, h_threshold=1e-17)
+    assert res.index.tolist() == [0]
+    assert res.snr[0] == pytest.approx(snr(pop.iloc[0].to_dict(), pta), rel=1e-10)
+
+
+def test_lower_background_never_lowers_snr(rng):
+    pop, pta = population(rng, 20), array(rng)
+    for row in pop.itertuples(index=False):
+        resp = SourceResponse(row._asdict(), pta)
+        sh = 10 ** rng.uniform(-16, -12, resp.n.size)
+        assert np.all(resp.snr2(sh) <= resp.snr2(0.5 * sh) + 1e-300)
+        assert np.all(resp.snr2(0.5 * sh) <= resp.snr2())
+
+
+def test_empty_and_quiet_populations(rng):
+    pta = array(rng)
+    empty = population(rng, 0)
+    res = resolve_sources(empty, Background.empty(SPAN, CAD), pta, snr_threshold=3.0, h_threshold=6e-17)
+    assert res.index.size == 0 and res.n_candidates == 0
+    quiet = population(rng, 200, log_zeta=(-13, -12.5))
+    res = resolve_sources(quiet, background_of(quiet), pta, snr_threshold=3.0, h_threshold=1e-20)
+    assert res.index.size == 0 and res.n_candidates == 200
+
+
+def test_one_loud_binary_is_exactly_what_resolves(rng):
+    pop, pta = population(rng, 300, log_zeta=(-13, -11.5)), array(rng)
+    loud = population(rng, 1, log_zeta=(-9, -9))
+    both = pd.concat([pop, loud], ignore_index=True)
+    res = resolve_sources(both, background_of(both), pta, snr_threshold=3.0, h_threshold=1e-17)
+    assert res.index.tolist() == [300]
+    table = resolved_table(both, res)
+    assert len(table) == 1 and table["f2"].iloc[0] == 2 * both["fk"].iloc[300]
+    np.testing.assert_allclose(res.snr2[0].sum(), table["snr"].iloc[0] ** 2)
+
+
+def test_threshold_cut_and_validation(rng):
+    pop, pta = population(rng, 50), array(rng)
+    bg = background_of(pop)
+    res = resolve_sources(pop, bg, pta, snr_threshold=5.0, h_threshold=1.0)
+    assert res.n_candidates == 0
+    with pytest.raises(ValueError, match="snr_threshold"):
+        resolve_sources(pop, bg, pta, snr_threshold=0.0, h_threshold=1e-17)
+    with pytest.raises(ValueError, match="unknown SNR conventions"):
+        resolve_sources(pop, bg, pta, snr_threshold=5.0, h_threshold=1e-17, harmonics="all")
+    with pytest.raises(ValueError, match="lacks columns"):
+        resolve_sources(pop.drop(columns="h"), bg, pta, snr_threshold=5.0, h_threshold=1e-17)
