@@ -85,3 +85,14 @@ def test_pulsar_at_source_position_is_finite():
     assert np.all(np.isfinite(fp)) and np.all(np.isfinite(fx))
     assert fp[0] == 0.0 and fx[0] == 0.0
     assert abs(fp[1]) <= 1 and abs(fx[1]) <= 1
+
+
+def test_patterns_vectorise_over_sources(rng):
+    p = unit_vector(rng.uniform(0, 2 * np.pi, 9), np.arcsin(rng.uniform(-1, 1, 9)))
+    ra, dec, psi = rng.uniform(0, 2 * np.pi, 5), np.arcsin(rng.uniform(-1, 1, 5)), rng.uniform(0, np.pi, 5)
+    fp, fx = antenna_patterns(ra, dec, psi, p)
+    assert fp.shape == (5, 9)
+    for i in range(5):
+        fp1, fx1 = antenna_patterns(ra[i], dec[i], psi[i], p)
+        np.testing.assert_allclose(fp[i], fp1, rtol=1e-14, atol=1e-15)
+        np.testing.assert_allclose(fx[i], fx1, rtol=1e-14, atol=1e-15)

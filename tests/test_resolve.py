@@ -9,7 +9,7 @@ from eccpta.background import Background
 from eccpta.constants import DAY, YR
 from eccpta.pta import PTA
 from eccpta.resolve import rank_strain, resolve_sources, resolved_table
-from eccpta.snr import SourceResponse, snr
+from eccpta.snr import SourceBatch, snr
 from eccpta.strain import threshold_amplitude
 
 SPAN, CAD = 10 * YR, 14 * DAY
@@ -89,11 +89,11 @@ def test_self_exclusion(rng):
 
 def test_lower_background_never_lowers_snr(rng):
     pop, pta = population(rng, 20), array(rng)
-    for row in pop.itertuples(index=False):
-        resp = SourceResponse(row._asdict(), pta)
-        sh = 10 ** rng.uniform(-16, -12, resp.n.size)
-        assert np.all(resp.snr2(sh) <= resp.snr2(0.5 * sh) + 1e-300)
-        assert np.all(resp.snr2(0.5 * sh) <= resp.snr2())
+    batch = SourceBatch(pop, pta)
+    sh = 10 ** rng.uniform(-16, -12, batch.n.size)
+    assert np.all(batch.snr2(sh) <= batch.snr2(0.5 * sh))
+    assert np.all(batch.snr2(0.5 * sh) <= batch.snr2())
+    assert np.all(batch.snr2(sh) < batch.snr2())
 
 
 def test_empty_and_quiet_populations(rng):

@@ -10,7 +10,7 @@ from eccpta.constants import DAY, YR
 from eccpta.harmonics import n_max
 from eccpta.pta import PTA
 from eccpta.signal import residuals
-from eccpta.snr import harmonic_integrals, harmonic_selection, snr, snr2_per_harmonic
+from eccpta.snr import SourceBatch, harmonic_integrals, harmonic_selection, snr, snr2_per_harmonic
 from eccpta.strain import mean_square_strain
 
 T30, DT = 30 * YR, 14 * DAY
@@ -199,3 +199,22 @@ def test_timing_fit_absorbs_harmonics_below_one_cycle(nft, surviving, rng):
         resid = s - design @ np.linalg.lstsq(design, s, rcond=None)[0]
         fractions.append(np.sum(resid**2) / np.sum(s**2))
     assert np.mean(fractions) == pytest.approx(surviving, abs=0.01)
+
+
+def test_batch_equals_single_source_snr(rng):
+    """SourceBatch over many sources (noise groups, flattened pairs) equals per-source snr()."""
+    n = 30
+    ra, dec = rng.uniform(0, 2 * np.pi, n), np.arcsin(rng.uniform(-1, 1, n))
+    red = np.where(rng.random(n) < 0.3, rng.uniform(-15, -14, n), np.nan)
+    sigma = np.where(rng.random(n) < 0.5, 1e-7, 3e-7)
+    pta = PTA(ra, dec, T30, DT, sigma, red_log10_A=red, red_gamma=np.where(np.isfinite(red), 4.5, np.nan))
+    m = 12
+    sources = {
+        "zeta": 10 ** rng.uniform(-11, -9, m), "fk": 10 ** rng.uniform(-9.5, -7.5, m), "e": rng.uniform(0, 0.9, m),
+        "inc": rng.uniform(0, np.pi, m), "psi": rng.uniform(0, np.pi, m), "l0": rng.uniform(0, 2 * np.pi, m),
+        "gamma": rng.uniform(0, 2 * np.pi, m), "ra": rng.uniform(0, 2 * np.pi, m), "dec": np.arcsin(rng.uniform(-1, 1, m)),
+    }
+    for kwargs in ({}, {"subtract_t0": True, "harmonics_below_band": True}):
+        batch = SourceBatch(sources, pta, **kwargs)
+        single = [snr({k: v[j] for k, v in sources.items()}, pta, **kwargs) ** 2 for j in range(m)]
+        np.testing.assert_allclose(batch.snr2(), single, rtol=1e-10)

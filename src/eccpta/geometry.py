@@ -27,27 +27,31 @@ def unit_vector(ra, dec):
 
 
 def polarisation_basis(ra, dec, psi):
-    """The source direction n and polarisation vectors u, v (each of shape (3,)).
+    """The source direction n and polarisation vectors u, v.
 
     Parameters
     ----------
-    ra, dec : float
+    ra, dec : float or array_like, shape (m,)
         Source right ascension and declination [rad].
-    psi : float
+    psi : float or array_like, shape (m,)
         Polarisation angle [rad].
+
+    Returns
+    -------
+    n, u, v : ndarray, shape (3,) or (m, 3)
     """
+    ra, dec, psi = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (ra, dec, psi)))
     theta = np.pi / 2 - dec
     st, ct, sp, cp = np.sin(theta), np.cos(theta), np.sin(ra), np.cos(ra)
-    n = np.array([st * cp, st * sp, ct])
-    u0 = np.array([ct * cp, ct * sp, -st])
-    v0 = np.array([sp, -cp, 0.0])
-    u = np.cos(psi) * u0 - np.sin(psi) * v0
-    v = np.sin(psi) * u0 + np.cos(psi) * v0
-    return n, u, v
+    n = np.stack([st * cp, st * sp, ct], axis=-1)
+    u0 = np.stack([ct * cp, ct * sp, -st], axis=-1)
+    v0 = np.stack([sp, -cp, np.zeros_like(sp)], axis=-1)
+    cs, ss = np.cos(psi)[..., None], np.sin(psi)[..., None]
+    return n, cs * u0 - ss * v0, ss * u0 + cs * v0
 
 
 def antenna_patterns(ra, dec, psi, psr_unit_vectors):
-    """Earth-term antenna patterns F+ and Fx of each pulsar for one source.
+    """Earth-term antenna patterns F+ and Fx of each pulsar for one or several sources.
 
     ``F+ = (1/2) [(u.p)^2 - (v.p)^2] / (1 - n.p)``, ``Fx = (u.p)(v.p) / (1 - n.p)``.
     For a pulsar at the source position (1 - n.p < COINCIDENT_EPS) the Earth-term limit
@@ -56,18 +60,18 @@ def antenna_patterns(ra, dec, psi, psr_unit_vectors):
 
     Parameters
     ----------
-    ra, dec, psi : float
-        Source position and polarisation angle [rad].
+    ra, dec, psi : float or array_like, shape (m,)
+        Source positions and polarisation angles [rad].
     psr_unit_vectors : array_like, shape (n_psr, 3)
 
     Returns
     -------
-    fplus, fcross : ndarray, shape (n_psr,)
+    fplus, fcross : ndarray, shape (n_psr,) or (m, n_psr)
     """
     n, u, v = polarisation_basis(ra, dec, psi)
     p = np.asarray(psr_unit_vectors, dtype=float)
-    up, vp = p @ u, p @ v
-    denom = 1.0 - p @ n
+    up, vp = u @ p.T, v @ p.T
+    denom = 1.0 - n @ p.T
     ok = denom > COINCIDENT_EPS
     safe = np.where(ok, denom, 1.0)
     fplus = np.where(ok, 0.5 * (up**2 - vp**2) / safe, 0.0)

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .background import PSD_MODES, Background, harmonic_contributions
-from .snr import SourceResponse
+from .snr import SourceBatch
 from .strain import hc2_harmonic
 from .validation import SOURCE_KEYS, require_positive
 
@@ -58,37 +58,32 @@ class Resolution:
     background: Background
 
 
-class _Candidates:
-    """Per-candidate SNR responses and own background contributions."""
+def _own_contributions(table, background, nmax_factor):
+    """Each candidate's own h_c^2 and variance-preserving S_h per bin, shape (m, N + 1) each."""
+    size = background.hc2.size
+    own_hc2, own_sh = np.zeros((len(table), size)), np.zeros((len(table), size))
+    for binary, b, h, f in harmonic_contributions(
+        table["zeta"].to_numpy(float), table["fk"].to_numpy(float), table["e"].to_numpy(float),
+        table["inc"].to_numpy(float), background.span, background.cadence, nmax_factor=nmax_factor,
+    ):
+        np.add.at(own_hc2, (binary, b), h)
+        np.add.at(own_sh, (binary, b), h / (12 * np.pi**2 * f**3))
+    return own_hc2, own_sh
 
-    def __init__(self, table, background, pta, nmax_factor, conventions):
-        self.responses = []
-        for row in table[list(SOURCE_KEYS)].itertuples(index=False):
-            response = SourceResponse(dict(zip(SOURCE_KEYS, row)), pta, nmax_factor=nmax_factor, **conventions)
-            response.check_background(background)
-            self.responses.append(response)
-        size = background.hc2.size
-        self.own_hc2 = np.zeros((len(table), size))
-        self.own_sh = np.zeros((len(table), size))
-        for binary, b, h, f in harmonic_contributions(
-            table["zeta"].to_numpy(float), table["fk"].to_numpy(float), table["e"].to_numpy(float),
-            table["inc"].to_numpy(float), background.span, background.cadence, nmax_factor=nmax_factor,
-        ):
-            np.add.at(self.own_hc2, (binary, b), h)
-            np.add.at(self.own_sh, (binary, b), h / (12 * np.pi**2 * f**3))
 
-    def snr2(self, j, hc2, sh_vp, centres, mode):
-        """Per-harmonic SNR^2 of candidate j against background (hc2, sh_vp) minus itself."""
-        r = self.responses[j]
-        if r.n.size == 0:
-            return np.zeros(0)
-        inside = r.bins < hc2.size  # harmonics above the last bin see no background
-        b = np.minimum(r.bins, hc2.size - 1)
-        if mode == "bin_centre":
-            level = np.clip(hc2[b] - self.own_hc2[j, b], 0.0, None) / (12 * np.pi**2 * centres[b] ** 3)
-        else:
-            level = np.clip(sh_vp[b] - self.own_sh[j, b], 0.0, None)
-        return r.snr2(np.where(inside, level, 0.0))
+def _pair_levels(batch, hc2, sh_vp, mode, own=None):
+    """S_h at every (candidate, harmonic) pair of ``batch`` for the background (hc2, sh_vp),
+    with each candidate's own contribution ``own = (own_hc2, own_sh)`` removed if given;
+    0 above the last bin."""
+    size = hc2.size
+    inside = batch.bins < size
+    b = np.minimum(batch.bins, size - 1)
+    if mode == "bin_centre":
+        level = hc2[b] - (own[0][batch.source, b] if own is not None else 0.0)
+        level = np.clip(level, 0.0, None) / (12 * np.pi**2 * ((b + 0.5) / batch.span) ** 3)
+    else:
+        level = np.clip(sh_vp[b] - (own[1][batch.source, b] if own is not None else 0.0), 0.0, None)
+    return np.where(inside, level, 0.0)
 
 
 def resolve_sources(binaries, background, pta, *, snr_threshold, h_threshold, background_psd="bin_centre",
@@ -115,6 +110,11 @@ def resolve_sources(binaries, background, pta, *, snr_threshold, h_threshold, ba
     Returns
     -------
     Resolution
+
+    Notes
+    -----
+    A candidate whose SNR without any background is below threshold can never be resolved
+    (background only lowers an SNR), so it is dropped before the iterations.
     """
     require_positive(snr_threshold=snr_threshold, h_threshold=h_threshold)
     if background_psd not in PSD_MODES:
@@ -126,35 +126,38 @@ def resolve_sources(binaries, background, pta, *, snr_threshold, h_threshold, ba
     if missing:
         raise ValueError(f"binaries lacks columns {missing}")
     h = binaries["h"].to_numpy(float)
-    strain2 = rank_strain(binaries)
     order = np.flatnonzero(h > h_threshold)
-    order = order[np.argsort(-strain2[order], kind="stable")]
+    order = order[np.argsort(-rank_strain(binaries.iloc[order]), kind="stable")]
+    n_candidates = order.size
+    batch = SourceBatch(binaries.iloc[order], pta, nmax_factor=nmax_factor, **conventions)
+    batch.check_background(background)
+    viable = batch.snr2() > snr_threshold**2
+    order = order[viable]
     table = binaries.iloc[order]
-    cands = _Candidates(table, background, pta, nmax_factor, conventions)
+    batch = SourceBatch(table, pta, nmax_factor=nmax_factor, **conventions)
+    own_hc2, own_sh = _own_contributions(table, background, nmax_factor)
     hc2, sh = background.hc2.copy(), background.sh_vp.copy()
-    centres = background.bin_centres
     resolved = np.zeros(len(table), dtype=bool)
     iterations = 0
     while True:
         iterations += 1
-        todo = np.flatnonzero(~resolved)
-        snr2 = np.array([cands.snr2(j, hc2, sh, centres, background_psd).sum() for j in todo])
-        new = todo[snr2 > snr_threshold**2] if todo.size else todo
+        snr2 = batch.snr2(_pair_levels(batch, hc2, sh, background_psd, own=(own_hc2, own_sh)))
+        new = np.flatnonzero(~resolved & (snr2 > snr_threshold**2))
         if new.size == 0:
             break
         resolved[new] = True
-        hc2 = np.clip(hc2 - cands.own_hc2[new].sum(axis=0), 0.0, None)
-        sh = np.clip(sh - cands.own_sh[new].sum(axis=0), 0.0, None)
+        hc2 = np.clip(hc2 - own_hc2[new].sum(axis=0), 0.0, None)
+        sh = np.clip(sh - own_sh[new].sum(axis=0), 0.0, None)
+    # final SNR of a resolved source: the final background already lacks it and every other
+    # resolved source, so no further self-exclusion
     final = np.flatnonzero(resolved)
-    per_harmonic = []
-    for j in final:  # against the final background: every other resolved source subtracted
-        per_harmonic.append(cands.snr2(j, hc2 + cands.own_hc2[j], sh + cands.own_sh[j], centres, background_psd))
+    pairs = batch.snr2_pairs(_pair_levels(batch, hc2, sh, background_psd))
     return Resolution(
         index=order[final],
-        snr=np.sqrt([p.sum() for p in per_harmonic]),
-        harmonics=[cands.responses[j].n for j in final],
-        snr2=per_harmonic,
-        n_candidates=len(table),
+        snr=np.sqrt(np.bincount(batch.source, weights=pairs, minlength=len(table))[final]),
+        harmonics=[batch.n[batch.source == j] for j in final],
+        snr2=[pairs[batch.source == j] for j in final],
+        n_candidates=n_candidates,
         n_iterations=iterations,
         background=Background(background.span, background.cadence, hc2, sh),
     )

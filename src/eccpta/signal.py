@@ -62,25 +62,44 @@ def harmonic_numbers(e, nmax=None, nmax_factor=4.0):
     return np.arange(1, nmax + 1)
 
 
+def polarisation_coefficients(zeta, fk, e, inc, gamma, n, A, B, J):
+    """p_plus, p_cross, q_plus, q_cross of harmonics n (module docstring), broadcast over arrays.
+
+    Parameters
+    ----------
+    zeta, fk, e, inc, gamma : array_like
+        Source parameters (one entry per harmonic, or broadcastable).
+    n : array_like of int
+        Harmonic numbers.
+    A, B, J : array_like
+        :func:`eccpta.harmonics.bessel_terms` of (n, e).
+
+    Returns
+    -------
+    tuple of 4 ndarray
+        Coefficients [s].
+    """
+    amp = zeta * (2 * np.pi * fk) ** (-1.0 / 3.0)
+    alpha = -amp * B
+    beta = amp * np.sqrt(1 - e**2) * A
+    kappa = (2.0 / n) * amp * J
+    c = np.cos(inc)
+    c2g, s2g = np.cos(2 * gamma), np.sin(2 * gamma)
+    return (
+        -(1 + c**2) * alpha * c2g + (1 - c**2) * kappa,
+        2 * c * alpha * s2g,
+        beta * (1 + c**2) * s2g,
+        2 * c * beta * c2g,
+    )
+
+
 def polarisation_harmonics(source, n) -> PolarisationHarmonics:
     """Residual coefficients of the harmonics ``n`` (int array, >= 1) of ``source``."""
     src = check_source(source)
     n = np.atleast_1d(np.asarray(n))
-    e = src["e"]
-    A, B, J = (v[n - 1] for v in bessel_table(e, int(n.max())))
-    amp = src["zeta"] * (2 * np.pi * src["fk"]) ** (-1.0 / 3.0)
-    alpha = -amp * B
-    beta = amp * np.sqrt(1 - e**2) * A
-    kappa = (2.0 / n) * amp * J
-    c = np.cos(src["inc"])
-    c2g, s2g = np.cos(2 * src["gamma"]), np.sin(2 * src["gamma"])
-    return PolarisationHarmonics(
-        n=n,
-        p_plus=-(1 + c**2) * alpha * c2g + (1 - c**2) * kappa,
-        p_cross=2 * c * alpha * s2g,
-        q_plus=beta * (1 + c**2) * s2g,
-        q_cross=2 * c * beta * c2g,
-    )
+    A, B, J = (v[n - 1] for v in bessel_table(src["e"], int(n.max())))
+    coeffs = polarisation_coefficients(src["zeta"], src["fk"], src["e"], src["inc"], src["gamma"], n, A, B, J)
+    return PolarisationHarmonics(n, *coeffs)
 
 
 def harmonic_coefficients(source, psr_unit_vectors, n):

@@ -14,8 +14,9 @@ import numpy as np
 
 from .background import PSD_MODES, harmonic_bin
 from .geometry import antenna_patterns
-from .signal import harmonic_numbers, polarisation_harmonics
-from .validation import check_source
+from .harmonics import bessel_table, bessel_terms, n_max
+from .signal import polarisation_coefficients
+from .validation import check_source, check_sources
 
 
 def harmonic_integrals(P, Q, x0, omega, span, *, subtract_t0=False):
@@ -69,87 +70,97 @@ def harmonic_selection(bins, n_bins, *, below_band=False, above_nyquist=False):
     return mask
 
 
-class SourceResponse:
-    """Everything of one source's SNR in one PTA that does not depend on the GW background.
+def _noise_groups(pta):
+    """Group pulsars with identical noise: (representative index, member mask) per group."""
+    key = np.stack([pta.sigma_w, pta.red_log10_A, pta.red_gamma, pta.dm_log10_A, pta.dm_gamma], axis=1)
+    _, first, inverse = np.unique(np.nan_to_num(key, nan=-1e300), axis=0, return_index=True, return_inverse=True)
+    return first, inverse.reshape(-1)
+
+
+class SourceBatch:
+    """Everything of the SNRs of many sources in one PTA that does not depend on the background.
+
+    The (source, harmonic) pairs that count are flattened into arrays of length n_pairs.
+    Pulsars with identical noise are grouped, so the sum over pulsars costs one term per noise
+    group (one group for an array of white-noise pulsars of one level).
 
     Parameters
     ----------
-    source : mapping
-        Source parameters (see :mod:`eccpta.signal`).
+    sources : pandas.DataFrame or mapping
+        Columns :data:`eccpta.validation.SOURCE_KEYS`, shape (m,) each.
     pta : eccpta.pta.PTA
     subtract_t0, harmonics_below_band, harmonics_above_nyquist, nmax_factor
         Conventions; see the module docstring and config/config.yaml ``signal``.
 
     Attributes
     ----------
-    n : ndarray of int, shape (n_h,)
-        The harmonics that count.
-    f : ndarray, shape (n_h,)
-        Their frequencies n f_k [Hz].
-    bins : ndarray of int, shape (n_h,)
-        Their background bins floor(n f_k T).
-
-    ``snr2(sh)`` then costs one weighted sum per harmonic; when every pulsar has the same
-    noise (white noise of one level) the sum over pulsars is precomputed.
+    source, n, f, bins : ndarray, shape (n_pairs,)
+        Source index, harmonic number, frequency n f_k [Hz] and background bin floor(n f_k T)
+        of every pair that counts.
     """
 
-    def __init__(
-        self,
-        source,
-        pta,
-        *,
-        subtract_t0=False,
-        harmonics_below_band=False,
-        harmonics_above_nyquist=False,
-        nmax_factor=4.0,
-    ):
-        src = check_source(source)
+    def __init__(self, sources, pta, *, subtract_t0=False, harmonics_below_band=False,
+                 harmonics_above_nyquist=False, nmax_factor=4.0):
+        src = check_sources(sources)
+        self.size = src["zeta"].size
         self.span, self.cadence = pta.span, pta.cadence
-        n = harmonic_numbers(src["e"], nmax_factor=nmax_factor)
-        bins = harmonic_bin(n * src["fk"], pta.span)
-        keep = harmonic_selection(
-            bins, pta.n_bins, below_band=harmonics_below_band, above_nyquist=harmonics_above_nyquist
-        )
-        self.n, self.bins = n[keep], bins[keep]
-        self.f = self.n * src["fk"]
-        if self.n.size == 0:
-            return
-        self._basis = pattern_basis_integrals(
-            polarisation_harmonics(src, self.n), src["l0"], src["fk"], pta.span, subtract_t0=subtract_t0
-        )
-        fplus, fcross = antenna_patterns(src["ra"], src["dec"], src["psi"], pta.unit_vectors)
-        self._patterns = np.stack([fplus**2, fplus * fcross, fcross**2])  # (3, n_psr)
-        noise = pta.noise_psd(self.f)  # (n_psr, n_h)
-        self._common_noise = noise[0] if np.all(noise == noise[0]) else None
-        if self._common_noise is not None:
-            self._pattern_sums = self._patterns.sum(axis=1)
+        counts = np.atleast_1d(n_max(src["e"], nmax_factor)) if self.size else np.zeros(0, int)
+        source = np.repeat(np.arange(self.size), counts)
+        n = np.arange(source.size) - np.repeat(np.cumsum(counts) - counts, counts) + 1
+        bins = harmonic_bin(n * src["fk"][source], pta.span)
+        keep = harmonic_selection(bins, pta.n_bins, below_band=harmonics_below_band,
+                                  above_nyquist=harmonics_above_nyquist)
+        self.source, self.n, self.bins = source[keep], n[keep], bins[keep]
+        self.f = self.n * src["fk"][self.source]
+        if self.size == 1 and self.n.size:
+            A, B, J = (v[self.n - 1] for v in bessel_table(src["e"][0], int(self.n.max())))
         else:
-            self._pulsar_noise = noise
+            A, B, J = bessel_terms(self.n, src["e"][self.source]) if self.n.size else (np.zeros(0),) * 3
+        pick = {k: v[self.source] for k, v in src.items()}
+        pp, px, qp, qx = polarisation_coefficients(pick["zeta"], pick["fk"], pick["e"], pick["inc"],
+                                                   pick["gamma"], self.n, A, B, J)
+        i_plus, i_cross, i_both = harmonic_integrals(
+            np.stack([pp, px, pp + px]), np.stack([qp, qx, qp + qx]), self.n * pick["l0"],
+            2 * np.pi * self.f, pta.span, subtract_t0=subtract_t0,
+        )
+        #: I_n = F+^2 basis[0] + F+ Fx basis[1] + Fx^2 basis[2], shape (3, n_pairs) [s^3]
+        self.basis = np.stack([i_plus, i_both - i_plus - i_cross, i_cross])
+        fplus, fcross = antenna_patterns(src["ra"], src["dec"], src["psi"], pta.unit_vectors)
+        fplus, fcross = np.atleast_2d(fplus), np.atleast_2d(fcross)  # (m, n_psr)
+        rep, group = _noise_groups(pta)
+        n_groups = rep.size
+        products = np.stack([fplus**2, fplus * fcross, fcross**2])  # (3, m, n_psr)
+        sums = np.zeros((3, self.size, n_groups))
+        for g in range(n_groups):
+            sums[:, :, g] = products[:, :, group == g].sum(axis=2)
+        #: pattern sums of each noise group at each pair, shape (3, n_groups, n_pairs)
+        self.pattern_sums = np.moveaxis(sums[:, self.source, :], 2, 1)
+        #: pulsar noise of each group at each pair, shape (n_groups, n_pairs) [s^2/Hz]
+        self.group_noise = pta.subset(rep).noise_psd(self.f) if self.n.size else np.zeros((n_groups, 0))
 
     def check_background(self, background):
-        """Raise ValueError unless ``background`` belongs to this response's span and cadence."""
+        """Raise ValueError unless ``background`` belongs to this batch's span and cadence."""
         if not np.isclose(background.span, self.span) or not np.isclose(background.cadence, self.cadence):
             raise ValueError(
                 f"background (span {background.span} s, cadence {background.cadence} s) does not belong "
                 f"to this PTA (span {self.span} s, cadence {self.cadence} s)"
             )
 
-    def snr2(self, sh=None):
-        """Per-harmonic SNR^2 summed over pulsars, shape (n_h,).
+    def snr2_pairs(self, sh=None):
+        """SNR^2 of every pair, summed over pulsars, shape (n_pairs,).
 
         Parameters
         ----------
-        sh : array_like, shape (n_h,), optional
-            Background PSD S_h at each harmonic [s^2/Hz]; None: no background.
+        sh : array_like, shape (n_pairs,), optional
+            Background PSD S_h at each pair [s^2/Hz]; None: no background.
         """
-        if self.n.size == 0:
-            return np.zeros(0)
-        sh = np.zeros(self.n.size) if sh is None else np.asarray(sh, dtype=float)
-        if self._common_noise is not None:
-            weights = self._pattern_sums[:, None] / (self._common_noise + sh)[None, :]
-        else:
-            weights = self._patterns @ (1.0 / (self._pulsar_noise + sh[None, :]))  # (3, n_h)
-        return 2 * (self._basis * weights).sum(axis=0)
+        noise = self.group_noise if sh is None else self.group_noise + np.asarray(sh, dtype=float)[None, :]
+        weights = (self.pattern_sums / noise[None]).sum(axis=1)  # (3, n_pairs)
+        return 2 * (self.basis * weights).sum(axis=0)
+
+    def snr2(self, sh=None):
+        """Total SNR^2 of every source, shape (m,)."""
+        return np.bincount(self.source, weights=self.snr2_pairs(sh), minlength=self.size)
 
 
 def snr2_per_harmonic(source, pta, background=None, *, background_psd="bin_centre", **conventions):
@@ -168,7 +179,7 @@ def snr2_per_harmonic(source, pta, background=None, *, background_psd="bin_centr
         How a bin's S_h is formed (:meth:`~eccpta.background.Background.bin_psd`).
     **conventions
         ``subtract_t0``, ``harmonics_below_band``, ``harmonics_above_nyquist``, ``nmax_factor``
-        (see :class:`SourceResponse`).
+        (see :class:`SourceBatch`).
 
     Returns
     -------
@@ -179,38 +190,11 @@ def snr2_per_harmonic(source, pta, background=None, *, background_psd="bin_centr
     """
     if background_psd not in PSD_MODES:
         raise ValueError(f"background_psd must be one of {PSD_MODES}, got {background_psd!r}")
-    response = SourceResponse(source, pta, **conventions)
+    batch = SourceBatch({k: [v] for k, v in check_source(source).items()}, pta, **conventions)
     if background is None:
-        return response.n, response.snr2()
-    response.check_background(background)
-    return response.n, response.snr2(background.psd(response.f, background_psd))
-
-
-def pattern_basis_integrals(harmonics, l0, fk, span, *, subtract_t0=False):
-    """Coefficients of I_n as a quadratic form in the antenna patterns.
-
-    ``I_n = F+^2 c[0, n] + F+ Fx c[1, n] + Fx^2 c[2, n]`` exactly, because P_n and Q_n are
-    linear in (F+, Fx). This lets the SNR sum over pulsars reduce to three weighted sums of
-    antenna patterns per harmonic.
-
-    Parameters
-    ----------
-    harmonics : eccpta.signal.PolarisationHarmonics
-    l0, fk, span : float
-        Mean anomaly at t0 [rad], Keplerian frequency [Hz], span T [s].
-
-    Returns
-    -------
-    ndarray, shape (3, n_h)
-        Coefficients [s^3].
-    """
-    patterns = np.array([[1.0, 0.0], [0.0, 1.0], [1.0, 1.0]])
-    P, Q = harmonics.combine(patterns[:, 0], patterns[:, 1])
-    n = harmonics.n
-    i_plus, i_cross, i_both = harmonic_integrals(
-        P, Q, n * l0, 2 * np.pi * n * fk, span, subtract_t0=subtract_t0
-    )
-    return np.stack([i_plus, i_both - i_plus - i_cross, i_cross])
+        return batch.n, batch.snr2_pairs()
+    batch.check_background(background)
+    return batch.n, batch.snr2_pairs(background.psd(batch.f, background_psd))
 
 
 def snr(source, pta, background=None, **conventions):

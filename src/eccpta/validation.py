@@ -59,3 +59,22 @@ def check_source(source):
     if abs(out["dec"]) > np.pi / 2:
         raise ValueError(f"dec must lie in [-pi/2, pi/2] rad, got {out['dec']!r}")
     return out
+
+
+def check_sources(sources):
+    """Validate many sources at once: a DataFrame or mapping with the :data:`SOURCE_KEYS`
+    columns; returns a dict of 1-d float arrays (same checks as :func:`check_source`)."""
+    missing = [k for k in SOURCE_KEYS if k not in sources]
+    if missing:
+        raise ValueError(f"sources lack keys {missing}; need {list(SOURCE_KEYS)}")
+    out = {k: np.atleast_1d(np.asarray(sources[k], dtype=float)) for k in SOURCE_KEYS}
+    sizes = {v.size for v in out.values()}
+    if len(sizes) != 1:
+        raise ValueError(f"source columns differ in length: {sorted(sizes)}")
+    if next(iter(sizes)):
+        require_finite(**out)
+        require_positive(zeta=out["zeta"], fk=out["fk"])
+        require_eccentricity(out["e"])
+        if np.any(np.abs(out["dec"]) > np.pi / 2):
+            raise ValueError("dec must lie in [-pi/2, pi/2] rad")
+    return out
