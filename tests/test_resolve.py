@@ -128,3 +128,38 @@ def test_threshold_cut_and_validation(rng):
         resolve_sources(pop, bg, pta, snr_threshold=5.0, h_threshold=1e-17, harmonics="all")
     with pytest.raises(ValueError, match="lacks columns"):
         resolve_sources(pop.drop(columns="h"), bg, pta, snr_threshold=5.0, h_threshold=1e-17)
+
+
+def test_resolve_settings_and_schema_defaults():
+    """Library defaults equal the schema defaults; bad values are named."""
+    import yaml
+    from pathlib import Path
+
+    from eccpta.resolve import DEFAULTS, resolve_settings
+
+    schema = yaml.safe_load((Path(__file__).resolve().parents[1] / "workflow/schemas/resolve.schema.yaml").read_text())
+    assert schema["properties"]["h_threshold"]["default"] == DEFAULTS["h_threshold"]
+    assert schema["properties"]["snr_threshold"]["default"] == DEFAULTS["snr_threshold"]
+    assert resolve_settings({"resolve": {"snr_threshold": {"mpta": 4.0}}})["snr_threshold"] == {"mpta": 4.0, "ska": 5.0, "ska_white": 5.0}
+    with pytest.raises(ValueError, match="unknown resolve keys"):
+        resolve_settings({"resolve": {"h_th": 1e-17}})
+    with pytest.raises(ValueError, match="snr_threshold.ska"):
+        resolve_settings({"resolve": {"snr_threshold": {"ska": -1.0}}})
+
+
+def test_resolved_sources_round_trip(tmp_path, rng):
+    from eccpta.resolve import read_resolved, write_resolved
+
+    pop, pta = population(rng, 150), array(rng)
+    res = resolve_sources(pop, background_of(pop), pta, snr_threshold=5.0, h_threshold=1e-16)
+    table = resolved_table(pop, res)
+    table.insert(0, "array", "ska")
+    offset = np.concatenate([[0], np.cumsum([len(a) for a in res.harmonics])])
+    harmonics = {"n": np.concatenate(res.harmonics), "snr2": np.concatenate(res.snr2), "offset": offset}
+    write_resolved(tmp_path / "r.h5", [table, table], [harmonics, harmonics], {"test": True})
+    back, split = read_resolved(tmp_path / "r.h5")
+    assert len(back) == 2 * len(table) and list(back["array"].unique()) == ["ska"]
+    np.testing.assert_allclose(back["snr"].to_numpy()[: len(table)], table["snr"])
+    for (n, s2), n0, s0, snr_value in zip(split, res.harmonics * 2, res.snr2 * 2, np.tile(res.snr, 2)):
+        np.testing.assert_array_equal(n, n0)
+        assert np.sqrt(s2.sum()) == pytest.approx(snr_value)

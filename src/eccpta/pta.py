@@ -453,3 +453,47 @@ def ska(seed, *, red_noise=True, pool=None, n_psr=SKA_DEFAULTS["n_psr"], span_yr
     )
     pta.pool_index = idx
     return pta
+
+
+#: the arrays of the study: the MPTA, one SKA draw, and the same SKA draw with white noise only
+ARRAY_NAMES = ("mpta", "ska", "ska_white")
+
+
+def array_from_config(name, arrays=None, *, seed=None, pool=None):
+    """One of :data:`ARRAY_NAMES` built from the config section ``arrays`` (defaults if None).
+
+    Parameters
+    ----------
+    name : {"mpta", "ska", "ska_white"}
+    arrays : dict, optional
+        The ``arrays`` config section (keys ``mpta``, ``ska``); missing keys take the defaults.
+    seed : int or sequence of int
+        SKA draw seed (e.g. a population's SeedSequence entropy); unused for the MPTA.
+    pool : MSPPool or path, optional
+        SKA pool (default: :func:`default_ska_pool`).
+
+    Returns
+    -------
+    PTA
+    """
+    arrays = arrays or {}
+    if name == "mpta":
+        m = {**MPTA_DEFAULTS, **arrays.get("mpta", {})}
+        return mpta(span_yr=m["span_yr"], cadence_days=m["cadence_days"], white_noise=m["white_noise"])
+    if name not in ARRAY_NAMES:
+        raise ValueError(f"array must be one of {ARRAY_NAMES}, got {name!r}")
+    if seed is None:
+        raise ValueError("an SKA array needs a seed (e.g. the population's seed entropy)")
+    s = {**SKA_DEFAULTS, **{k: v for k, v in arrays.get("ska", {}).items() if k in SKA_DEFAULTS}}
+    return ska(
+        seed,
+        red_noise=name == "ska",
+        pool=pool,
+        n_psr=s["n_psr"],
+        span_yr=s["span_yr"],
+        cadence_days=s["cadence_days"],
+        sigma_w_ns=s["sigma_w_ns"],
+        red_fraction=s["red_fraction"],
+        red_log10_A_range=(s["red_log10_A_min"], s["red_log10_A_max"]),
+        relation=red_noise_relation(gamma_min=s["red_fit_gamma_min"]),
+    )

@@ -1,0 +1,28 @@
+"""Rule resolve_chunk: resolve every population of a model chunk's draws files (all e0 at one C)
+in the three arrays; N_res per population (CSV) and the resolved sources (HDF5)."""
+
+import sys
+
+sys.stderr = open(snakemake.log[0], "w")  # noqa: F821 (snakemake object)
+
+import time  # noqa: E402
+
+import pandas as pd  # noqa: E402
+
+from eccpta.msp_population import MSPPool  # noqa: E402
+from eccpta.provenance import atomic_output, provenance  # noqa: E402
+from eccpta.resolve import resolve_chunk, write_resolved  # noqa: E402
+
+sm = snakemake  # noqa: F821
+pool = MSPPool.from_hdf5(sm.input.pool)
+parts = []
+for path in sm.input.draws:
+    t0 = time.perf_counter()
+    parts.append(resolve_chunk(path, sm.params.sections, pool=pool))
+    print(f"{path}: {len(parts[-1][0])} (population, array) pairs, {len(parts[-1][1])} resolved, "
+          f"{time.perf_counter() - t0:.1f} s", file=sys.stderr, flush=True)
+nres = pd.concat([p[0] for p in parts], ignore_index=True)
+with atomic_output(sm.output.csv) as tmp:
+    nres.to_csv(tmp, index=False, float_format="%.10g")
+write_resolved(sm.output.h5, [p[1] for p in parts], [p[2] for p in parts],
+               provenance(config=sm.params.sections))
