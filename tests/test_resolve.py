@@ -138,8 +138,7 @@ def test_resolve_settings_and_schema_defaults():
     from eccpta.resolve import DEFAULTS, resolve_settings
 
     schema = yaml.safe_load((Path(__file__).resolve().parents[1] / "workflow/schemas/resolve.schema.yaml").read_text())
-    assert schema["properties"]["h_threshold"]["default"] == DEFAULTS["h_threshold"]
-    assert schema["properties"]["snr_threshold"]["default"] == DEFAULTS["snr_threshold"]
+    assert {k: v["default"] for k, v in schema["properties"].items()} == DEFAULTS
     assert resolve_settings({"resolve": {"snr_threshold": {"mpta": 4.0}}})["snr_threshold"] == {"mpta": 4.0, "ska": 5.0, "ska_white": 5.0}
     with pytest.raises(ValueError, match="unknown resolve keys"):
         resolve_settings({"resolve": {"h_th": 1e-17}})

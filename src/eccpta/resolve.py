@@ -182,7 +182,16 @@ def resolved_table(binaries, resolution):
 
 #: defaults of the ``resolve`` config section (workflow/schemas/resolve.schema.yaml; a test checks
 #: that they agree)
-DEFAULTS = {"h_threshold": 6e-17, "snr_threshold": {"mpta": 3.0, "ska": 5.0, "ska_white": 5.0}}
+DEFAULTS = {
+    "h_threshold": 6e-17,
+    "snr_threshold": {"mpta": 3.0, "ska": 5.0, "ska_white": 5.0},
+    "threshold_study": {
+        "n_per_e0": 96,
+        "array": "ska_white",
+        "h_thresholds": [1e-17, 1.5e-17, 2e-17, 3e-17, 4e-17, 6e-17, 1e-16, 2e-16, 4e-16, 1e-15],
+    },
+    "convention_study": {"n_populations": 200, "arrays": ["mpta", "ska"]},
+}
 #: which binned background (span) each array uses
 ARRAY_BACKGROUND = {"mpta": "mpta", "ska": "ska", "ska_white": "ska"}
 #: the paper's headline N_res (abstract, Sect. 5.1, conclusions): median and 68% interval
@@ -203,8 +212,9 @@ def resolve_settings(config=None):
     unknown = set(given) - set(DEFAULTS)
     if unknown:
         raise ValueError(f"unknown resolve keys: {sorted(unknown)}")
-    section.update({k: v for k, v in given.items() if k != "snr_threshold"})
-    section["snr_threshold"] = {**DEFAULTS["snr_threshold"], **given.get("snr_threshold", {})}
+    for key in ("snr_threshold", "threshold_study", "convention_study"):
+        section[key] = {**DEFAULTS[key], **given.get(key, {})}
+    section.update({k: v for k, v in given.items() if not isinstance(DEFAULTS[k], dict)})
     require_positive(h_threshold=section["h_threshold"], **{f"snr_threshold.{k}": v for k, v in section["snr_threshold"].items()})
     return section
 

@@ -40,3 +40,63 @@ rule resolve_summary:
 
 
 ALL_TARGETS.extend([rules.resolve_summary.output.nres, rules.resolve_summary.output.summary])
+
+
+# The h_th study (paper Fig. 3) on the deep-stored populations, and the convention study.
+_DEEP_DRAWS = [
+    f"results/populations/draws/chunk~{k}_C~{_draws.label(c)}_e0~{_draws.label(e)}.h5"
+    for k in range(len(_POP_CHUNKS))
+    for c in config["populations"]["deep_C_values"]
+    for e in config["populations"]["deep_e0_values"]
+    if _draws.label(c) in _CN and _draws.label(e) in _E0
+]
+
+
+rule resolve_threshold_study:
+    input:
+        draws=_DEEP_DRAWS,
+        pool=rules.arrays_ska_pool.output.pool,
+    output:
+        table="results/resolve/threshold_study.csv",
+        summary="results/resolve/threshold_summary.csv",
+        png=report("results/resolve/fig3_threshold.png", caption="../report/fig3.rst", category="Resolved sources"),
+        pdf="results/resolve/fig3_threshold.pdf",
+    log:
+        "results/logs/resolve/threshold_study.log",
+    params:
+        sections={
+            k: config[k]
+            for k in ("seed", "signal", "arrays", "populations", "population_models", "resolve")
+        },
+    script:
+        "../scripts/resolve_threshold_study.py"
+
+
+rule resolve_convention_study:
+    input:
+        draws=[
+            f"results/populations/draws/chunk~{k}_C~{c}_e0~{e}.h5"
+            for k, c, e in _DRAW_JOBS
+        ],
+        pool=rules.arrays_ska_pool.output.pool,
+    output:
+        table="results/resolve/convention_study.csv",
+        summary="results/resolve/convention_summary.csv",
+    log:
+        "results/logs/resolve/convention_study.log",
+    params:
+        sections={
+            k: config[k]
+            for k in ("seed", "signal", "arrays", "populations", "population_models", "resolve")
+        },
+    script:
+        "../scripts/resolve_convention_study.py"
+
+
+ALL_TARGETS.extend(
+    [
+        rules.resolve_threshold_study.output.summary,
+        rules.resolve_threshold_study.output.png,
+        rules.resolve_convention_study.output.summary,
+    ]
+)

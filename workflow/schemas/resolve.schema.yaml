@@ -17,4 +17,34 @@ properties:
       ska: {type: number, exclusiveMinimum: 0, default: 5.0, description: 30-yr SKA, white + red noise (paper 5).}
       ska_white: {type: number, exclusiveMinimum: 0, default: 5.0, description: 30-yr SKA, white noise only (paper 5).}
     default: {mpta: 3.0, ska: 5.0, ska_white: 5.0}
+  threshold_study:
+    type: object
+    additionalProperties: false
+    description: N_res against h_th on catalogues stored with the deep cut (paper Fig. 3).
+    properties:
+      n_per_e0: {type: integer, minimum: 1, default: 96, description: Catalogues per e0 (paper 96).}
+      array: {enum: [mpta, ska, ska_white], default: ska_white, description: Array of the study (paper SKA white noise only).}
+      h_thresholds:
+        type: array
+        minItems: 2
+        items: {type: number, exclusiveMinimum: 0}
+        default: [1.0e-17, 1.5e-17, 2.0e-17, 3.0e-17, 4.0e-17, 6.0e-17, 1.0e-16, 2.0e-16, 4.0e-16, 1.0e-15]
+        description: Candidate thresholds; the smallest must not lie below populations.deep_h_min.
+    default:
+      n_per_e0: 96
+      array: ska_white
+      h_thresholds: [1.0e-17, 1.5e-17, 2.0e-17, 3.0e-17, 4.0e-17, 6.0e-17, 1.0e-16, 2.0e-16, 4.0e-16, 1.0e-15]
+  convention_study:
+    type: object
+    additionalProperties: false
+    description: N_res of a seeded sample of populations with each open convention switched.
+    properties:
+      n_populations: {type: integer, minimum: 1, default: 200, description: Populations in the sample.}
+      arrays:
+        type: array
+        minItems: 1
+        items: {enum: [mpta, ska, ska_white]}
+        default: [mpta, ska]
+        description: Arrays of the study.
+    default: {n_populations: 200, arrays: [mpta, ska]}
 required: []

@@ -1,0 +1,194 @@
+"""Robustness of N_res: the h_th threshold study (paper Fig. 3) and the open conventions.
+
+Threshold study: on catalogues chosen at random (seeded) among the populations stored with the
+deep storage cut (``populations.deep_*``), N_res in one array (paper: SKA white noise only) for
+a grid of candidate thresholds h_th. N_res can only grow as h_th falls (more candidates, and
+every resolved source lowers the background for the rest), and the paper finds it saturated
+at h_th = 6e-17.
+
+Convention study: N_res of a seeded sample of populations with each open convention of
+config ``signal`` switched away from its default, one at a time.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from .background import Background
+from .resolve import ARRAY_BACKGROUND, resolve_settings, resolve_sources
+
+ARRAY_LABELS = {"mpta": "MPTA", "ska": "SKA", "ska_white": "SKA, white noise only"}
+#: the conventions of the convention study: name -> the signal-config change it makes
+CONVENTION_VARIANTS = {
+    "default": {},
+    "subtract_t0": {"subtract_t0": True},
+    "harmonics_below_band": {"harmonics_below_band": True},
+    "variance_preserving": {"background_psd": "variance_preserving"},
+}
+
+
+def _stored_populations(paths):
+    """(path, row, record) of every population in the draws chunk files ``paths``."""
+    import h5py
+
+    out = []
+    for path in paths:
+        with h5py.File(path, "r") as h5:
+            e0, C = float(h5.attrs["e0"]), float(h5.attrs["C"])
+            for k, rec in enumerate(h5["populations"][()]):
+                out.append((str(path), k, e0, C, int(rec["model"]), int(rec["draw"]), float(rec["h_cut"])))
+    return pd.DataFrame(out, columns=["path", "row", "e0", "C", "model", "draw", "h_cut"])
+
+
+def _population(path, row, array_name):
+    """Stored binaries and the background of ``array_name`` of one population."""
+    import h5py
+
+    from . import draws
+
+    with h5py.File(path, "r") as h5:
+        rec = h5["populations"][row]
+        grp = h5[f"bg/{ARRAY_BACKGROUND[array_name]}"]
+        bg = Background(float(grp.attrs["span"]), float(grp.attrs["cadence"]), grp["hc2"][row], grp["sh_vp"][row])
+    pop, _ = draws.read_population(path, int(rec["model"]), int(rec["draw"]))
+    return pop, bg
+
+
+def _signal(config, **changes):
+    sig = {**(config.get("signal") or {}), **changes}
+    conventions = {k: sig[k] for k in ("subtract_t0", "harmonics_below_band", "harmonics_above_nyquist") if k in sig}
+    return conventions, float(sig.get("nmax_factor", 4.0)), sig.get("background_psd", "bin_centre")
+
+
+def choose_catalogues(table, n_per_e0, seed):
+    """A seeded random choice of up to ``n_per_e0`` populations per e0 (rows of ``table``)."""
+    rng = np.random.default_rng(np.random.SeedSequence([int(seed), 606]))
+    picks = []
+    for _, grp in table.groupby("e0", sort=True):
+        take = min(int(n_per_e0), len(grp))
+        picks.append(grp.iloc[np.sort(rng.choice(len(grp), size=take, replace=False))])
+    return pd.concat(picks, ignore_index=True) if picks else table.iloc[:0]
+
+
+def threshold_study(paths, config, *, h_thresholds, n_per_e0, array="ska_white", pool=None):
+    """N_res against the candidate threshold h_th on a seeded choice of deep-stored catalogues.
+
+    Parameters
+    ----------
+    paths : sequence of path
+        Draws chunk files (eccpta.draws.write_chunk); only populations stored with
+        h_cut <= min(h_thresholds) are eligible.
+    config : dict
+        Full config (seed, signal, arrays, populations, resolve).
+    h_thresholds : sequence of float
+        Candidate thresholds.
+    n_per_e0 : int
+        Catalogues per e0 (paper: 96).
+    array : {"mpta", "ska", "ska_white"}
+    pool : MSPPool or path, optional
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per (catalogue, h_th): model, e0, C, draw, h_threshold, n_res, n_candidates.
+    """
+    from . import draws
+    from .pta import array_from_config
+
+    h_thresholds = np.sort(np.asarray(h_thresholds, dtype=float))
+    table = _stored_populations(paths)
+    table = table[table["h_cut"] <= h_thresholds[0] * (1 + 1e-12)]
+    chosen = choose_catalogues(table, n_per_e0, config.get("seed", 0))
+    settings = resolve_settings(config)
+    conventions, nmax_factor, psd = _signal(config)
+    study = draws.study_config(config)
+    rows = []
+    for cat in chosen.itertuples(index=False):
+        pop, bg = _population(cat.path, cat.row, array)
+        seed = draws.population_seed(study, cat.model, cat.e0, cat.C, cat.draw).entropy
+        pta = array_from_config(array, config.get("arrays"), seed=seed, pool=pool)
+        for h_th in h_thresholds:
+            res = resolve_sources(pop, bg, pta, snr_threshold=settings["snr_threshold"][array], h_threshold=h_th,
+                                  background_psd=psd, nmax_factor=nmax_factor, **conventions)
+            rows.append({"model": cat.model, "e0": cat.e0, "C": cat.C, "draw": cat.draw, "h_threshold": h_th,
+                         "n_res": int(res.index.size), "n_candidates": res.n_candidates})
+    return pd.DataFrame(rows)
+
+
+def threshold_summary(study_table):
+    """Median, mean and 16/84 percentiles of N_res per (e0, h_th)."""
+    g = study_table.groupby(["e0", "h_threshold"], sort=True)["n_res"]
+    out = g.agg(["count", "median", "mean"]).reset_index()
+    out["p16"] = g.quantile(0.16).to_numpy()
+    out["p84"] = g.quantile(0.84).to_numpy()
+    return out.rename(columns={"count": "n_catalogues"})
+
+
+def convention_study(paths, config, *, n_populations, arrays=("mpta", "ska"), pool=None):
+    """N_res of a seeded sample of populations under each of :data:`CONVENTION_VARIANTS`.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per (population, array, convention): model, e0, C, draw, array, convention, n_res.
+    """
+    from . import draws
+    from .pta import array_from_config
+
+    table = _stored_populations(paths)
+    rng = np.random.default_rng(np.random.SeedSequence([int(config.get("seed", 0)), 607]))
+    take = min(int(n_populations), len(table))
+    chosen = table.iloc[np.sort(rng.choice(len(table), size=take, replace=False))] if take else table
+    settings = resolve_settings(config)
+    study = draws.study_config(config)
+    rows = []
+    for cat in chosen.itertuples(index=False):
+        seed = draws.population_seed(study, cat.model, cat.e0, cat.C, cat.draw).entropy
+        for array in arrays:
+            pop, bg = _population(cat.path, cat.row, array)
+            pta = array_from_config(array, config.get("arrays"), seed=seed, pool=pool)
+            for name, change in CONVENTION_VARIANTS.items():
+                conventions, nmax_factor, psd = _signal(config, **change)
+                res = resolve_sources(pop, bg, pta, snr_threshold=settings["snr_threshold"][array],
+                                      h_threshold=settings["h_threshold"], background_psd=psd,
+                                      nmax_factor=nmax_factor, **conventions)
+                rows.append({"model": cat.model, "e0": cat.e0, "C": cat.C, "draw": cat.draw, "array": array,
+                             "convention": name, "n_res": int(res.index.size)})
+    return pd.DataFrame(rows)
+
+
+def convention_summary(study_table):
+    """Mean and median N_res per (array, convention), and the mean change against the default."""
+    rows = []
+    for array, grp in study_table.groupby("array", sort=True):
+        base = grp[grp["convention"] == "default"].set_index(["model", "e0", "C", "draw"])["n_res"]
+        for name in CONVENTION_VARIANTS:
+            cur = grp[grp["convention"] == name].set_index(["model", "e0", "C", "draw"])["n_res"]
+            diff = (cur - base.reindex(cur.index)).to_numpy(float)
+            rows.append({"array": array, "convention": name, "n_populations": int(cur.size),
+                         "mean_n_res": float(cur.mean()), "median_n_res": float(cur.median()),
+                         "mean_change": float(diff.mean()), "relative_change": float(diff.sum() / max(base.sum(), 1))})
+    return pd.DataFrame(rows)
+
+
+def plot_threshold_study(summary, path_png, path_pdf, *, h_default, array):
+    """Fig. 3: median N_res (16-84% band) against h_th for each e0, in ``array``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for e0, grp in summary.groupby("e0", sort=True):
+        line = ax.plot(grp["h_threshold"], grp["median"], "o-", label=f"$e_0 = {e0:g}$ ({int(grp['n_catalogues'].iloc[0])} catalogues)")
+        ax.fill_between(grp["h_threshold"], grp["p16"], grp["p84"], color=line[0].get_color(), alpha=0.15)
+    ax.axvline(h_default, color="k", ls="--", lw=1, label=f"$h^{{th}} = {h_default:.0e}$")
+    ax.set_xscale("log")
+    ax.set_xlabel("candidate threshold $h^{th}$")
+    ax.set_ylabel(f"median $N_{{res}}$ ({ARRAY_LABELS.get(array, array)})")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path_png, dpi=150, format="png")
+    fig.savefig(path_pdf, format="pdf", metadata={"CreationDate": None})
+    plt.close(fig)
