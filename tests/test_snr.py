@@ -218,3 +218,18 @@ def test_batch_equals_single_source_snr(rng):
         batch = SourceBatch(sources, pta, **kwargs)
         single = [snr({k: v[j] for k, v in sources.items()}, pta, **kwargs) ** 2 for j in range(m)]
         np.testing.assert_allclose(batch.snr2(), single, rtol=1e-10)
+
+
+def test_batch_subset_keeps_the_selected_sources(rng):
+    pta = PTA(rng.uniform(0, 2 * np.pi, 10), np.arcsin(rng.uniform(-1, 1, 10)), T30, DT, 1e-7)
+    m = 8
+    sources = {
+        "zeta": 10 ** rng.uniform(-11, -9, m), "fk": 10 ** rng.uniform(-9.5, -7.5, m), "e": rng.uniform(0, 0.9, m),
+        "inc": rng.uniform(0, np.pi, m), "psi": rng.uniform(0, np.pi, m), "l0": rng.uniform(0, 2 * np.pi, m),
+        "gamma": rng.uniform(0, 2 * np.pi, m), "ra": rng.uniform(0, 2 * np.pi, m), "dec": np.arcsin(rng.uniform(-1, 1, m)),
+    }
+    batch = SourceBatch(sources, pta)
+    keep = np.array([True, False, True, True, False, False, True, False])
+    sub = batch.subset(keep)
+    np.testing.assert_allclose(sub.snr2(), batch.snr2()[keep], rtol=1e-13)
+    np.testing.assert_allclose(sub.snr2(), SourceBatch({k: v[keep] for k, v in sources.items()}, pta).snr2(), rtol=1e-13)

@@ -132,9 +132,8 @@ def resolve_sources(binaries, background, pta, *, snr_threshold, h_threshold, ba
     batch = SourceBatch(binaries.iloc[order], pta, nmax_factor=nmax_factor, **conventions)
     batch.check_background(background)
     viable = batch.snr2() > snr_threshold**2
-    order = order[viable]
+    order, batch = order[viable], batch.subset(viable)
     table = binaries.iloc[order]
-    batch = SourceBatch(table, pta, nmax_factor=nmax_factor, **conventions)
     own_hc2, own_sh = _own_contributions(table, background, nmax_factor)
     hc2, sh = background.hc2.copy(), background.sh_vp.copy()
     resolved = np.zeros(len(table), dtype=bool)

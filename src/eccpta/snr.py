@@ -138,6 +138,18 @@ class SourceBatch:
         #: pulsar noise of each group at each pair, shape (n_groups, n_pairs) [s^2/Hz]
         self.group_noise = pta.subset(rep).noise_psd(self.f) if self.n.size else np.zeros((n_groups, 0))
 
+    def subset(self, keep):
+        """The batch of the sources selected by the boolean mask ``keep`` (shape (m,)), renumbered."""
+        keep = np.asarray(keep, dtype=bool)
+        out = object.__new__(SourceBatch)
+        out.size, out.span, out.cadence = int(keep.sum()), self.span, self.cadence
+        pairs = keep[self.source]
+        out.source = (np.cumsum(keep) - 1)[self.source[pairs]]
+        out.n, out.bins, out.f = self.n[pairs], self.bins[pairs], self.f[pairs]
+        out.basis, out.pattern_sums = self.basis[:, pairs], self.pattern_sums[:, :, pairs]
+        out.group_noise = self.group_noise[:, pairs]
+        return out
+
     def check_background(self, background):
         """Raise ValueError unless ``background`` belongs to this batch's span and cadence."""
         if not np.isclose(background.span, self.span) or not np.isclose(background.cadence, self.cadence):
@@ -155,8 +167,8 @@ class SourceBatch:
             Background PSD S_h at each pair [s^2/Hz]; None: no background.
         """
         noise = self.group_noise if sh is None else self.group_noise + np.asarray(sh, dtype=float)[None, :]
-        weights = (self.pattern_sums / noise[None]).sum(axis=1)  # (3, n_pairs)
-        return 2 * (self.basis * weights).sum(axis=0)
+        weights = np.einsum("bgp,gp->bp", self.pattern_sums, 1.0 / noise)  # (3, n_pairs)
+        return 2 * np.einsum("bp,bp->p", self.basis, weights)
 
     def snr2(self, sh=None):
         """Total SNR^2 of every source, shape (m,)."""
