@@ -162,3 +162,18 @@ def test_resolved_sources_round_trip(tmp_path, rng):
     for (n, s2), n0, s0, snr_value in zip(split, res.harmonics * 2, res.snr2 * 2, np.tile(res.snr, 2)):
         np.testing.assert_array_equal(n, n0)
         assert np.sqrt(s2.sum()) == pytest.approx(snr_value)
+
+
+def test_nres_never_grows_with_the_candidate_threshold():
+    """A larger candidate set can only resolve more (least fixed points nest): N_res(h_th) is
+    non-increasing in h_th, and the resolved sets nest."""
+    rng = np.random.default_rng(11)
+    pop, pta = population(rng, 200, log_zeta=(-12.5, -9.8)), array(rng)
+    bg = background_of(pop)
+    previous = None
+    for h_th in (3e-15, 1e-15, 3e-16, 1e-16, 3e-17, 1e-17):
+        current = set(resolve_sources(pop, bg, pta, snr_threshold=5.0, h_threshold=h_th).index.tolist())
+        if previous is not None:
+            assert previous <= current
+        previous = current
+    assert len(previous) >= 3
