@@ -15,6 +15,10 @@ ALL_TARGETS = []
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/provenance.smk"
+include: "workflow/rules/arrays.smk"
+include: "workflow/rules/population_models.smk"
+include: "workflow/rules/populations.smk"
+include: "workflow/rules/resolve.smk"
 
 
 rule all:

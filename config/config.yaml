@@ -20,3 +20,132 @@ signal:
   threshold_definition: zeta_pi_fk
   # S_h of a background bin: bin_centre (paper) or variance_preserving.
   background_psd: bin_centre
+
+# The two PTAs, the SKA pulsar pool and the sensitivity curves (docs/arrays.md;
+# workflow/schemas/arrays.schema.yaml).
+arrays:
+  mpta:
+    span_yr: 10.0            # MPTA observing span [yr] (paper: 10-yr MPTA)
+    cadence_days: 14.0       # cadence [d] (Miles et al. 2023: typical two weeks)
+    white_noise: tres        # sigma_w = tempo2 post-fit rms; or efac_equad / efac_equad_ecorr
+  ska:
+    n_psr: 200               # pulsars per SKA draw (paper)
+    span_yr: 30.0            # SKA observing span [yr] (paper)
+    cadence_days: 14.0       # cadence [d] (paper)
+    sigma_w_ns: 100.0        # white-noise rms [ns] (paper)
+    red_fraction: 0.3        # fraction of a draw's pulsars with red noise (paper: 30%)
+    red_log10_A_min: -15.0   # log10 A_red ~ U(min, max) (paper: -15 < log A < -14)
+    red_log10_A_max: -14.0
+    red_fit_gamma_min: 3.0   # gamma = a log10 A + b fitted to pulsars with gamma > 3
+    curve_draw: 0            # population id of the SKA draw shown in Fig. 2
+  ska_pool:
+    size: 100000             # SKA-detectable pulsars in the pool (paper: 1e5)
+    chunk: 200000            # MSPs simulated per seeded chunk
+  comparison:
+    n_sim: 1000000           # MSPs simulated for the catalogue-like survey
+    log10_gain_min: -3.0     # effective-gain grid [log10 K/Jy] of the depth fit
+    log10_gain_max: 0.0
+    n_gain: 31
+    ks_tolerance: 0.15       # accepted KS distance to the known-MSP catalogue (|b|, log DM)
+  curves:
+    n_freq: 300              # hasasia frequencies, log-spaced from f_min_factor/T to 1/(2 dt)
+    f_min_factor: 0.2
+  fig2:
+    curve: gwb               # gwb (GWBSensitivityCurve) or det (DeterSensitivityCurve)
+    background: null         # optional mean-background HDF5 to overlay (population issue)
+
+# MBHB population-model library (paper Sect. 4.1; docs/population_models.md).
+population_models:
+  # Flat Lambda-CDM of the paper (Planck 2013): H0 [km/s/Mpc], Omega_m, Omega_b.
+  cosmology: {H0: 67.3, Om0: 0.315, Ob0: 0.045}
+  # Galaxy merger rate restricted to z < z_max, on n_z equal redshift cells.
+  z_max: 1.3
+  n_z: 130
+  # Primary stellar mass range log10 M* [Msun] (paper: M* > 1e10) and number of cells.
+  log10_mstar_min: 10.0
+  log10_mstar_max: 12.5
+  n_log10_mstar: 100
+  # Log-spaced stellar mass-ratio cells on [q_min, 1].
+  n_q_star: 32
+  # Grid of log10 M_BH [Msun] for the scatter convolution: range and spacing [dex].
+  log10_mbh_min: 2.0
+  log10_mbh_max: 11.5
+  d_log10_mbh: 0.025
+  # Gauss-Legendre nodes of the late-type bulge fraction (uniform in 0.1-0.3).
+  n_bulge_fraction_nodes: 8
+  # Stellar-mass systematic [dex] of the upper/lower GSMF variants (paper: 0.1 dex).
+  gsmf_systematic_dex: 0.1
+  # Selection: log10 A_yr range (inclusive), number of models, and whether to complete the set
+  # with the nearest candidates if fewer qualify.
+  log10_a_yr_range: [-15.0, -14.5]
+  n_models: 108
+  complete_if_short: true
+
+# Orbital evolution and the Monte-Carlo MBHB populations (paper Sect. 4.1; docs/populations.md;
+# workflow/schemas/populations.schema.yaml).
+populations:
+  # Initial eccentricities at the pairing separation and stellar-density normalisations C
+  # (rho = C rho_i); the paper's 10 x 3 values.
+  e0_values: [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9]
+  C_values: [0.1, 1.0, 10.0]
+  # Monte-Carlo populations per distribution (paper: 10).
+  n_draws: 10
+  # Model ids (rows of models.csv) to use; null = all population_models.n_models models.
+  models: null
+  # The models are split into this many chunks; one job per (chunk, e0, C) holds all draws.
+  n_model_chunks: 9
+  # The population-model table (output of rule population_models).
+  models_csv: results/population/models.csv
+  # Redshift cells on [0, population_models.z_max] and sub-nodes of the volume factor per cell.
+  n_z: 26
+  n_z_sub: 16
+  # Total binary mass range log10 M [Msun] and cell width [dex].
+  log10_m_min: 9.0
+  log10_m_max: 11.5
+  d_log10_m: 0.1
+  # Mass ratio q = m2/m1 on log-spaced cells over [q_min, 1].
+  q_min: 0.01
+  n_q: 16
+  # Observed Keplerian frequency range [Hz] (below 1/T and above the Nyquist frequency) and the
+  # cell width in ln f_k.
+  fk_min: 1.0e-10
+  fk_max: 5.0e-7
+  d_ln_f: 0.05
+  # ln f step of the orbital-evolution tracks (RK4 in ln f).
+  track_step: 0.01
+  # Binaries with threshold amplitude h >= storage_h_min are stored per population (6e-17 = the
+  # paper's h_th); the threshold-study subset (draws deep_draws of e0 in deep_e0_values and C in
+  # deep_C_values) keeps h >= deep_h_min (paper Fig. 3 sweeps h_th below 6e-17).
+  storage_h_min: 6.0e-17
+  deep_h_min: 1.0e-17
+  deep_draws: [0]
+  deep_e0_values: [0.0, 0.5, 0.9]
+  deep_C_values: [1.0]
+  # Bins of the eccentricity histogram of all binaries on [0, 1].
+  n_e_hist: 50
+  # g(n, e) table of the binned backgrounds: largest tabulated e and node spacing in -ln(1-e).
+  g_table_e_max: 0.97
+  g_table_du: 0.005
+  # A_yr of a population: median of h_c(f_i) (f_i yr)^(2/3) over bins 1..f_i <= a_yr_f_max [Hz].
+  a_yr_f_max: 3.0e-8
+
+# Resolving individual binaries (paper Sect. 4.3; docs/resolve.md).
+resolve:
+  # Candidates: binaries with threshold amplitude h > h_threshold (h as signal.threshold_definition).
+  h_threshold: 6.0e-17
+  # A candidate is resolved when its SNR exceeds the array's threshold (paper: MPTA 3, SKA 5).
+  snr_threshold:
+    mpta: 3.0
+    ska: 5.0
+    ska_white: 5.0
+  # h_th study (paper Fig. 3): catalogues per e0 drawn (seeded) from the deep-stored populations
+  # (populations.deep_*), the array, and the thresholds swept.
+  threshold_study:
+    n_per_e0: 96
+    array: ska_white
+    h_thresholds: [1.0e-17, 1.5e-17, 2.0e-17, 3.0e-17, 4.0e-17, 6.0e-17, 1.0e-16, 2.0e-16, 4.0e-16, 1.0e-15]
+  # Sensitivity of N_res to the open conventions (subtract_t0, harmonics below 1/T,
+  # variance-preserving background), on a seeded sample of populations.
+  convention_study:
+    n_populations: 200
+    arrays: [mpta, ska]

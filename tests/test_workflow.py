@@ -53,6 +53,8 @@ def test_paper_dag_is_small(tmp_path):
         ({"signal": {"threshold_definition": "literal"}}, "threshold_definition"),
         ({"signal": {"unknown_switch": True}}, "unknown_switch"),
         ({"bogus_section": 1}, "bogus_section"),
+        ({"populations": {"fk_min": 1e-5}}, "fk_min"),
+        ({"populations": {"n_draws": 0}}, "n_draws"),
     ],
 )
 def test_bad_config_stops_before_any_job(tmp_path, overrides, key):

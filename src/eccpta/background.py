@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .harmonics import n_max
-from .strain import hc2_harmonic
+from .strain import hc2_harmonic, orientation_factor
 from .validation import require_eccentricity, require_finite, require_positive
 
 PSD_MODES = ("bin_centre", "variance_preserving")
@@ -146,3 +146,174 @@ class Background:
         b = harmonic_bin(f, self.span)
         inside = (b >= 0) & (b <= self.n_bins)
         return np.where(inside, self.bin_psd(mode)[np.clip(b, 0, self.n_bins)], 0.0)
+
+
+class GTable:
+    """Tabulated g(n, e) for fast backgrounds of large populations.
+
+    g(n, e) is tabulated on nodes uniform in u = -ln(1 - e) (dense where g changes fastest, at
+    high e) for n = 1..n_max(e_max) and interpolated linearly in u. Entries with
+    n > n_max(e_(j+1)) of row j are never used by a background (harmonics beyond n_max are not
+    emitted) and are left at 0. Binaries with e > ``e_max`` are evaluated exactly with
+    :func:`eccpta.harmonics.g_ne`.
+
+    Parameters
+    ----------
+    e_max : float
+        Largest tabulated eccentricity, in (0, 1).
+    du : float
+        Node spacing in u = -ln(1 - e).
+    nmax_factor : float
+        The n_max convention of the backgrounds the table serves.
+
+    Attributes
+    ----------
+    e : ndarray, shape (n_e,)
+        Eccentricity nodes.
+    values : ndarray, shape (n_e, n_cols)
+        g(n, e_j) at column n - 1.
+    """
+
+    def __init__(self, e_max=0.99, du=0.005, nmax_factor=4.0):
+        require_positive(du=du, nmax_factor=nmax_factor)
+        if not 0 < e_max < 1:
+            raise ValueError(f"e_max must lie in (0, 1), got {e_max!r}")
+        from .harmonics import g_ne
+
+        self.e_max = float(e_max)
+        self.du = float(du)
+        self.nmax_factor = float(nmax_factor)
+        n_u = int(np.ceil(-np.log1p(-self.e_max) / self.du)) + 1
+        self.u = self.du * np.arange(n_u + 1)
+        self.e = -np.expm1(-self.u)
+        need = np.asarray(n_max(np.minimum(self.e[np.r_[1:self.e.size, -1]], 1 - 1e-12), nmax_factor))
+        self.n_cols = int(need.max())
+        self.values = np.zeros((self.e.size, self.n_cols))
+        rows = np.repeat(np.arange(self.e.size), need)
+        cols = np.arange(rows.size) - np.repeat(np.cumsum(need) - need, need)
+        self.values[rows, cols] = g_ne(cols + 1, self.e[rows])
+        self._flat = self.values.ravel()
+        n = np.arange(1, self.n_cols + 1, dtype=float)
+        zero = np.zeros((self.e.size, 1))
+        # cumulative sums over n of g 4/n (h_c^2) and g 4/n^4 (S_h), column n = sum up to n
+        self._cum1 = np.concatenate([zero, np.cumsum(self.values * (4 / n), axis=1)], axis=1).ravel()
+        self._cum4 = np.concatenate([zero, np.cumsum(self.values * (4 / n**4), axis=1)], axis=1).ravel()
+
+    def row_weights(self, e):
+        """Lower node index (int64) and linear weight of eccentricities ``e`` (<= e_max)."""
+        x = -np.log1p(-np.asarray(e, dtype=float)) / self.du
+        j = np.clip(np.floor(x).astype(np.int64), 0, self.e.size - 2)
+        return j, x - j
+
+    def __call__(self, n, e):
+        """Interpolated g(n, e) for broadcast ``n`` (1 <= n <= n_cols) and e <= e_max."""
+        n, e = np.broadcast_arrays(np.asarray(n, dtype=np.int64), np.asarray(e, dtype=float))
+        if np.any(e > self.e_max) or np.any(e < 0):
+            raise ValueError(f"e must lie in [0, e_max={self.e_max}]")
+        if np.any(n < 1) or np.any(n > self.n_cols):
+            raise ValueError(f"n must lie in [1, {self.n_cols}]")
+        j, w = self.row_weights(e)
+        k = j * self.n_cols + n - 1
+        return (1 - w) * self._flat[k] + w * self._flat[k + self.n_cols]
+
+
+def _harmonic_range(i, x, n_lo, n_hi, b_first, b_last):
+    """Harmonics n in [n_lo, n_hi] of bin i for binaries with x = f_k T: the partition
+    [ceil(i/x), ceil((i+1)/x) - 1] (bins sharing a threshold, so no harmonic is counted twice), with
+    the binary's first bin b_first = floor(n_lo x) starting at n_lo and its last bin
+    b_last = floor(n_hi x) ending at n_hi (so none is lost to rounding at the ends)."""
+    n_a = np.where(i == b_first, n_lo, np.maximum(np.ceil(i / x).astype(np.int64), n_lo))
+    n_b = np.where(i == b_last, n_hi, np.minimum(np.ceil((i + 1) / x).astype(np.int64) - 1, n_hi))
+    return n_a, n_b
+
+
+def binned_backgrounds(zeta, fk, e, inc, spans, cadence, *, g_table, nmax_factor=4.0, chunk=2_000_000):
+    """Backgrounds of one population for several spans at one cadence, with a g(n, e) table.
+
+    The fast path of :meth:`Background.from_binaries`: the same bins, harmonics and h_c,n^2, but
+    with g(n, e) interpolated from ``g_table`` and the harmonics of a binary that fall into the
+    same bin summed at once from cumulative sums of the table (sum_n g 4/n for h_c^2 and
+    sum_n g 4/n^4 for the variance-preserving S_h), so the work scales with the number of
+    (binary, bin) pairs, not (binary, harmonic) pairs. Binaries with e = 0 emit only n = 2
+    (g(n != 2, 0) = 0 exactly); binaries with e > g_table.e_max use the exact g(n, e) per
+    harmonic.
+
+    Parameters
+    ----------
+    zeta, fk, e, inc : array_like, shape (n_b,)
+        Amplitude [s^(2/3)], observed Keplerian frequency [Hz], eccentricity, inclination [rad].
+    spans : sequence of float
+        Observing spans T [s].
+    cadence : float
+        Cadence dt [s] (common to all spans).
+    g_table : GTable
+        Table built with the same ``nmax_factor``.
+    nmax_factor : float
+        Harmonics n = 1..ceil(nmax_factor n_peak(e)) are emitted.
+    chunk : int
+        Upper bound on (binary, bin) pairs handled at once.
+
+    Returns
+    -------
+    list of Background
+        One per span.
+    """
+    zeta, fk, e, inc = (np.atleast_1d(np.asarray(v, dtype=float)) for v in (zeta, fk, e, inc))
+    spans = [float(s) for s in spans]
+    require_positive(spans=spans, cadence=cadence)
+    if zeta.size:
+        require_positive(zeta=zeta, fk=fk)
+        require_eccentricity(e)
+        require_finite(inc=inc)
+    if float(g_table.nmax_factor) != float(nmax_factor):
+        raise ValueError(f"g_table was built for nmax_factor={g_table.nmax_factor}, got {nmax_factor}")
+    out = []
+    exact = e > g_table.e_max
+    amp = orientation_factor(inc) / (8 / 5) * 32 / 5 * zeta**2 * (2 * np.pi * fk) ** (4 / 3) * fk
+    j, w = g_table.row_weights(np.where(exact, 0.0, e))
+    nc = g_table.n_cols + 1
+    for span in spans:
+        top = n_bins(span, cadence) + 1
+        hc2, sh = np.zeros(top), np.zeros(top)
+        if zeta.size:
+            n_in = np.ceil(top / (fk * span)).astype(np.int64)
+            n_hi = np.minimum(np.asarray(n_max(e, nmax_factor)), n_in)
+            circular = e == 0
+            n_lo = np.where(circular, 2, 1)
+            n_hi = np.where(circular, np.minimum(n_hi, 2), n_hi)
+            tab = ~exact & (n_hi >= n_lo)
+            idx = np.nonzero(tab)[0]
+            x_all = fk * span
+            b_lo = np.floor(n_lo[idx] * x_all[idx]).astype(np.int64)
+            b_last = np.floor(n_hi[idx] * x_all[idx]).astype(np.int64)
+            b_hi = np.minimum(b_last, top - 1)
+            count = np.maximum(b_hi - b_lo + 1, 0)
+            ends = np.cumsum(count)
+            starts = ends - count
+            lo = 0
+            while lo < idx.size:
+                hi = max(int(np.searchsorted(ends - starts[lo], chunk, side="right")), lo + 1)
+                c = count[lo:hi]
+                k = np.repeat(np.arange(lo, hi), c)
+                binary = idx[k]
+                i = np.arange(k.size) - np.repeat(starts[lo:hi] - starts[lo], c) + b_lo[k]
+                n_a, n_b = _harmonic_range(i, x_all[binary], n_lo[binary], n_hi[binary], b_lo[k], b_last[k])
+                ok = n_b >= n_a
+                binary, i, n_a, n_b = binary[ok], i[ok], n_a[ok], n_b[ok]
+                r0 = j[binary] * nc
+                wb = w[binary]
+                s1 = ((1 - wb) * (g_table._cum1[r0 + n_b] - g_table._cum1[r0 + n_a - 1])
+                      + wb * (g_table._cum1[r0 + nc + n_b] - g_table._cum1[r0 + nc + n_a - 1]))
+                s4 = ((1 - wb) * (g_table._cum4[r0 + n_b] - g_table._cum4[r0 + n_a - 1])
+                      + wb * (g_table._cum4[r0 + nc + n_b] - g_table._cum4[r0 + nc + n_a - 1]))
+                a = amp[binary] * span
+                hc2 += np.bincount(i, weights=a * s1, minlength=top)
+                sh += np.bincount(i, weights=a * s4 / (12 * np.pi**2 * fk[binary] ** 3), minlength=top)
+                lo = hi
+            if np.any(exact):
+                for _, b, h, f in harmonic_contributions(zeta[exact], fk[exact], e[exact], inc[exact], span,
+                                                         cadence, nmax_factor=nmax_factor):
+                    hc2 += np.bincount(b, weights=h, minlength=top)
+                    sh += np.bincount(b, weights=h / (12 * np.pi**2 * f**3), minlength=top)
+        out.append(Background(span, float(cadence), hc2, sh))
+    return out

@@ -429,3 +429,9 @@ def merger_rate_density(model, z, log10_m, q, *, config=None) -> np.ndarray:
     Shorthand for ``MergerRateDensity(model, config)(z, log10_m, q)``.
     """
     return MergerRateDensity(model, config)(z, log10_m, q)
+
+
+# Monte-Carlo populations (issue 5) live in eccpta.draws; the public entry point is exported here.
+from .draws import draw_population  # noqa: E402
+
+__all__.append("draw_population")

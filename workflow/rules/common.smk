@@ -6,7 +6,7 @@ from snakemake.utils import validate
 # schema, workflow/schemas/<section>.schema.yaml, which also fills in the defaults.
 # A bad key or value stops the run here, before any job starts, with the key named.
 validate(config, schema="../schemas/config.schema.yaml")
-for _section in ("signal",):
+for _section in ("signal", "arrays", "population_models", "populations", "resolve"):
     try:
         validate(config[_section], schema=f"../schemas/{_section}.schema.yaml")
     except WorkflowError as _err:

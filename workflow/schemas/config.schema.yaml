@@ -12,4 +12,16 @@ properties:
   signal:
     type: object
     description: Conventions of the residual, strain and SNR calculations.
-required: [seed, signal]
+  arrays:
+    type: object
+    description: The MPTA and SKA arrays, SKA pulsar pool and sensitivity curves (arrays.schema.yaml).
+  population_models:
+    type: object
+    description: MBHB population-model library, grids and A_yr selection (population_models.schema.yaml).
+  populations:
+    type: object
+    description: Orbital evolution tracks and the Monte-Carlo MBHB populations (populations.schema.yaml).
+  resolve:
+    type: object
+    description: Candidates, SNR thresholds and the resolve-and-subtract loop (resolve.schema.yaml).
+required: [seed, signal, arrays, population_models, populations, resolve]

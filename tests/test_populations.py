@@ -1,0 +1,300 @@
+"""Distributions and Monte-Carlo populations (issue 5): config defaults, the volume factor, the
+g(n, e) table and the fast background against the exact one, power conservation over harmonics,
+the h_c ~ f^(-2/3) slope of a circular GW-driven population, unbiased Poisson draws,
+reproducibility and bit-identical rechunking."""
+
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pytest
+import yaml
+from scipy import stats
+
+from eccpta import draws
+from eccpta.background import Background, GTable, binned_backgrounds
+from eccpta.constants import C as C_LIGHT
+from eccpta.constants import DAY, MPC, YR
+from eccpta.cosmology import make_cosmology
+from eccpta.evolution import evolve
+from eccpta.harmonics import F_e, g_ne, n_max
+from eccpta.strain import hc2_harmonic
+
+ROOT = Path(__file__).resolve().parents[1]
+
+#: a small cell grid (a few hundred cells) for fast tests
+SMALL = {
+    "n_z": 6, "log10_m_min": 9.0, "log10_m_max": 10.0, "d_log10_m": 0.5, "n_q": 3, "q_min": 0.1,
+    "d_ln_f": 0.25, "track_step": 0.02, "g_table_e_max": 0.9, "g_table_du": 0.01, "n_draws": 2,
+    "e0_values": [0.0, 0.5], "C_values": [1.0],
+}
+
+
+def small_study(**over):
+    pop = dict(SMALL)
+    pop.update(over)
+    return draws.study_config({"populations": pop})
+
+
+@pytest.fixture(scope="module")
+def study():
+    return small_study()
+
+
+@pytest.fixture(scope="module")
+def tracks05(study):
+    return draws.model_tracks(1.0, 0.5, study)
+
+
+def synthetic_density(study, level=1e-6, seed=3):
+    """A smooth positive d3n/(dz dlog10M dq) [Mpc^-3] on the study's cells."""
+    g = draws.cell_grid(study)
+    rng = np.random.default_rng(seed)
+    return level * rng.uniform(0.5, 1.5, g.shape[:3]) * (10.0 ** (9.0 - g.lm))[None, :, None] ** 2
+
+
+def test_defaults_match_schema_and_config():
+    schema = yaml.safe_load((ROOT / "workflow/schemas/populations.schema.yaml").read_text())
+    config = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+    defaults = {k: v["default"] for k, v in schema["properties"].items()}
+    assert defaults == draws.DEFAULTS
+    assert config["populations"] == draws.DEFAULTS
+    assert draws.resolve_config(config["populations"]) == draws.DEFAULTS
+    assert config["seed"] == draws.SEED
+
+
+@pytest.mark.parametrize("bad, key", [({"fk_min": 1e-5}, "fk_min"), ({"n_draws": 0}, "n_draws"),
+                                      ({"e0_values": [1.0]}, "e0_values"), ({"bogus": 1}, "bogus"),
+                                      ({"log10_m_max": 7.0}, "log10_m_min")])
+def test_bad_config_is_rejected(bad, key):
+    with pytest.raises(ValueError, match=key):
+        draws.resolve_config(bad)
+
+
+def test_frequency_range_covers_subband_and_nyquist():
+    """The default f_k range starts below 1/T of both arrays and ends above 1/(2 dt)."""
+    st = draws.study_config()
+    g = draws.cell_grid(st)
+    f_lo, f_hi = np.exp(g.lnf_edges[[0, -1]])
+    for a in st["arrays"].values():
+        assert f_lo < 1 / a["span"] / 10 and f_hi > 1 / (2 * a["cadence"])
+
+
+def test_volume_factor_is_dvc_dz_dz_dt(study):
+    """(dz/dt_r)(dV_c/dz) = 4 pi c D_L^2/(1+z) (equations.md 5b), against astropy."""
+    cosmo = make_cosmology()
+    z = np.array([0.05, 0.4, 1.2])
+    dvdz = 4 * np.pi * cosmo.differential_comoving_volume(z).to_value("Mpc3 / sr")
+    dzdt = cosmo.H(z).to_value("1/s") * (1 + z)
+    np.testing.assert_allclose(draws._volume_factor(study, z), dvdz * dzdt, rtol=1e-5)
+
+
+def test_cell_counts_follow_comoving_merger_equation(study, tracks05):
+    """Counts = n ΔlogM Δq Δlnf ∫4πcD_L²/(1+z)dz × f_r/(df_r/dt_r), at one cell, by hand."""
+    dens = synthetic_density(study)
+    dist = draws.Distribution(dens, tracks05, study)
+    g = dist.grid
+    iz, im, iq, jf = 2, 1, 1, 20
+    zs = np.linspace(g.z_edges[iz], g.z_edges[iz + 1], 2001)
+    vol = np.trapezoid(draws._volume_factor(study, zs), zs)
+    fr = np.exp(g.lnf[jf]) * (1 + g.z[iz])
+    res = np.exp(np.interp(np.log(fr), tracks05.ln_f, np.log(tracks05.residence[:, im, iq])))
+    expect = (dens[iz, im, iq] * vol * res * np.diff(g.lm_edges)[im] * np.diff(g.q_edges)[iq]
+              * np.diff(g.lnf_edges)[jf])
+    assert dist.counts[iz, im, iq, jf] == pytest.approx(expect, rel=1e-3)  # 16-node trapezoid in z
+
+
+def test_g_table_accuracy():
+    """The g(n, e) table is within 1e-4 of the peak of the exact g(n, e), n <= n_max(e)."""
+    table = GTable(e_max=0.9, du=0.005)
+    rng = np.random.default_rng(1)
+    for e in np.concatenate([[0.0, 1e-4, 0.9], rng.uniform(0, 0.9, 40)]):
+        n = np.arange(1, n_max(e) + 1)
+        exact = g_ne(n, e)
+        assert np.max(np.abs(table(n, e) - exact)) <= 1e-4 * exact.max()
+        assert table(n, e).sum() >= 0.998 * F_e(e)  # n_max keeps >= 99.8% of the power
+
+
+def test_fast_background_matches_exact():
+    """binned_backgrounds (g table + per-bin harmonic sums) equals Background.from_binaries:
+    to 5e-3 in every bin holding >= 1e-3 of the peak bin, 1e-4 in total, for both spans; e above
+    the table's e_max goes through the exact path."""
+    rng = np.random.default_rng(7)
+    m = 400
+    zeta = 10 ** rng.uniform(-13, -11, m)
+    fk = np.exp(rng.uniform(np.log(1e-10), np.log(5e-7), m))
+    e = np.where(rng.random(m) < 0.2, 0.0, rng.uniform(0, 0.95, m))
+    inc = np.arccos(rng.uniform(-1, 1, m))
+    table = GTable(e_max=0.9, du=0.005)
+    spans, cad = [10 * YR, 30 * YR], 14 * DAY
+    fast = binned_backgrounds(zeta, fk, e, inc, spans, cad, g_table=table)
+    for span, bg in zip(spans, fast):
+        exact = Background.from_binaries(zeta, fk, e, inc, span, cad)
+        big = exact.hc2 >= 1e-3 * exact.hc2.max()
+        np.testing.assert_allclose(bg.hc2[big], exact.hc2[big], rtol=5e-3)
+        np.testing.assert_allclose(bg.sh_vp[big], exact.sh_vp[big], rtol=5e-3)
+        assert bg.hc2.sum() == pytest.approx(exact.hc2.sum(), rel=1e-4)
+        assert np.all((bg.hc2 > 0) <= (exact.hc2 > 0))
+    # a circular population is exact (only n = 2)
+    circ = binned_backgrounds(zeta, fk, np.zeros(m), inc, spans[:1], cad, g_table=table)[0]
+    np.testing.assert_allclose(circ.hc2, Background.from_binaries(zeta, fk, np.zeros(m), inc, spans[0], cad).hc2,
+                               rtol=1e-12)
+
+
+def test_harmonics_conserve_emitted_power():
+    """Energy flux of harmonic n ~ f_n^2 h_n^2 ~ n h_c,n^2, so sum_n (n/2) h_c,n^2(e) =
+    F(e) h_c,2^2(e=0) (Peters & Mathews: sum_n g = F); n_max keeps >= 99.8% of it, and the binned
+    background of in-band binaries holds sum_n h_c,n^2 exactly (nothing lost or double counted)."""
+    zeta, fk, inc, span = 1e-12, 3e-9, 0.7, 30 * YR
+    circ = hc2_harmonic(zeta, fk, 0.0, inc, 2, span)
+    for e in (0.1, 0.5, 0.8):
+        n = np.arange(1, 3000)
+        power = np.sum(n / 2 * hc2_harmonic(zeta, fk, e, inc, n, span))
+        assert power == pytest.approx(F_e(e) * circ, rel=1e-9)
+        nk = np.arange(1, n_max(e) + 1)
+        kept = np.sum(nk / 2 * hc2_harmonic(zeta, fk, e, inc, nk, span))
+        assert 0.998 * power <= kept <= power
+    # binned background: every harmonic of binaries whose n_max harmonic is below Nyquist
+    rng = np.random.default_rng(2)
+    e = rng.uniform(0, 0.8, 50)
+    fk = rng.uniform(1.2e-9, 3e-9, 50)
+    z = np.full(50, zeta)
+    i = np.arccos(rng.uniform(-1, 1, 50))
+    bg = binned_backgrounds(z, fk, e, i, [span], 14 * DAY, g_table=GTable(e_max=0.9, du=0.005))[0]
+    total = sum(np.sum(hc2_harmonic(z[k], fk[k], e[k], i[k], np.arange(1, n_max(e[k]) + 1), span))
+                for k in range(50))
+    assert bg.hc2.sum() == pytest.approx(total, rel=1e-4)
+
+
+def test_circular_gw_driven_population_has_hc_slope_minus_two_thirds():
+    """A circular, GW-driven population (no stellar hardening: C = 0): its expected spectrum
+    sum_cells (dN/dln f) <h^2> at f = 2 f_k goes exactly as f^(-4/3), and a drawn population's
+    binned background has h_c^2 ~ f^(-4/3), i.e. h_c ~ f^(-2/3). (Redshifts below 0.33 are left
+    empty in the draw: the nearest sources make the per-bin sums heavy-tailed, which steepens the
+    typical spectrum where bins hold few binaries.)"""
+    st = small_study(n_z=4, d_ln_f=0.1, fk_min=2e-9, log10_m_min=8.5, log10_m_max=9.0, d_log10_m=0.5)
+    g = draws.cell_grid(st)
+    tracks = evolve(10.0 ** g.lm[:, None], g.q[None, :], 0.0, 0.0, f_min=1e-14, f_max=5e-6, step=0.02)
+    dens = np.full(g.shape[:3], 3e-2)
+    dens[0] = 0.0
+    dist = draws.Distribution(dens, tracks, st)
+    # expectation: <h^2> = 32/5 zeta^2 (2 pi f_k)^(4/3) at the cell centres
+    mc = draws.chirp_mass(10.0 ** g.lm[:, None], g.q[None, :]) * draws.MSUN
+    dl = draws.luminosity_distance_mpc(st, g.z) * MPC
+    zeta = (draws.G * mc[None] * (1 + g.z)[:, None, None]) ** (5 / 3) / (C_LIGHT**4 * dl[:, None, None])
+    fk = np.exp(g.lnf)
+    spec = np.einsum("zmqf,zmq,f->f", dist.counts, zeta**2, 32 / 5 * (2 * np.pi * fk) ** (4 / 3))
+    slope = np.polyfit(np.log(2 * fk), np.log(spec), 1)[0]
+    assert slope == pytest.approx(-4 / 3, abs=2e-3)
+    pop = dist.sample(np.random.default_rng(5))
+    assert np.all(pop["e"] == 0) and len(pop) > 5e5
+    bg = draws.population_backgrounds(pop, st)["ska"]
+    f = bg.bin_centres
+    sel = (np.arange(f.size) >= 6) & (f < 1.5e-8)
+    slope = np.polyfit(np.log(f[sel]), np.log(bg.hc2[sel]), 1)[0]
+    assert slope == pytest.approx(-4 / 3, abs=0.1)
+
+
+def test_poisson_draws_are_unbiased(study, tracks05):
+    """Mean count over draws matches the expected total; the z cells are populated in proportion
+    to their expected counts (chi^2)."""
+    dens = synthetic_density(study, level=5e-6)
+    dist = draws.Distribution(dens, tracks05, study)
+    assert 50 < dist.total < 2000
+    n_rep = 300
+    totals, per_z = [], np.zeros(dist.grid.z.size)
+    for k in range(n_rep):
+        pop = dist.sample(np.random.default_rng([11, k]))
+        totals.append(len(pop))
+        per_z += np.histogram(pop["z"], bins=dist.grid.z_edges)[0]
+    mean = np.mean(totals)
+    assert abs(mean - dist.total) < 4 * np.sqrt(dist.total / n_rep)
+    assert np.var(totals, ddof=1) == pytest.approx(dist.total, rel=0.25)  # Poisson: var = mean
+    expected = dist.counts.sum(axis=(1, 2, 3)) * n_rep
+    chi2 = np.sum((per_z - expected) ** 2 / expected)
+    assert stats.chi2.sf(chi2, per_z.size - 1) > 1e-4
+
+
+def test_population_columns_and_ranges(study, tracks05):
+    dist = draws.Distribution(synthetic_density(study, 2e-5), tracks05, study)
+    pop = dist.sample(np.random.default_rng(1))
+    assert tuple(pop.columns) == draws.COLUMNS and len(pop) > 1000
+    g = dist.grid
+    assert pop["z"].between(0, g.z_edges[-1]).all()
+    assert pop["fk"].between(*np.exp(g.lnf_edges[[0, -1]])).all()
+    assert pop["e"].between(0, 1, inclusive="left").all()
+    assert pop["inc"].between(0, np.pi).all() and pop["dec"].between(-np.pi / 2, np.pi / 2).all()
+    assert abs(np.cos(pop["inc"]).mean()) < 0.05 and abs(np.sin(pop["dec"]).mean()) < 0.05
+    dl = draws.luminosity_distance_mpc(study, pop["z"].to_numpy()) * MPC
+    mcz = pop["mc"] * (1 + pop["z"]) * draws.MSUN
+    np.testing.assert_allclose(pop["zeta"], (draws.G * mcz) ** (5 / 3) / (C_LIGHT**4 * dl), rtol=1e-12)
+    np.testing.assert_allclose(pop["h"], 2 * pop["zeta"] * (np.pi * pop["fk"]) ** (2 / 3), rtol=1e-12)
+
+
+def test_seeds_and_reproducibility(study, tracks05):
+    dist = draws.Distribution(synthetic_density(study, 2e-5), tracks05, study)
+    s1 = draws.population_seed(study, 3, 0.5, 1.0, 1)
+    assert s1.entropy == [study["seed"], 3, 1, 0, 1]
+    a = dist.sample(np.random.default_rng(s1))
+    b = dist.sample(np.random.default_rng(draws.population_seed(study, 3, 0.5, 1.0, 1)))
+    c = dist.sample(np.random.default_rng(draws.population_seed(study, 3, 0.5, 1.0, 0)))
+    assert a.equals(b) and not a.equals(c)
+    with pytest.raises(ValueError, match="e0"):
+        draws.population_seed(study, 3, 0.3, 1.0, 0)
+
+
+def test_rechunking_gives_bit_identical_populations(tmp_path, study, tracks05):
+    """Populations written by one job holding models [4, 9] equal those of two one-model jobs."""
+    d4, d9 = synthetic_density(study, 2e-5, seed=4), synthetic_density(study, 2e-5, seed=9)
+    rec = {"test": True}
+    draws.write_chunk(tmp_path / "ab.h5", [4, 9], ["a", "b"], np.stack([d4, d9]), tracks05, 0.5, 1.0, study, rec)
+    draws.write_chunk(tmp_path / "a.h5", [4], ["a"], d4[None], tracks05, 0.5, 1.0, study, rec)
+    draws.write_chunk(tmp_path / "b.h5", [9], ["b"], d9[None], tracks05, 0.5, 1.0, study, rec)
+    for model, single in ((4, "a.h5"), (9, "b.h5")):
+        for draw in range(study["populations"]["n_draws"]):
+            p1, r1 = draws.read_population(tmp_path / "ab.h5", model, draw)
+            p2, r2 = draws.read_population(tmp_path / single, model, draw)
+            assert p1.equals(p2) and r1["n_binaries"] == r2["n_binaries"]
+    with h5py.File(tmp_path / "ab.h5") as ab, h5py.File(tmp_path / "b.h5") as b:
+        np.testing.assert_array_equal(ab["bg/ska/hc2"][2:], b["bg/ska/hc2"][()])
+        np.testing.assert_array_equal(ab["e_hist"][2:], b["e_hist"][()])
+    # the stored binaries are those of the population above the cut, and the file is reproducible
+    dist = draws.Distribution(d9, tracks05, study)
+    full = dist.sample(np.random.default_rng(draws.population_seed(study, 9, 0.5, 1.0, 1)))
+    stored, _ = draws.read_population(tmp_path / "b.h5", 9, 1)
+    kept = full[full["h"] >= study["populations"]["storage_h_min"]].reset_index(drop=True)
+    assert len(full) > 1000 and 10 < len(kept) < len(full)
+    np.testing.assert_array_equal(stored["fk"], kept["fk"])
+    np.testing.assert_allclose(stored["mc"], kept["mc"], rtol=1e-7)
+    draws.write_chunk(tmp_path / "b2.h5", [9], ["b"], d9[None], tracks05, 0.5, 1.0, study, rec)
+    assert (tmp_path / "b.h5").read_bytes() == (tmp_path / "b2.h5").read_bytes()
+
+
+def test_draw_population_api(tmp_path, study, tracks05, monkeypatch):
+    """draw_population(model, e0, C, draw) reads models.csv, seeds by the population's ids and
+    returns the same binaries as the workflow path (Distribution.sample with that seed)."""
+    csv = tmp_path / "models.csv"
+    csv.write_text("model_id,model_key\n0,tomczak2014.best+xu2012+lotz2010+kormendy_ho_2013\n")
+    monkeypatch.setattr(draws, "model_density", lambda key, st: synthetic_density(st, 1e-5))
+    monkeypatch.setattr(draws, "model_tracks", lambda C, e0, st: tracks05)
+    draws._cached_distribution.cache_clear()
+    config = {"populations": dict(SMALL, models_csv=str(csv))}
+    a = draws.draw_population(0, 0.5, 1.0, 1, config=config)
+    b = draws.draw_population(0, 0.5, 1.0, 1, config=config)
+    st = draws.study_config(config)
+    ref = draws.Distribution(synthetic_density(st, 1e-5), tracks05, st).sample(
+        np.random.default_rng(draws.population_seed(st, 0, 0.5, 1.0, 1)))
+    assert a.equals(b) and a.equals(ref) and len(a) > 100
+    with pytest.raises(ValueError, match="model"):
+        draws.draw_population(1, 0.5, 1.0, 1, config=config)
+    draws._cached_distribution.cache_clear()
+
+
+def test_distribution_rejects_bad_inputs(study, tracks05):
+    g = draws.cell_grid(study)
+    with pytest.raises(ValueError, match="density"):
+        draws.Distribution(np.zeros(g.shape[:2]), tracks05, study)
+    with pytest.raises(ValueError, match="density"):
+        draws.Distribution(-synthetic_density(study), tracks05, study)
+    with pytest.raises(ValueError, match="tracks"):
+        draws.Distribution(synthetic_density(study), draws.model_tracks(1.0, 0.5, small_study(n_q=2)), study)

@@ -1,0 +1,105 @@
+# Orbital evolution and the Monte-Carlo MBHB populations (paper Sect. 4.1; issue 5;
+# docs/populations.md): tracks per (C, e0), merger-rate densities per model chunk, one job per
+# (model chunk, e0, C) drawing all its populations, and the study summaries.
+from eccpta import draws as _draws
+
+# cross-field checks the schema cannot express (ranges, ordering); a bad value stops here
+try:
+    _POP = _draws.resolve_config(config["populations"])
+except ValueError as _err:
+    raise WorkflowError(f"Invalid config section 'populations': {_err}") from None
+_POP_CHUNKS = _draws.chunk_models(
+    {"populations": _POP}, config["population_models"]["n_models"]
+)
+_E0 = {_draws.label(v): float(v) for v in _POP["e0_values"]}
+_CN = {_draws.label(v): float(v) for v in _POP["C_values"]}
+
+
+wildcard_constraints:
+    pchunk=r"\d+",
+    e0=r"[0-9.]+",
+    C=r"[0-9.e+-]+",
+
+
+rule population_tracks:
+    output:
+        "results/populations/tracks/C~{C}_e0~{e0}.h5",
+    log:
+        "results/logs/populations/tracks_C~{C}_e0~{e0}.log",
+    params:
+        C=lambda wc: _CN[wc.C],
+        e0=lambda wc: _E0[wc.e0],
+        sections={k: config[k] for k in ("populations", "population_models")},
+    script:
+        "../scripts/populations_tracks.py"
+
+
+rule population_density:
+    input:
+        models=config["populations"]["models_csv"],
+    output:
+        "results/populations/density/chunk~{pchunk}.h5",
+    log:
+        "results/logs/populations/density_chunk~{pchunk}.log",
+    params:
+        models=lambda wc: _POP_CHUNKS[int(wc.pchunk)],
+        sections={k: config[k] for k in ("populations", "population_models")},
+    script:
+        "../scripts/populations_density.py"
+
+
+rule population_draws:
+    input:
+        density="results/populations/density/chunk~{pchunk}.h5",
+        tracks="results/populations/tracks/C~{C}_e0~{e0}.h5",
+    output:
+        h5="results/populations/draws/chunk~{pchunk}_C~{C}_e0~{e0}.h5",
+        csv="results/populations/draws/chunk~{pchunk}_C~{C}_e0~{e0}.csv",
+    log:
+        "results/logs/populations/draws_chunk~{pchunk}_C~{C}_e0~{e0}.log",
+    params:
+        C=lambda wc: _CN[wc.C],
+        e0=lambda wc: _E0[wc.e0],
+        sections={
+            k: config[k]
+            for k in ("seed", "populations", "population_models", "signal", "arrays")
+        },
+    script:
+        "../scripts/populations_draws.py"
+
+
+_DRAW_JOBS = [
+    (k, c, e) for k in range(len(_POP_CHUNKS)) for c in _CN for e in _E0
+]
+
+
+rule population_summary:
+    input:
+        h5=[
+            f"results/populations/draws/chunk~{k}_C~{c}_e0~{e}.h5"
+            for k, c, e in _DRAW_JOBS
+        ],
+        csv=[
+            f"results/populations/draws/chunk~{k}_C~{c}_e0~{e}.csv"
+            for k, c, e in _DRAW_JOBS
+        ],
+    output:
+        distributions="results/populations/summary/distributions.csv",
+        populations="results/populations/summary/populations.csv",
+        a_yr="results/populations/summary/a_yr.csv",
+        background="results/populations/summary/mean_background.h5",
+        provenance="results/populations/summary/summary.json",
+    log:
+        "results/logs/populations/summary.log",
+    script:
+        "../scripts/populations_summary.py"
+
+
+ALL_TARGETS.extend(
+    [
+        rules.population_summary.output.distributions,
+        rules.population_summary.output.populations,
+        rules.population_summary.output.a_yr,
+        rules.population_summary.output.background,
+    ]
+)

@@ -1,0 +1,19 @@
+"""Evolution tracks e(f_r) and residence times of one (C, e0) on the (log10 M, q) cell grid."""
+
+import json
+import sys
+import time
+
+from eccpta import draws
+from eccpta.provenance import provenance
+
+sys.stderr = open(snakemake.log[0], "w")  # noqa: F821 (snakemake object)
+
+sm = snakemake  # noqa: F821
+study = draws.study_config(sm.params.sections)
+t0 = time.perf_counter()
+tracks = draws.model_tracks(sm.params.C, sm.params.e0, study)
+record = provenance(config=sm.params.sections, C=sm.params.C, e0=sm.params.e0)
+draws.save_tracks(sm.output[0], tracks, attrs={"provenance": json.dumps(record, sort_keys=True, default=str)})
+print(f"tracks C={sm.params.C} e0={sm.params.e0}: shape {tracks.e.shape}, "
+      f"{time.perf_counter() - t0:.1f} s", file=sys.stderr)
