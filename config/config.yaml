@@ -52,7 +52,8 @@ arrays:
     f_min_factor: 0.2
   fig2:
     curve: gwb               # gwb (GWBSensitivityCurve) or det (DeterSensitivityCurve)
-    background: null         # optional mean-background HDF5 to overlay (population issue)
+    # rms background h_c of the populations per e0 overlaid (rule population_summary); null = none
+    background: results/populations/summary/mean_background.h5
 
 # MBHB population-model library (paper Sect. 4.1; docs/population_models.md).
 population_models:

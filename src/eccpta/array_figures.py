@@ -97,6 +97,9 @@ def fig2_sensitivity(curves, curve="gwb", background=None):
         for i, e in enumerate(e0):
             ax.loglog(background["freqs"], background["hc_mean"][i], color=cmap(i / max(len(e0) - 1, 1)),
                       lw=1.2, label=f"mean background, e0 = {e:g}")
+        # bins that are empty in most populations fall far below every curve: keep them off the plot
+        floor = min(np.nanmin(c["white"][f"hc_{curve}"]) for c in curves.values()) / 30
+        ax.set_ylim(bottom=floor)
     ax.set_xlabel("frequency f [Hz]")
     ax.set_ylabel("characteristic strain $h_c$")
     kind = "stochastic (HD)" if curve == "gwb" else "deterministic"

@@ -850,3 +850,34 @@ def mean_backgrounds(h5_paths, out_path, attrs=None):
                 grp.attrs["n_populations"] = n
                 grp.create_dataset("mean_hc", data=s1 / max(n, 1))
                 grp.create_dataset("rms_hc", data=np.sqrt(s2 / max(n, 1)))
+
+
+def read_mean_background(path, array="ska", stat="rms_hc"):
+    """The per-e0 mean background of :func:`mean_backgrounds` for plotting (Fig. 2).
+
+    Parameters
+    ----------
+    path : path
+        ``results/populations/summary/mean_background.h5``.
+    array : {"mpta", "ska"}
+        Whose bins.
+    stat : {"rms_hc", "mean_hc"}
+        sqrt of the mean h_c^2 over populations (the paper's "square mean") or the mean h_c.
+
+    Returns
+    -------
+    dict
+        ``freqs`` (n_f,) [Hz], ``e0`` (n_e0,), ``hc_mean`` (n_e0, n_f): bins 1..N (bin 0, below 1/T, left out).
+    """
+    import h5py
+
+    if stat not in ("rms_hc", "mean_hc"):
+        raise ValueError(f"stat must be 'rms_hc' or 'mean_hc', got {stat!r}")
+    with h5py.File(path, "r") as h5:
+        grp = h5[array]
+        keys = sorted((k for k in grp if k.startswith("e0~")), key=lambda k: float(k[3:]))
+        return {
+            "freqs": grp["f_centres"][1:],
+            "e0": np.array([float(k[3:]) for k in keys]),
+            "hc_mean": np.array([grp[k][stat][1:] for k in keys]),
+        }

@@ -156,8 +156,8 @@ properties:
         description: Curve shown, hasasia GWBSensitivityCurve (gwb) or DeterSensitivityCurve (det).
       background:
         type: [string, "null"]
-        default: null
+        default: results/populations/summary/mean_background.h5
         description: >
-          Optional HDF5 of the mean background h_c per e0 (datasets freqs, e0, hc_mean) to
-          overlay, from the population workflow; null = none.
+          Mean background of the populations (rule population_summary; the rms h_c over
+          populations per e0, SKA bins) to overlay; null = curves only.
 required: []

@@ -5,18 +5,14 @@ import sys
 sys.stderr = open(snakemake.log[0], "w")  # noqa: F821 (snakemake object)
 
 from eccpta.array_figures import fig2_sensitivity, save  # noqa: E402
+from eccpta.draws import read_mean_background  # noqa: E402
 from eccpta.provenance import atomic_output  # noqa: E402
 from eccpta.sensitivity import read_curves  # noqa: E402
 
 sm = snakemake  # noqa: F821
 curves = {"mpta": read_curves(sm.input.mpta), "ska": read_curves(sm.input.ska)}
-background = None
 bg_path = sm.input.get("background", None)
-if bg_path:
-    import h5py
-
-    with h5py.File(bg_path if isinstance(bg_path, str) else bg_path[0], "r") as f:
-        background = {k: f[k][()] for k in ("freqs", "e0", "hc_mean")}
+background = read_mean_background(bg_path if isinstance(bg_path, str) else bg_path[0]) if bg_path else None
 fig = fig2_sensitivity(curves, curve=sm.params.arrays["fig2"]["curve"], background=background)
 with atomic_output(sm.output.png) as png, atomic_output(sm.output.pdf) as pdf:
     save(fig, png, pdf)
