@@ -24,26 +24,7 @@ import yaml  # noqa: E402
 from eccpta import draws  # noqa: E402
 from eccpta.background import Background  # noqa: E402
 from eccpta.pta import ARRAY_NAMES, array_from_config  # noqa: E402
-from eccpta.resolve import ARRAY_BACKGROUND, rank_strain, resolve_in_array, resolve_settings  # noqa: E402
-from eccpta.snr import snr  # noqa: E402
-
-
-def one_at_a_time(pop, bg, pta, threshold, h_th):
-    """Reference: rank order, resolve the first candidate above threshold, subtract, restart."""
-    cand = np.flatnonzero(pop["h"].to_numpy() > h_th)
-    cand = list(cand[np.argsort(-rank_strain(pop.iloc[cand]), kind="stable")])
-    current, resolved = bg, []
-    while True:
-        for j in cand:
-            row = pop.iloc[j]
-            own = current.without(row.zeta, row.fk, row.e, row.inc)
-            if snr(row.to_dict(), pta, own) > threshold:
-                resolved.append(j)
-                cand.remove(j)
-                current = own
-                break
-        else:
-            return sorted(resolved)
+from eccpta.resolve import ARRAY_BACKGROUND, resolve_in_array, resolve_one_at_a_time, resolve_settings  # noqa: E402
 
 
 def main(argv=None):
@@ -78,7 +59,8 @@ def main(argv=None):
                         f"{res.n_candidates:6d} N_res {res.index.size:3d} passes {res.n_iterations} {dt:7.3f} s")
                 if args.reference and k == 0:
                     t0 = time.perf_counter()
-                    ref = one_at_a_time(pop, bg, pta, settings["snr_threshold"][array], settings["h_threshold"])
+                    ref = resolve_one_at_a_time(pop, bg, pta, snr_threshold=settings["snr_threshold"][array],
+                                                h_threshold=settings["h_threshold"])
                     slow = time.perf_counter() - t0
                     assert sorted(res.index.tolist()) == ref
                     line += f"  reference {slow:8.2f} s ({slow / dt:.0f}x, same set)"

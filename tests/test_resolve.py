@@ -8,7 +8,7 @@ import pytest
 from eccpta.background import Background
 from eccpta.constants import DAY, YR
 from eccpta.pta import PTA
-from eccpta.resolve import rank_strain, resolve_sources, resolved_table
+from eccpta.resolve import resolve_one_at_a_time, resolve_sources, resolved_table
 from eccpta.snr import SourceBatch, snr
 from eccpta.strain import threshold_amplitude
 
@@ -36,32 +36,13 @@ def background_of(pop):
     return Background.from_binaries(pop["zeta"], pop["fk"], pop["e"], pop["inc"], SPAN, CAD)
 
 
-def one_at_a_time(pop, bg, pta, threshold, h_th):
-    """The paper's procedure, literally: in rank order, resolve the first candidate above
-    threshold, subtract it, and start again from the top of the remaining ranking."""
-    cand = np.flatnonzero(pop["h"].to_numpy() > h_th)
-    cand = list(cand[np.argsort(-rank_strain(pop)[cand], kind="stable")])
-    current, resolved = bg, []
-    while True:
-        for j in cand:
-            row = pop.iloc[j]
-            own = current.without(row.zeta, row.fk, row.e, row.inc)
-            if snr(row.to_dict(), pta, own) > threshold:
-                resolved.append(j)
-                cand.remove(j)
-                current = own
-                break
-        else:
-            return sorted(resolved)
-
-
 @pytest.mark.parametrize("seed", [1, 3, 7])
 def test_fast_form_equals_one_at_a_time(seed):
     rng = np.random.default_rng(seed)
     pop, pta = population(rng, 150), array(rng)
     bg = background_of(pop)
     res = resolve_sources(pop, bg, pta, snr_threshold=5.0, h_threshold=1e-16)
-    reference = one_at_a_time(pop, bg, pta, 5.0, 1e-16)
+    reference = resolve_one_at_a_time(pop, bg, pta, snr_threshold=5.0, h_threshold=1e-16)
     assert len(reference) >= 3  # the subtraction matters in these populations
     assert sorted(res.index.tolist()) == reference
     assert np.all(res.snr > 5.0)

@@ -162,6 +162,32 @@ def resolve_sources(binaries, background, pta, *, snr_threshold, h_threshold, ba
     )
 
 
+def resolve_one_at_a_time(binaries, background, pta, *, snr_threshold, h_threshold, **snr_options):
+    """The paper's procedure, literally (reference for tests and benchmarks; slow).
+
+    In rank order, compute each remaining candidate's SNR (:func:`eccpta.snr.snr`, background
+    minus resolved sources minus itself); resolve the first one above threshold, subtract it,
+    and start again from the top. Returns the sorted row positions of the resolved binaries.
+    ``snr_options`` are the keyword conventions of :func:`eccpta.snr.snr`.
+    """
+    from .snr import snr
+
+    cand = np.flatnonzero(binaries["h"].to_numpy(float) > h_threshold)
+    cand = list(cand[np.argsort(-rank_strain(binaries.iloc[cand]), kind="stable")])
+    current, resolved = background, []
+    while True:
+        for j in cand:
+            row = binaries.iloc[j]
+            own = current.without(row.zeta, row.fk, row.e, row.inc, nmax_factor=snr_options.get("nmax_factor", 4.0))
+            if snr({k: row[k] for k in SOURCE_KEYS}, pta, own, **snr_options) > snr_threshold:
+                resolved.append(int(j))
+                cand.remove(j)
+                current = own
+                break
+        else:
+            return sorted(resolved)
+
+
 def rank_strain(binaries):
     """Ranking amplitude of each binary: its n = 2 characteristic strain squared per unit span,
     (A^2 + B^2)/2 zeta^2 (2 pi f_k)^(4/3) g(2, e) 2 f_k (the factor T is common to all)."""

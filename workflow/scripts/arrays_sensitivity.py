@@ -9,30 +9,19 @@ import json  # noqa: E402
 import numpy as np  # noqa: E402
 
 from eccpta.provenance import atomic_output, provenance  # noqa: E402
-from eccpta.pta import mpta, red_noise_relation, ska  # noqa: E402
+from eccpta.pta import array_from_config, red_noise_relation  # noqa: E402
 from eccpta.sensitivity import array_curves, write_curves  # noqa: E402
 
 sm = snakemake  # noqa: F821
 cfg = sm.params.arrays
 name = sm.wildcards.array
 if name == "mpta":
-    m = cfg["mpta"]
-    pta = mpta(span_yr=m["span_yr"], cadence_days=m["cadence_days"], white_noise=m["white_noise"])
-    extra = {"white_noise": m["white_noise"]}
+    pta = array_from_config("mpta", cfg)
+    extra = {"white_noise": cfg["mpta"]["white_noise"]}
 else:
     s = cfg["ska"]
+    pta = array_from_config("ska", cfg, seed=[sm.params.seed, s["curve_draw"]], pool=sm.input.pool)
     rel = red_noise_relation(gamma_min=s["red_fit_gamma_min"])
-    pta = ska(
-        [sm.params.seed, s["curve_draw"]],
-        pool=sm.input.pool,
-        n_psr=s["n_psr"],
-        span_yr=s["span_yr"],
-        cadence_days=s["cadence_days"],
-        sigma_w_ns=s["sigma_w_ns"],
-        red_fraction=s["red_fraction"],
-        red_log10_A_range=(s["red_log10_A_min"], s["red_log10_A_max"]),
-        relation=rel,
-    )
     extra = {"curve_draw": s["curve_draw"], "red_relation": json.dumps({k: rel[k] for k in ("slope", "intercept", "n", "rms")})}
 curves = array_curves(pta, n_freq=cfg["curves"]["n_freq"], f_min_factor=cfg["curves"]["f_min_factor"])
 red_time = f"{curves['red']['seconds']:.1f} s" if curves["red_noise_available"] else "not computed (no red noise: = white)"
