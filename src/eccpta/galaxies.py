@@ -24,6 +24,7 @@ systematic).  Where no parameter errors are available only the mass shift enters
 
 from __future__ import annotations
 
+import abc
 import functools
 import itertools
 from dataclasses import dataclass, field
@@ -94,18 +95,18 @@ def double_schechter(log_m, log_mstar, log_phi1, alpha1, log_phi2=-np.inf, alpha
 # ------------------------------------------------------------------------------------------------
 # GSMF components: a parametrisation with native parameters p (shape (..., P)) and errors
 # ------------------------------------------------------------------------------------------------
-class _Component:
+class _Component(abc.ABC):
     """One fitted GSMF parametrisation: ``evaluate(log_m, z, p)`` with parameter errors."""
 
     n_params: int
 
+    @abc.abstractmethod
     def params(self, z):
         """Native parameters, upper and lower errors at each z; each of shape (N, P)."""
-        raise NotImplementedError
 
+    @abc.abstractmethod
     def evaluate(self, log_m, z, p):
         """Phi [Mpc^-3 dex^-1] at points (log_m, z) (shape (N,)) for parameters p (N, P)."""
-        raise NotImplementedError
 
     def zrange(self):
         return (0.0, np.inf)

@@ -28,7 +28,7 @@ from .strain import hc2_harmonic
 from .validation import SOURCE_KEYS, require_positive
 
 #: conventions of config ``signal`` that the SNR takes
-SNR_CONVENTIONS = ("subtract_t0", "harmonics_below_band", "harmonics_above_nyquist", "nmax_factor")
+SNR_CONVENTIONS = ("subtract_t0", "harmonics_below_band", "harmonics_above_nyquist")
 
 
 @dataclass(frozen=True)
