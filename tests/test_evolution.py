@@ -4,7 +4,7 @@ observer-frame rates (I27), signs (I28b) and the environment's trends."""
 import numpy as np
 import pytest
 
-from eccpta.constants import C, G, MSUN, PC
+from eccpta.constants import G, PC
 from eccpta.evolution import (
     chirp_mass,
     eccentricity_rate,

@@ -65,7 +65,6 @@ def test_scattering_and_radiometer():
         mp.scattering_time_ms(100.0, 1000.0) * 2**-3.86
     )
     n = 40_000
-    s = mp.SKA_SURVEY
     pop = {
         "period_ms": np.full(n, 5.0),
         "width_ms": np.full(n, 0.25),

@@ -2,7 +2,6 @@
 
 import numpy as np
 import pytest
-from scipy.integrate import quad
 
 from eccpta.constants import DAY, F_YR, YR
 from eccpta.pta import PTA, powerlaw_psd

@@ -29,7 +29,7 @@ from functools import lru_cache
 import numpy as np
 
 from .constants import C as C_LIGHT
-from .constants import G, MSUN, PC
+from .constants import G, MSUN
 from .galaxies import load_literature
 from .validation import require_eccentricity, require_finite, require_positive
 

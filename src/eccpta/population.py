@@ -432,6 +432,6 @@ def merger_rate_density(model, z, log10_m, q, *, config=None) -> np.ndarray:
 
 
 # Monte-Carlo populations (issue 5) live in eccpta.draws; the public entry point is exported here.
-from .draws import draw_population  # noqa: E402
+from .draws import draw_population  # noqa: E402, F401 (re-exported)
 
 __all__.append("draw_population")
