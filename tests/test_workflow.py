@@ -43,7 +43,7 @@ def test_paper_dag_is_small(tmp_path):
         if len(parts) == 2 and parts[1].isdigit():
             counts[parts[0]] = int(parts[1])
     assert counts.get("all") == 1
-    assert counts.get("total", 0) <= 600
+    assert counts.get("total", 0) <= 500
 
 
 @pytest.mark.parametrize(
