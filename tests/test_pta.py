@@ -55,3 +55,15 @@ def test_noise_psd_needs_positive_frequencies():
     pta = PTA([0.1], [0.0], 10 * YR, 14 * DAY, 1e-7)
     with pytest.raises(ValueError, match="f > 0"):
         pta.noise_psd([0.0, 1e-9])
+
+
+def test_merge_defaults_names_unknown_keys():
+    from eccpta.validation import merge_defaults
+
+    defaults = {"a": 1, "b": {"x": 1, "y": 2}}
+    assert merge_defaults({"b": {"y": 5}}, defaults, "sec") == {"a": 1, "b": {"x": 1, "y": 5}}
+    assert merge_defaults(None, defaults, "sec") == defaults
+    with pytest.raises(ValueError, match=r"unknown sec keys: \['c'\]"):
+        merge_defaults({"c": 1}, defaults, "sec")
+    with pytest.raises(ValueError, match=r"unknown sec.b keys: \['z'\]"):
+        merge_defaults({"b": {"z": 1}}, defaults, "sec")

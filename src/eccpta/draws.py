@@ -24,7 +24,6 @@ on its own identifiers, never on how populations are grouped into jobs.
 
 from __future__ import annotations
 
-import copy
 import functools
 import json
 from dataclasses import dataclass
@@ -38,6 +37,7 @@ from .constants import DAY, G, MPC, MSUN, YR
 from .cosmology import make_cosmology
 from .evolution import Tracks, chirp_mass, evolve
 from .strain import THRESHOLD_DEFINITIONS, threshold_amplitude
+from .validation import merge_defaults
 
 __all__ = [
     "DEFAULTS",
@@ -112,13 +112,7 @@ def resolve_config(config=None) -> dict:
     dict
         A new dict; raises ValueError naming the first bad key.
     """
-    cfg = copy.deepcopy(DEFAULTS)
-    if config:
-        section = config.get("populations", config)
-        unknown = set(section) - set(DEFAULTS)
-        if unknown:
-            raise ValueError(f"unknown populations keys: {sorted(unknown)}")
-        cfg.update(copy.deepcopy(section))
+    cfg = merge_defaults(config.get("populations", config) if config else None, DEFAULTS, "populations")
     for key in ("e0_values", "C_values"):
         vals = cfg[key]
         if not isinstance(vals, (list, tuple)) or len(vals) == 0 or len(set(vals)) != len(vals):

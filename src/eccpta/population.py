@@ -28,7 +28,6 @@ the config handling here are meant to be shared with it.
 
 from __future__ import annotations
 
-import copy
 import functools
 from dataclasses import dataclass
 
@@ -45,6 +44,7 @@ from .galaxies import (
     pair_fraction_library,
 )
 from .mbh_relations import mbh_mass_kernel, mbh_relation_library
+from .validation import merge_defaults
 
 __all__ = [
     "DEFAULTS",
@@ -92,20 +92,7 @@ def resolve_config(config=None) -> dict:
     dict
         A new dict; raises ValueError naming the first bad key.
     """
-    cfg = copy.deepcopy(DEFAULTS)
-    if config:
-        section = config.get("population_models", config)
-        unknown = set(section) - set(DEFAULTS)
-        if unknown:
-            raise ValueError(f"unknown population_models keys: {sorted(unknown)}")
-        for k, v in section.items():
-            if k == "cosmology":
-                bad = set(v) - set(DEFAULTS["cosmology"])
-                if bad:
-                    raise ValueError(f"unknown population_models.cosmology keys: {sorted(bad)}")
-                cfg[k].update(v)
-            else:
-                cfg[k] = copy.deepcopy(v)
+    cfg = merge_defaults(config.get("population_models", config) if config else None, DEFAULTS, "population_models")
     for key in ("z_max", "d_log10_mbh"):
         if not (np.isfinite(cfg[key]) and cfg[key] > 0):
             raise ValueError(f"population_models.{key} must be > 0, got {cfg[key]!r}")

@@ -25,7 +25,7 @@ import numpy as np
 from .background import PSD_MODES, Background, harmonic_contributions
 from .snr import SourceBatch
 from .strain import hc2_harmonic
-from .validation import SOURCE_KEYS, require_positive
+from .validation import SOURCE_KEYS, merge_defaults, require_positive
 
 #: conventions of config ``signal`` that the SNR takes
 SNR_CONVENTIONS = ("subtract_t0", "harmonics_below_band", "harmonics_above_nyquist")
@@ -232,14 +232,7 @@ PAPER_WHITE_EXCESS = 0.30
 
 def resolve_settings(config=None):
     """The ``resolve`` section with defaults filled in; raises ValueError naming a bad key."""
-    section = dict(DEFAULTS)
-    given = (config or {}).get("resolve", {})
-    unknown = set(given) - set(DEFAULTS)
-    if unknown:
-        raise ValueError(f"unknown resolve keys: {sorted(unknown)}")
-    for key in ("snr_threshold", "threshold_study", "convention_study"):
-        section[key] = {**DEFAULTS[key], **given.get(key, {})}
-    section.update({k: v for k, v in given.items() if not isinstance(DEFAULTS[k], dict)})
+    section = merge_defaults((config or {}).get("resolve"), DEFAULTS, "resolve")
     require_positive(h_threshold=section["h_threshold"], **{f"snr_threshold.{k}": v for k, v in section["snr_threshold"].items()})
     return section
 

@@ -78,3 +78,25 @@ def check_sources(sources):
         if np.any(np.abs(out["dec"]) > np.pi / 2):
             raise ValueError("dec must lie in [-pi/2, pi/2] rad")
     return out
+
+
+def merge_defaults(section, defaults, name):
+    """A config section with its defaults filled in (a new dict; ``section`` may be None).
+
+    Dict-valued defaults are merged one level deep. Unknown keys, at either level, raise
+    ValueError naming them as ``name.key``.
+    """
+    import copy
+
+    out = copy.deepcopy(defaults)
+    for key, value in (section or {}).items():
+        if key not in defaults:
+            raise ValueError(f"unknown {name} keys: {sorted(set(section) - set(defaults))}")
+        if isinstance(defaults[key], dict):
+            bad = set(value or {}) - set(defaults[key])
+            if bad:
+                raise ValueError(f"unknown {name}.{key} keys: {sorted(bad)}")
+            out[key].update(copy.deepcopy(value or {}))
+        else:
+            out[key] = copy.deepcopy(value)
+    return out
