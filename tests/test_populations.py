@@ -186,7 +186,7 @@ def test_circular_gw_driven_population_has_hc_slope_minus_two_thirds():
     spec = np.einsum("zmqf,zmq,f->f", dist.counts, zeta**2, 32 / 5 * (2 * np.pi * fk) ** (4 / 3))
     slope = np.polyfit(np.log(2 * fk), np.log(spec), 1)[0]
     assert slope == pytest.approx(-4 / 3, abs=2e-3)
-    pop = dist.sample(np.random.default_rng(5))
+    pop = dist.sample(5)
     assert np.all(pop["e"] == 0) and len(pop) > 5e5
     bg = draws.population_backgrounds(pop, st)["ska"]
     f = bg.bin_centres
@@ -204,7 +204,7 @@ def test_poisson_draws_are_unbiased(study, tracks05):
     n_rep = 300
     totals, per_z = [], np.zeros(dist.grid.z.size)
     for k in range(n_rep):
-        pop = dist.sample(np.random.default_rng([11, k]))
+        pop = dist.sample([11, k])
         totals.append(len(pop))
         per_z += np.histogram(pop["z"], bins=dist.grid.z_edges)[0]
     mean = np.mean(totals)
@@ -217,7 +217,7 @@ def test_poisson_draws_are_unbiased(study, tracks05):
 
 def test_population_columns_and_ranges(study, tracks05):
     dist = draws.Distribution(synthetic_density(study, 2e-5), tracks05, study)
-    pop = dist.sample(np.random.default_rng(1))
+    pop = dist.sample(1)
     assert tuple(pop.columns) == draws.COLUMNS and len(pop) > 1000
     g = dist.grid
     assert pop["z"].between(0, g.z_edges[-1]).all()
@@ -235,9 +235,9 @@ def test_seeds_and_reproducibility(study, tracks05):
     dist = draws.Distribution(synthetic_density(study, 2e-5), tracks05, study)
     s1 = draws.population_seed(study, 3, 0.5, 1.0, 1)
     assert s1.entropy == [study["seed"], 3, 1, 0, 1]
-    a = dist.sample(np.random.default_rng(s1))
-    b = dist.sample(np.random.default_rng(draws.population_seed(study, 3, 0.5, 1.0, 1)))
-    c = dist.sample(np.random.default_rng(draws.population_seed(study, 3, 0.5, 1.0, 0)))
+    a = dist.sample(s1)
+    b = dist.sample(draws.population_seed(study, 3, 0.5, 1.0, 1))
+    c = dist.sample(draws.population_seed(study, 3, 0.5, 1.0, 0))
     assert a.equals(b) and not a.equals(c)
     with pytest.raises(ValueError, match="e0"):
         draws.population_seed(study, 3, 0.3, 1.0, 0)
@@ -260,7 +260,7 @@ def test_rechunking_gives_bit_identical_populations(tmp_path, study, tracks05):
         np.testing.assert_array_equal(ab["e_hist"][2:], b["e_hist"][()])
     # the stored binaries are those of the population above the cut, and the file is reproducible
     dist = draws.Distribution(d9, tracks05, study)
-    full = dist.sample(np.random.default_rng(draws.population_seed(study, 9, 0.5, 1.0, 1)))
+    full = dist.sample(draws.population_seed(study, 9, 0.5, 1.0, 1))
     stored, _ = draws.read_population(tmp_path / "b.h5", 9, 1)
     kept = full[full["h"] >= study["populations"]["storage_h_min"]].reset_index(drop=True)
     assert len(full) > 1000 and 10 < len(kept) < len(full)
@@ -283,7 +283,7 @@ def test_draw_population_api(tmp_path, study, tracks05, monkeypatch):
     b = draws.draw_population(0, 0.5, 1.0, 1, config=config)
     st = draws.study_config(config)
     ref = draws.Distribution(synthetic_density(st, 1e-5), tracks05, st).sample(
-        np.random.default_rng(draws.population_seed(st, 0, 0.5, 1.0, 1)))
+        draws.population_seed(st, 0, 0.5, 1.0, 1))
     assert a.equals(b) and a.equals(ref) and len(a) > 100
     with pytest.raises(ValueError, match="model"):
         draws.draw_population(1, 0.5, 1.0, 1, config=config)
@@ -298,3 +298,107 @@ def test_distribution_rejects_bad_inputs(study, tracks05):
         draws.Distribution(-synthetic_density(study), tracks05, study)
     with pytest.raises(ValueError, match="tracks"):
         draws.Distribution(synthetic_density(study), draws.model_tracks(1.0, 0.5, small_study(n_q=2)), study)
+
+
+def split_in_half(dens, tracks, study):
+    """A distribution whose tier boundary puts about half of the binaries in faint cells."""
+    d = draws.Distribution(dens, tracks, study)
+    h_max, counts = d.max_threshold_amplitude().ravel(), d.counts.ravel()
+    order = np.argsort(h_max)
+    cut = h_max[order[np.searchsorted(np.cumsum(counts[order]), 0.5 * counts.sum())]]
+    return draws.Distribution(dens, tracks, study, h_individual=cut)
+
+
+@pytest.fixture(scope="module")
+def tiered(study, tracks05):
+    return split_in_half(synthetic_density(study, 2e-5), tracks05, study)
+
+
+@pytest.fixture(scope="module")
+def tiered_fine():
+    """As ``tiered`` with the paper's cell widths (z, log10 M, q, ln f) on a reduced domain."""
+    st = draws.study_config({"populations": {"log10_m_min": 9.0, "log10_m_max": 9.5, "fk_min": 3e-10,
+                                             "fk_max": 2e-8, "e0_values": [0.5], "C_values": [1.0]}})
+    tracks = draws.model_tracks(1.0, 0.5, st)
+    return split_in_half(synthetic_density(st, 2e-6), tracks, st)
+
+
+def test_tiers_split_the_cells_and_bound_h(tiered):
+    """Every faint binary has h below the tier boundary; the individual binaries do not depend on
+    whether the faint ones are drawn; faint_counts draws the same number as the faint sample."""
+    d = tiered
+    assert 0.2 < d.total_faint / d.total < 0.8
+    seed = np.random.SeedSequence([1, 2, 3])
+    ind, faint, full = d.sample(seed, "individual"), d.sample(seed, "faint"), d.sample(seed)
+    assert len(faint) > 100 and faint["h"].max() < d.h_individual
+    assert (ind["h"] >= d.h_individual).any()
+    assert full.iloc[: len(ind)].reset_index(drop=True).equals(ind) and len(full) == len(ind) + len(faint)
+    assert d.faint_counts(seed)["n"] == len(faint)
+    with pytest.raises(ValueError, match="part"):
+        d.sample(seed, "bright")
+
+
+def test_no_faint_cells_below_zero_boundary(study, tracks05):
+    d = draws.Distribution(synthetic_density(study, 2e-5), tracks05, study, h_individual=0.0)
+    assert d.total_faint == 0 and d.individual.all()
+    seed = np.random.SeedSequence(4)
+    assert d.sample(seed).equals(d.sample(seed, "individual")) and len(d.sample(seed, "faint")) == 0
+    assert all(np.all(b.hc2 == 0) for b in d.faint_backgrounds.values())
+
+
+def test_faint_expectation_matches_drawn_faint_binaries(tiered_fine):
+    """The expected faint background (and e histogram) equals the mean over many draws of the
+    faint binaries' exact backgrounds, bin by bin where the bins are well populated (the Monte-Carlo
+    error is estimated from the draws), at the paper's cell widths."""
+    d = tiered_fine
+    st = d.study
+    n_rep = 100
+    hc2 = {k: [] for k in st["arrays"]}
+    edges = np.linspace(0, 1, 11)
+    hist, mean_e, n_good = [], [], 0
+    for k in range(n_rep):
+        pop = d.sample([21, k], "faint")
+        for name, bg in draws.population_backgrounds(pop, st).items():
+            hc2[name].append(bg.hc2)
+        hist.append(np.histogram(pop["e"], bins=edges)[0])
+        mean_e.append(pop["e"].mean())
+    for name, rows in hc2.items():
+        rows = np.asarray(rows)
+        mean, err = rows.mean(axis=0), rows.std(axis=0, ddof=1) / np.sqrt(n_rep)
+        exp = d.faint_backgrounds[name].hc2
+        good = (mean > 0) & (err < 0.03 * mean)
+        n_good += good.sum()
+        # within 4 sigma plus 3 % (cell-centre eccentricities, 4 sub-frequencies per cell)
+        assert np.all(np.abs(exp[good] - mean[good]) < 4 * err[good] + 0.03 * mean[good])
+        assert exp.sum() == pytest.approx(rows.sum(axis=1).mean(), rel=0.03)
+    assert n_good >= 6
+    np.testing.assert_allclose(d.faint_e_hist(edges), np.mean(hist, axis=0), rtol=0.03, atol=3)
+    assert d.faint_mean_e() == pytest.approx(np.mean(mean_e), rel=0.01)
+
+
+def test_workflow_background_is_individual_plus_faint_expectation(tiered):
+    st = tiered.study
+    seed = np.random.SeedSequence(9)
+    ind = tiered.sample(seed, "individual")
+    hyb = draws.population_backgrounds(ind, st, faint=tiered.faint_backgrounds)
+    alone = draws.population_backgrounds(ind, st)
+    for k in hyb:
+        np.testing.assert_allclose(hyb[k].hc2, alone[k].hc2 + tiered.faint_backgrounds[k].hc2, rtol=1e-12)
+        np.testing.assert_allclose(hyb[k].sh_vp, alone[k].sh_vp + tiered.faint_backgrounds[k].sh_vp, rtol=1e-12)
+
+
+def test_orientation_override_matches_inclinations():
+    """binned_backgrounds(orientation=(A^2+B^2)/2 of inc) = binned_backgrounds(inc), in the table
+    path and the exact path (e > e_max)."""
+    from eccpta.strain import orientation_factor
+
+    rng = np.random.default_rng(8)
+    n = 300
+    zeta, fk = rng.uniform(1e-10, 2e-10, n), np.exp(rng.uniform(np.log(1e-9), np.log(1e-7), n))
+    e, inc = np.r_[rng.uniform(0, 0.8, n - 20), rng.uniform(0.92, 0.95, 20)], rng.uniform(0, np.pi, n)
+    tab = GTable(e_max=0.9, du=0.01)
+    kw = dict(spans=[10 * YR], cadence=14 * DAY, g_table=tab)
+    a = binned_backgrounds(zeta, fk, e, inc, **kw)[0]
+    b = binned_backgrounds(zeta, fk, e, None, orientation=orientation_factor(inc), **kw)[0]
+    np.testing.assert_allclose(b.hc2, a.hc2, rtol=1e-12)
+    np.testing.assert_allclose(b.sh_vp, a.sh_vp, rtol=1e-12)

@@ -227,7 +227,8 @@ def _harmonic_range(i, x, n_lo, n_hi, b_first, b_last):
     return n_a, n_b
 
 
-def binned_backgrounds(zeta, fk, e, inc, spans, cadence, *, g_table, nmax_factor=4.0, chunk=2_000_000):
+def binned_backgrounds(zeta, fk, e, inc, spans, cadence, *, g_table, nmax_factor=4.0, chunk=2_000_000,
+                       orientation=None):
     """Backgrounds of one population for several spans at one cadence, with a g(n, e) table.
 
     The fast path of :meth:`Background.from_binaries`: the same bins, harmonics and h_c,n^2, but
@@ -252,12 +253,17 @@ def binned_backgrounds(zeta, fk, e, inc, spans, cadence, *, g_table, nmax_factor
         Harmonics n = 1..ceil(nmax_factor n_peak(e)) are emitted.
     chunk : int
         Upper bound on (binary, bin) pairs handled at once.
+    orientation : array_like, shape (n_b,), optional
+        (A^2 + B^2)/2 of each binary in place of the value from ``inc`` (e.g. its isotropic average
+        8/5 for the expected background of many binaries); ``inc`` is then ignored.
 
     Returns
     -------
     list of Background
         One per span.
     """
+    if orientation is not None:
+        inc = np.zeros(np.shape(zeta))
     zeta, fk, e, inc = (np.atleast_1d(np.asarray(v, dtype=float)) for v in (zeta, fk, e, inc))
     spans = [float(s) for s in spans]
     require_positive(spans=spans, cadence=cadence)
@@ -269,7 +275,9 @@ def binned_backgrounds(zeta, fk, e, inc, spans, cadence, *, g_table, nmax_factor
         raise ValueError(f"g_table was built for nmax_factor={g_table.nmax_factor}, got {nmax_factor}")
     out = []
     exact = e > g_table.e_max
-    amp = orientation_factor(inc) / (8 / 5) * 32 / 5 * zeta**2 * (2 * np.pi * fk) ** (4 / 3) * fk
+    orient = orientation_factor(inc) if orientation is None else np.broadcast_to(
+        np.asarray(orientation, dtype=float), zeta.shape)
+    amp = orient / (8 / 5) * 32 / 5 * zeta**2 * (2 * np.pi * fk) ** (4 / 3) * fk
     j, w = g_table.row_weights(np.where(exact, 0.0, e))
     nc = g_table.n_cols + 1
     for span in spans:
@@ -311,8 +319,11 @@ def binned_backgrounds(zeta, fk, e, inc, spans, cadence, *, g_table, nmax_factor
                 sh += np.bincount(i, weights=a * s4 / (12 * np.pi**2 * fk[binary] ** 3), minlength=top)
                 lo = hi
             if np.any(exact):
-                for _, b, h, f in harmonic_contributions(zeta[exact], fk[exact], e[exact], inc[exact], span,
+                # the exact path takes inc; rescale to the requested orientation factor
+                scale = orient[exact] / orientation_factor(inc[exact])
+                for k, b, h, f in harmonic_contributions(zeta[exact], fk[exact], e[exact], inc[exact], span,
                                                          cadence, nmax_factor=nmax_factor):
+                    h = h * scale[k]
                     hc2 += np.bincount(b, weights=h, minlength=top)
                     sh += np.bincount(b, weights=h / (12 * np.pi**2 * f**3), minlength=top)
         out.append(Background(span, float(cadence), hc2, sh))

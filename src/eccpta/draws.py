@@ -17,9 +17,22 @@ with probabilities proportional to the counts (equivalent to independent Poisson
 and O(N log n_cells) instead of O(n_cells)). Within a cell, log10 M, q and ln f_k are uniform and z
 follows 4 pi c D_L^2/(1+z) (the volume factor; uniform z would overpopulate the nearest, loudest
 redshifts of the first cell). e is interpolated (trilinearly, in log10 M, q and ln f_r) from the
-tracks. Angles are isotropic. Random numbers come from
-``default_rng(SeedSequence([seed, model, e0_index, C_index, draw]))``, so a population depends only
-on its own identifiers, never on how populations are grouped into jobs.
+tracks. Angles are isotropic.
+
+The cells fall into two tiers, set by the population's storage cut h_cut (:func:`storage_cut`:
+6e-17, or 1e-17 for the threshold-study populations). A cell is *individual* if the largest
+threshold amplitude any binary in it can have (nearest redshift edge, heaviest corner, highest
+frequency) is >= h_cut; the others are *faint*: every binary in a faint cell has h < h_cut, so none
+of them can be stored, be an SNR candidate or be resolved. The workflow draws the binaries of the
+individual cells one by one (~0.4-3e3 per population at h_cut = 6e-17) and adds the faint cells'
+*expected* background (expected count x mean h_c^2 per binary, summed over cells:
+:attr:`Distribution.faint_backgrounds`); the faint binaries (1e4-4e5 per population) are not drawn.
+Their Poisson scatter is thereby left out of the background: it is < 5 % of the per-bin variance of
+the total background (docs/populations.md). :func:`draw_population` still returns every binary (the
+faint ones drawn too). Random numbers come from ``SeedSequence([seed, model, e0_index, C_index,
+draw])``, one child stream per tier (spawn keys (0,) individual, (1,) faint), so a population depends
+only on its own identifiers, never on how populations are grouped into jobs, and its individual
+binaries are the same whether or not the faint ones are drawn.
 """
 
 from __future__ import annotations
@@ -37,6 +50,9 @@ from .constants import DAY, G, MPC, MSUN, YR
 from .cosmology import make_cosmology
 from .evolution import Tracks, chirp_mass, evolve
 from .strain import THRESHOLD_DEFINITIONS, threshold_amplitude
+
+#: parts of a population that :meth:`Distribution.sample` can draw
+PARTS = ("all", "individual", "faint")
 from .validation import merge_defaults
 
 __all__ = [
@@ -54,6 +70,8 @@ __all__ = [
     "population_seed",
     "sample_population",
     "draw_population",
+    "population_distribution",
+    "tier_rng",
     "population_backgrounds",
     "a_yr_from_background",
     "COLUMNS",
@@ -314,6 +332,8 @@ class Distribution:
         Tracks of (C, e0) on the (log10 M, q) cell centres (:func:`model_tracks`).
     study : dict
         :func:`study_config` output.
+    h_individual : float, optional
+        Tier boundary (see the module docstring); default ``populations.storage_h_min``.
 
     Attributes
     ----------
@@ -321,9 +341,13 @@ class Distribution:
         Expected number of binaries per cell.
     total : float
         Expected number of binaries in the grid.
+    total_faint : float
+        Expected number of binaries in the faint cells.
+    individual : ndarray of bool, shape (n_z, n_m, n_q, n_f)
+        The individual cells.
     """
 
-    def __init__(self, density, tracks: Tracks, study: dict):
+    def __init__(self, density, tracks: Tracks, study: dict, h_individual=None):
         self.study = study
         self.grid = g = cell_grid(study)
         density = np.asarray(density, dtype=float)
@@ -362,8 +386,18 @@ class Distribution:
         widths = np.diff(g.lm_edges)[:, None] * np.diff(g.q_edges)[None, :] * np.diff(g.lnf_edges)[0]
         counts = (density * vol[:, None, None] * widths[None])[:, :, :, None] * np.moveaxis(r, 1, 3)
         self.counts = counts
-        self._cdf = np.cumsum(counts.ravel())
-        self.total = float(self._cdf[-1])
+        self.total = float(counts.sum())
+        self._vol = vol
+        # tiers: individual cells can hold a binary with h >= individual_h_min
+        self.h_individual = float(study["populations"]["storage_h_min"] if h_individual is None else h_individual)
+        self.individual = self.max_threshold_amplitude() >= self.h_individual
+        flat = counts.ravel()
+        tiers = self.individual.ravel()
+        self._cells = {}
+        for part, sel in (("individual", tiers), ("faint", ~tiers)):
+            idx = np.flatnonzero(sel & (flat > 0))
+            self._cells[part] = (idx, np.cumsum(flat[idx]))
+        self.total_faint = float(self._cells["faint"][1][-1]) if self._cells["faint"][0].size else 0.0
         # eccentricity table on (m, q, track ln f) for trilinear interpolation; NaN (before the
         # start) -> e0, where no binary is drawn anyway
         e_tab = np.moveaxis(tracks.e, 0, -1)
@@ -372,13 +406,121 @@ class Distribution:
         self._e_tab = np.where(ok, e_tab, np.where(np.isfinite(first), first, 0.0))
 
     @classmethod
-    def build(cls, model_key, e0, C, study):
+    def build(cls, model_key, e0, C, study, h_individual=None):
         """A distribution computed from scratch (density and tracks)."""
-        return cls(model_density(model_key, study), model_tracks(C, e0, study), study)
+        return cls(model_density(model_key, study), model_tracks(C, e0, study), study, h_individual)
 
-    def sample(self, rng) -> pd.DataFrame:
-        """One Poisson realisation (see the module docstring); columns :data:`COLUMNS`."""
-        return sample_population(self, rng)
+    def sample(self, seed, part="all") -> pd.DataFrame:
+        """One Poisson realisation (see the module docstring); columns :data:`COLUMNS`.
+
+        Parameters
+        ----------
+        seed : numpy.random.SeedSequence or int or sequence of int
+            The population's seed (:func:`population_seed`); each tier draws from its own child.
+        part : {"all", "individual", "faint"}
+            Which cells' binaries: all (individual first, then faint), the individual cells only
+            (what the workflow stores and resolves) or the faint cells only.
+        """
+        if part not in PARTS:
+            raise ValueError(f"part must be one of {PARTS}, got {part!r}")
+        parts = ("individual", "faint") if part == "all" else (part,)
+        pops = [sample_population(self, tier_rng(seed, p), p) for p in parts]
+        return pops[0] if len(pops) == 1 else pd.concat(pops, ignore_index=True)
+
+    def max_threshold_amplitude(self) -> np.ndarray:
+        """Upper bound of the threshold amplitude over each cell, shape (n_z, n_m, n_q, n_f): at the
+        cell's lowest-z (D_L), highest-(1 + z), heaviest (M, q) and highest-f_k corner (inf in
+        cells starting at z = 0)."""
+        g = self.grid
+        mc = chirp_mass(10.0 ** g.lm_edges[1:, None], g.q_edges[None, 1:]) * MSUN  # Mc rises with q <= 1
+        dl = luminosity_distance_mpc(self.study, g.z_edges[:-1]) * MPC
+        with np.errstate(divide="ignore"):
+            zeta = (G * mc[None] * (1 + g.z_edges[1:, None, None])) ** (5 / 3) / (C_LIGHT**4 * dl[:, None, None])
+        coef = THRESHOLD_DEFINITIONS[self.study["signal"]["threshold_definition"]]
+        return coef * zeta[..., None] * np.exp(g.lnf_edges[1:]) ** (2 / 3)
+
+    def faint_counts(self, seed) -> dict:
+        """Counts of the faint binaries of a population without drawing them: ``n`` ~ Poisson
+        (the same number :meth:`sample` draws first from the faint stream), and per array band
+        ``n_band_<array>`` ~ Binomial(n, expected fraction in the band)."""
+        rng = tier_rng(seed, "faint")
+        n = int(rng.poisson(self.total_faint))
+        out = {"n": n}
+        for name, a in self.study["arrays"].items():
+            frac = self._faint_expected_in(*band_limits(a)) / self.total_faint if self.total_faint else 0.0
+            out[f"n_band_{name}"] = int(rng.binomial(n, min(frac, 1.0)))
+        return out
+
+    def _faint_expected_in(self, fk_lo, fk_hi):
+        f = np.exp(self.grid.lnf)
+        sel = (f >= fk_lo) & (f < fk_hi)
+        return float(np.where(self.individual, 0.0, self.counts)[..., sel].sum())
+
+    @functools.cached_property
+    def faint_cells(self) -> dict:
+        """The faint cells as weighted pseudo-binaries for the expected background.
+
+        Returns
+        -------
+        dict
+            ``fk`` [Hz], ``e``, ``weight`` = sum over cells of (expected count x mean zeta^2
+            [s^(4/3)]), ``count`` (expected number of binaries), one entry per (frequency cell,
+            sub-frequency, eccentricity group): the cells of one frequency cell are grouped by
+            e (steps of 0.01 in -ln(1 - e)), each group at its weighted mean e, and the
+            frequency cell is split into 4 equal sub-cells in ln f_k. mean zeta^2 is the exact
+            average over the cell (uniform log10 M and q, z by the volume factor).
+        """
+        g = self.grid
+        idx = self._cells["faint"][0]
+        iz, im, iq, jf = np.unravel_index(idx, g.shape)
+        lam = self.counts.ravel()[idx]
+        # <zeta^2> = (G Msun)^(10/3)/c^8 <M^(10/3)> <eta(q)^(10/3)> <(1+z)^(10/3)/D_L^2>, Mc = M eta(q)
+        k = 10 / 3
+        lo, hi = g.lm_edges[:-1], g.lm_edges[1:]
+        e_m = (10.0 ** (k * hi) - 10.0 ** (k * lo)) / (k * np.log(10) * (hi - lo))
+        x, wq = np.polynomial.legendre.leggauss(8)
+        qs = g.q_edges[:-1, None] + 0.5 * (x[None] + 1) * np.diff(g.q_edges)[:, None]
+        e_q = (0.5 * wq[None] * chirp_mass(1.0, qs) ** k).sum(axis=1)
+        zs = g.z_edges[:-1, None] + np.diff(g.z_edges)[:, None] * (self._z_sub[None, 1:] + self._z_sub[None, :-1]) / 2
+        with np.errstate(divide="ignore", invalid="ignore"):
+            e_z = (np.diff(self._z_cdf, axis=1) * (1 + zs) ** k / (luminosity_distance_mpc(self.study, zs) * MPC) ** 2
+                   ).sum(axis=1)
+        weight = lam * (G * MSUN) ** k / C_LIGHT**8 * e_m[im] * e_q[iq] * e_z[iz]
+        # eccentricity at the cell centre (trilinear on the track nodes, as the sampler)
+        tr = self.tracks
+        xf = (g.lnf[jf] + np.log1p(g.z[iz]) - tr.ln_f[0]) / (tr.ln_f[1] - tr.ln_f[0])
+        e = np.clip(_trilinear(self._e_tab, im.astype(float), iq.astype(float), xf), 0.0, 1 - 1e-9)
+        n_u = int(np.ceil(-np.log(1e-9) / 0.01)) + 1
+        key = jf * n_u + np.round(-np.log1p(-e) / 0.01).astype(np.int64)
+        uniq, inv = np.unique(key, return_inverse=True)
+        w_sum = np.bincount(inv, weights=weight)
+        e_mean = np.bincount(inv, weights=weight * e) / w_sum
+        count = np.bincount(inv, weights=lam)
+        jf_g = uniq // n_u
+        n_sub = 4
+        sub = (np.arange(n_sub) + 0.5) / n_sub
+        lnf = g.lnf_edges[jf_g][:, None] + sub[None] * (g.lnf_edges[1] - g.lnf_edges[0])
+        rep = np.repeat
+        return {"fk": np.exp(lnf).ravel(), "e": rep(e_mean, n_sub), "weight": rep(w_sum / n_sub, n_sub),
+                "count": rep(count / n_sub, n_sub), "e_cells": e, "count_cells": lam}
+
+    @functools.cached_property
+    def faint_backgrounds(self) -> dict:
+        """Expected binned backgrounds of the faint cells, ``{array: Background}`` (MPTA and SKA
+        bins; orientation-averaged, (A^2 + B^2)/2 = 8/5)."""
+        fc = self.faint_cells
+        return _backgrounds(np.sqrt(fc["weight"]), fc["fk"], fc["e"], None, self.study, orientation=8 / 5)
+
+    def faint_e_hist(self, edges) -> np.ndarray:
+        """Expected histogram (float) of the eccentricities of the faint binaries on ``edges``."""
+        fc = self.faint_cells
+        return np.histogram(fc["e_cells"], bins=edges, weights=fc["count_cells"])[0]
+
+    def faint_mean_e(self) -> float:
+        """Expected mean eccentricity of the faint binaries (NaN without any)."""
+        fc = self.faint_cells
+        tot = fc["count_cells"].sum()
+        return float((fc["e_cells"] * fc["count_cells"]).sum() / tot) if tot > 0 else float("nan")
 
     def expected_in(self, fk_lo=0.0, fk_hi=np.inf):
         """Expected number of binaries with cell-centre f_k in [fk_lo, fk_hi) [Hz]."""
@@ -433,13 +575,23 @@ def _trilinear(table, x0, x1, x2):
     return out
 
 
-def sample_population(dist: Distribution, rng) -> pd.DataFrame:
-    """One Poisson realisation of a distribution.
+def tier_rng(seed, part) -> np.random.Generator:
+    """Generator of one tier (``"individual"`` or ``"faint"``) of a population seed: the child
+    SeedSequence(seed.entropy, spawn_key=(0,) or (1,))."""
+    ss = seed if isinstance(seed, np.random.SeedSequence) else np.random.SeedSequence(seed)
+    key = {"individual": 0, "faint": 1}[part]
+    return np.random.default_rng(np.random.SeedSequence(ss.entropy, spawn_key=tuple(ss.spawn_key) + (key,)))
+
+
+def sample_population(dist: Distribution, rng, part="individual") -> pd.DataFrame:
+    """One Poisson realisation of the cells of one tier of a distribution.
 
     Parameters
     ----------
     dist : Distribution
     rng : numpy.random.Generator
+    part : {"individual", "faint"}
+        The tier whose cells are drawn (see the module docstring).
 
     Returns
     -------
@@ -449,11 +601,12 @@ def sample_population(dist: Distribution, rng) -> pd.DataFrame:
         ``l0``, ``gamma``, ``ra``, ``dec`` [rad] and ``h`` (threshold amplitude).
     """
     g = dist.grid
-    n = int(rng.poisson(dist.total))
+    cells, cdf = dist._cells[part]
+    total = float(cdf[-1]) if cdf.size else 0.0
+    n = int(rng.poisson(total))
     # sorted uniforms: the same cells as unsorted ones (exchangeable), but a cache-friendly search
-    cell = np.searchsorted(dist._cdf, np.sort(rng.random(n)) * dist.total, side="right")
-    cell = np.minimum(cell, dist._cdf.size - 1)
-    iz, im, iq, jf = np.unravel_index(cell, g.shape)
+    pick = np.minimum(np.searchsorted(cdf, np.sort(rng.random(n)) * total, side="right"), max(cdf.size - 1, 0))
+    iz, im, iq, jf = np.unravel_index(cells[pick], g.shape)
     u = rng.random((4, n))
     lm = g.lm_edges[im] + u[0] * np.diff(g.lm_edges)[im]
     q = g.q_edges[iq] + u[1] * np.diff(g.q_edges)[iq]
@@ -490,12 +643,12 @@ def _config_key(config) -> str:
 
 
 @functools.lru_cache(maxsize=4)
-def _cached_distribution(model, e0, C, key):
+def _cached_distribution(model, e0, C, h_cut, key):
     study = study_config(json.loads(key))
     models = load_models(study)
     if model >= len(models):
         raise ValueError(f"model must be < {len(models)} (rows of {study['populations']['models_csv']}), got {model}")
-    return Distribution.build(models.loc[model, "model_key"], e0, C, study)
+    return Distribution.build(models.loc[model, "model_key"], e0, C, study, h_individual=h_cut)
 
 
 def load_models(study) -> pd.DataFrame:
@@ -530,10 +683,18 @@ def draw_population(model, e0, C, draw, *, config=None) -> pd.DataFrame:
         Columns :data:`COLUMNS` (see :func:`sample_population`). The same arguments always give
         the same binaries.
     """
+    seed = population_seed(study_config(config), model, e0, C, draw)
+    return population_distribution(model, e0, C, draw, config=config).sample(seed)
+
+
+def population_distribution(model, e0, C, draw, *, config=None) -> Distribution:
+    """The (cached) :class:`Distribution` of (model, e0, C) with the tiers of population ``draw``
+    (individual cells: those that can reach the population's :func:`storage_cut`); arguments as
+    :func:`draw_population`."""
     study = study_config(config)
-    seed = population_seed(study, model, e0, C, draw)
-    dist = _cached_distribution(int(model), float(e0), float(C), _config_key(config))
-    return dist.sample(np.random.default_rng(seed))
+    population_seed(study, model, e0, C, draw)  # validates the identifiers
+    cut = storage_cut(study, e0, C, draw)
+    return _cached_distribution(int(model), float(e0), float(C), cut, _config_key(config))
 
 
 @functools.lru_cache(maxsize=4)
@@ -549,25 +710,44 @@ def g_table_for(study):
     return _g_table(float(p["g_table_e_max"]), float(p["g_table_du"]), float(study["signal"]["nmax_factor"]))
 
 
-def population_backgrounds(pop: pd.DataFrame, study: dict) -> dict:
-    """Binned backgrounds of all binaries of a population for the MPTA and SKA spans.
-
-    Returns
-    -------
-    dict
-        ``{"mpta": Background, "ska": Background}`` (or one entry per cadence group).
-    """
+def _backgrounds(zeta, fk, e, inc, study, orientation=None) -> dict:
+    """Binned backgrounds ``{array: Background}`` of binaries for the spans of ``study["arrays"]``."""
     from .background import binned_backgrounds
 
     arrays = study["arrays"]
     out = {}
-    cadences = sorted({a["cadence"] for a in arrays.values()})
-    for cad in cadences:
+    for cad in sorted({a["cadence"] for a in arrays.values()}):
         names = [k for k, a in arrays.items() if a["cadence"] == cad]
-        bgs = binned_backgrounds(pop["zeta"].to_numpy(), pop["fk"].to_numpy(), pop["e"].to_numpy(),
-                                 pop["inc"].to_numpy(), [arrays[k]["span"] for k in names], cad,
-                                 g_table=g_table_for(study), nmax_factor=study["signal"]["nmax_factor"])
+        bgs = binned_backgrounds(zeta, fk, e, inc, [arrays[k]["span"] for k in names], cad,
+                                 g_table=g_table_for(study), nmax_factor=study["signal"]["nmax_factor"],
+                                 orientation=orientation)
         out.update(zip(names, bgs))
+    return out
+
+
+def population_backgrounds(pop: pd.DataFrame, study: dict, faint=None) -> dict:
+    """Binned backgrounds of the binaries of a population for the MPTA and SKA spans.
+
+    Parameters
+    ----------
+    pop : DataFrame
+        Binaries (columns zeta, fk, e, inc).
+    study : dict
+    faint : dict, optional
+        Backgrounds to add, e.g. :attr:`Distribution.faint_backgrounds` when ``pop`` holds only the
+        individual cells' binaries (the workflow's populations).
+
+    Returns
+    -------
+    dict
+        ``{"mpta": Background, "ska": Background}`` (one entry per array of ``study["arrays"]``).
+    """
+    from .background import Background
+
+    cols = [pop[c].to_numpy() for c in ("zeta", "fk", "e", "inc")]
+    out = _backgrounds(*cols, study)
+    if faint is not None:
+        out = {k: Background(b.span, b.cadence, b.hc2 + faint[k].hc2, b.sh_vp + faint[k].sh_vp) for k, b in out.items()}
     return out
 
 
@@ -594,14 +774,22 @@ def band_limits(array):
     return 1.0 / array["span"], 1.0 / (2 * array["cadence"])
 
 
-def population_record(pop: pd.DataFrame, bgs: dict, study: dict) -> dict:
-    """Counts and amplitudes of one population (no timings: records are reproducible)."""
-    rec = {"n_binaries": int(len(pop))}
+def population_record(pop: pd.DataFrame, bgs: dict, study: dict, faint=None, faint_mean_e=float("nan")) -> dict:
+    """Counts and amplitudes of one population (no timings: records are reproducible).
+
+    ``pop`` holds the drawn binaries; ``faint`` (:meth:`Distribution.faint_counts`) and
+    ``faint_mean_e`` (:meth:`Distribution.faint_mean_e`) add the faint binaries that were not drawn.
+    ``n_h_6e-17`` counts the drawn binaries with h >= 6e-17 (all of them when
+    individual_h_min <= 6e-17)."""
+    faint = faint or {"n": 0}
+    n_ind = int(len(pop))
+    rec = {"n_binaries": n_ind + faint["n"], "n_individual": n_ind}
     for name, a in study["arrays"].items():
         lo, hi = band_limits(a)
-        rec[f"n_band_{name}"] = int(((pop["fk"] >= lo) & (pop["fk"] < hi)).sum())
+        rec[f"n_band_{name}"] = int(((pop["fk"] >= lo) & (pop["fk"] < hi)).sum()) + faint.get(f"n_band_{name}", 0)
     rec["n_h_6e-17"] = int((pop["h"] >= 6e-17).sum())
-    rec["mean_e"] = float(pop["e"].mean()) if len(pop) else float("nan")
+    e_sum = float(pop["e"].sum()) + (faint["n"] * faint_mean_e if faint["n"] else 0.0)
+    rec["mean_e"] = e_sum / rec["n_binaries"] if rec["n_binaries"] else float("nan")
     for name, bg in bgs.items():
         rec[f"A_yr_{name}"] = a_yr_from_background(bg, study["populations"]["a_yr_f_max"])
     return rec
@@ -612,6 +800,7 @@ def distribution_record(dist: Distribution, study: dict) -> dict:
     rec = {"expected_binaries": dist.total}
     for name, a in study["arrays"].items():
         rec[f"expected_band_{name}"] = dist.expected_in(*band_limits(a))
+    rec["expected_individual"] = dist.total - dist.total_faint
     rec["expected_stored"] = dist.expected_above(study["populations"]["storage_h_min"])
     rec["expected_h_6e-17"] = dist.expected_above(6e-17)
     return rec
@@ -642,9 +831,10 @@ def write_chunk(h5_path, model_ids, model_keys, densities, tracks, e0, C, study,
         h_cut, start, stop and the counts of :func:`population_record`); ``binaries``
         (:data:`BINARY_DTYPE` rows; population k holds rows start[k]:stop[k], the binaries with
         h >= h_cut); ``bg/<array>/hc2`` and ``bg/<array>/sh_vp``, shape (n_populations, N + 1)
-        (bins i = 0..N from all binaries) with attrs span, cadence [s] and dataset
-        ``bg/<array>/f_centres`` [Hz]; ``e_hist``, shape (n_populations, n_e_hist), counts of all
-        binaries' e, with ``e_hist_edges``.
+        (bins i = 0..N from all binaries: the drawn ones plus the faint cells' expectation) with
+        attrs span, cadence [s] and dataset ``bg/<array>/f_centres`` [Hz]; ``e_hist``, shape
+        (n_populations, n_e_hist), the histogram of all binaries' e (drawn counts plus the faint
+        cells' expected counts, so float), with ``e_hist_edges``.
     model_ids : sequence of int
     model_keys : sequence of str
     densities : ndarray, shape (n_models, n_z, n_m, n_q)
@@ -676,19 +866,23 @@ def write_chunk(h5_path, model_ids, model_keys, densities, tracks, e0, C, study,
     start = 0
     for mid, key, dens in zip(model_ids, model_keys, densities):
         t0 = time.perf_counter()
-        dist = Distribution(dens, tracks, study)
+        dists = {}  # one per storage cut (tier boundary)
+        for cut in sorted({storage_cut(study, e0, C, d) for d in range(int(p["n_draws"]))}, reverse=True):
+            dists[cut] = Distribution(dens, tracks, study, h_individual=cut)
+        faint_hist = {cut: d.faint_e_hist(edges) for cut, d in dists.items()}  # also builds the faint cells
         t_dist = time.perf_counter() - t0
         base = {"model": int(mid), "model_key": key, "e0": float(e0), "C": float(C)}
-        dist_rows.append({**base, **distribution_record(dist, study)})
+        dist_rows.append({**base, **distribution_record(dists[max(dists)], study)})
         for draw in range(int(p["n_draws"])):
             seed = population_seed(study, mid, e0, C, draw)
-            t1 = time.perf_counter()
-            pop = dist.sample(np.random.default_rng(seed))
-            t2 = time.perf_counter()
-            bgs = population_backgrounds(pop, study)
-            t3 = time.perf_counter()
-            rec = population_record(pop, bgs, study)
             cut = storage_cut(study, e0, C, draw)
+            dist = dists[cut]
+            t1 = time.perf_counter()
+            pop = dist.sample(seed, part="individual")
+            t2 = time.perf_counter()
+            bgs = population_backgrounds(pop, study, faint=dist.faint_backgrounds)
+            t3 = time.perf_counter()
+            rec = population_record(pop, bgs, study, dist.faint_counts(seed), dist.faint_mean_e())
             keep = pop["h"].to_numpy() >= cut
             rec["n_stored"] = int(keep.sum())
             rows = np.empty(int(keep.sum()), dtype=BINARY_DTYPE)
@@ -698,12 +892,12 @@ def write_chunk(h5_path, model_ids, model_keys, densities, tracks, e0, C, study,
             for name, bg in bgs.items():
                 bg_rows[name][0].append(bg.hc2)
                 bg_rows[name][1].append(bg.sh_vp)
-            e_hist.append(np.histogram(pop["e"].to_numpy(), bins=edges)[0])
+            e_hist.append(np.histogram(pop["e"].to_numpy(), bins=edges)[0] + faint_hist[cut])
             pop_rows.append({**base, "draw": draw, **rec, "h_cut": cut, "start": start,
                              "stop": start + rows.size, "seed_entropy": "|".join(map(str, seed.entropy))})
             start += rows.size
             if log is not None:
-                print(f"model {mid} e0 {e0:g} C {C:g} draw {draw}: {len(pop)} binaries, "
+                print(f"model {mid} e0 {e0:g} C {C:g} draw {draw}: {rec['n_binaries']} binaries, {len(pop)} drawn, "
                       f"{rows.size} stored (h >= {cut:g}); distribution {t_dist:.2f} s, draw "
                       f"{t2 - t1:.3f} s, backgrounds {t3 - t2:.3f} s", file=log, flush=True)
     table = pd.DataFrame(pop_rows).drop(columns=["model_key", "e0", "C"])
@@ -721,7 +915,7 @@ def write_chunk(h5_path, model_ids, model_keys, densities, tracks, e0, C, study,
             h5.create_dataset("populations", data=records)
             h5.create_dataset("binaries", data=np.concatenate(stored) if stored else np.empty(0, BINARY_DTYPE))
             h5.create_dataset("e_hist_edges", data=edges)
-            h5.create_dataset("e_hist", data=np.asarray(e_hist, dtype=np.int64).reshape(-1, edges.size - 1))
+            h5.create_dataset("e_hist", data=np.asarray(e_hist, dtype=float).reshape(-1, edges.size - 1))
             for name, a in study["arrays"].items():
                 grp = h5.create_group(f"bg/{name}")
                 grp.attrs["span"] = a["span"]

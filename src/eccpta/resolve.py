@@ -272,15 +272,20 @@ def resolve_population(model, e0, C, draw, array, *, config=None, pool=None):
     Returns
     -------
     pandas.DataFrame
-        The columns of ``draw_population`` plus ``snr`` and ``f2``; deterministic.
+        The columns of ``draw_population`` plus ``snr`` and ``f2``; deterministic, and the same
+        as the workflow's (the faint binaries, which cannot be candidates, enter as their expected
+        background: eccpta.draws).
     """
     from . import draws
     from .pta import array_from_config
 
     study = draws.study_config(config)
-    pop = draws.draw_population(model, e0, C, draw, config=config)
-    background = draws.population_backgrounds(pop, study)[ARRAY_BACKGROUND[array]]
-    seed = draws.population_seed(study, model, e0, C, draw).entropy
+    dist = draws.population_distribution(model, e0, C, draw, config=config)
+    seed = draws.population_seed(study, model, e0, C, draw)
+    # as the workflow: the individual cells' binaries plus the faint cells' expected background
+    pop = dist.sample(seed, part="individual")
+    background = draws.population_backgrounds(pop, study, faint=dist.faint_backgrounds)[ARRAY_BACKGROUND[array]]
+    seed = seed.entropy
     pta = array_from_config(array, (config or {}).get("arrays"), seed=seed, pool=pool)
     return resolved_table(pop, resolve_in_array(pop, background, array, pta, config))
 
