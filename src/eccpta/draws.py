@@ -446,15 +446,20 @@ class Distribution:
         rng = tier_rng(seed, "faint")
         n = int(rng.poisson(self.total_faint))
         out = {"n": n}
-        for name, a in self.study["arrays"].items():
-            frac = self._faint_expected_in(*band_limits(a)) / self.total_faint if self.total_faint else 0.0
-            out[f"n_band_{name}"] = int(rng.binomial(n, min(frac, 1.0)))
+        for name, frac in self._faint_band_fractions.items():
+            out[f"n_band_{name}"] = int(rng.binomial(n, frac))
         return out
 
-    def _faint_expected_in(self, fk_lo, fk_hi):
+    @functools.cached_property
+    def _faint_band_fractions(self) -> dict:
+        """Expected fraction of the faint binaries with cell-centre f_k in each array's band."""
+        per_f = np.where(self.individual, 0.0, self.counts).sum(axis=(0, 1, 2))
         f = np.exp(self.grid.lnf)
-        sel = (f >= fk_lo) & (f < fk_hi)
-        return float(np.where(self.individual, 0.0, self.counts)[..., sel].sum())
+        out = {}
+        for name, a in self.study["arrays"].items():
+            lo, hi = band_limits(a)
+            out[name] = min(float(per_f[(f >= lo) & (f < hi)].sum()) / self.total_faint, 1.0) if self.total_faint else 0.0
+        return out
 
     @functools.cached_property
     def faint_cells(self) -> dict:

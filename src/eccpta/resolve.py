@@ -61,14 +61,16 @@ class Resolution:
 def _own_contributions(table, background, nmax_factor):
     """Each candidate's own h_c^2 and variance-preserving S_h per bin, shape (m, N + 1) each."""
     size = background.hc2.size
-    own_hc2, own_sh = np.zeros((len(table), size)), np.zeros((len(table), size))
+    cells = len(table) * size
+    own_hc2, own_sh = np.zeros(cells), np.zeros(cells)
     for binary, b, h, f in harmonic_contributions(
         table["zeta"].to_numpy(float), table["fk"].to_numpy(float), table["e"].to_numpy(float),
         table["inc"].to_numpy(float), background.span, background.cadence, nmax_factor=nmax_factor,
     ):
-        np.add.at(own_hc2, (binary, b), h)
-        np.add.at(own_sh, (binary, b), h / (12 * np.pi**2 * f**3))
-    return own_hc2, own_sh
+        flat = binary * size + b
+        own_hc2 += np.bincount(flat, weights=h, minlength=cells)
+        own_sh += np.bincount(flat, weights=h / (12 * np.pi**2 * f**3), minlength=cells)
+    return own_hc2.reshape(-1, size), own_sh.reshape(-1, size)
 
 
 def _pair_levels(batch, hc2, sh_vp, mode, own=None):

@@ -77,6 +77,19 @@ def _noise_groups(pta):
     return first, inverse.reshape(-1)
 
 
+_BESSEL_MEMO = {}
+
+
+def _all_bessel_terms(e, n, source):
+    """A_n, B_n, J_n(ne) of every (source, harmonic) pair n = 1..n_max(e) of a batch, memoised for
+    the last batch of eccentricities: the same candidates are evaluated in several arrays."""
+    key = (e.tobytes(), n.tobytes())
+    if key not in _BESSEL_MEMO:
+        _BESSEL_MEMO.clear()
+        _BESSEL_MEMO[key] = bessel_terms(n, e[source]) if n.size else (np.zeros(0),) * 3
+    return _BESSEL_MEMO[key]
+
+
 class SourceBatch:
     """Everything of the SNRs of many sources in one PTA that does not depend on the background.
 
@@ -115,7 +128,7 @@ class SourceBatch:
         if self.size == 1 and self.n.size:
             A, B, J = (v[self.n - 1] for v in bessel_table(src["e"][0], int(self.n.max())))
         else:
-            A, B, J = bessel_terms(self.n, src["e"][self.source]) if self.n.size else (np.zeros(0),) * 3
+            A, B, J = (v[keep] for v in _all_bessel_terms(src["e"], n, source))
         pick = {k: v[self.source] for k, v in src.items()}
         pp, px, qp, qx = polarisation_coefficients(pick["zeta"], pick["fk"], pick["e"], pick["inc"],
                                                    pick["gamma"], self.n, A, B, J)
