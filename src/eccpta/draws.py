@@ -24,9 +24,9 @@ The cells fall into two tiers, set by the population's storage cut h_cut (:func:
 threshold amplitude any binary in it can have (nearest redshift edge, heaviest corner, highest
 frequency) is >= h_cut; the others are *faint*: every binary in a faint cell has h < h_cut, so none
 of them can be stored, be an SNR candidate or be resolved. The workflow draws the binaries of the
-individual cells one by one (~0.4-3e3 per population at h_cut = 6e-17) and adds the faint cells'
-*expected* background (expected count x mean h_c^2 per binary, summed over cells:
-:attr:`Distribution.faint_backgrounds`); the faint binaries (1e4-4e5 per population) are not drawn.
+individual cells one by one (a few hundred to ~2e4 per population at h_cut = 6e-17) and adds the
+faint cells' *expected* background (expected count x mean h_c^2 per binary, summed over cells:
+:attr:`Distribution.faint_backgrounds`); the faint binaries (1e4 to 2e6 per population) are not drawn.
 Their Poisson scatter is thereby left out of the background: it is < 5 % of the per-bin variance of
 the total background (docs/populations.md). :func:`draw_population` still returns every binary (the
 faint ones drawn too). Random numbers come from ``SeedSequence([seed, model, e0_index, C_index,
@@ -387,8 +387,7 @@ class Distribution:
         counts = (density * vol[:, None, None] * widths[None])[:, :, :, None] * np.moveaxis(r, 1, 3)
         self.counts = counts
         self.total = float(counts.sum())
-        self._vol = vol
-        # tiers: individual cells can hold a binary with h >= individual_h_min
+        # tiers: individual cells can hold a binary with h >= h_individual
         self.h_individual = float(study["populations"]["storage_h_min"] if h_individual is None else h_individual)
         self.individual = self.max_threshold_amplitude() >= self.h_individual
         flat = counts.ravel()
@@ -469,11 +468,12 @@ class Distribution:
         -------
         dict
             ``fk`` [Hz], ``e``, ``weight`` = sum over cells of (expected count x mean zeta^2
-            [s^(4/3)]), ``count`` (expected number of binaries), one entry per (frequency cell,
-            sub-frequency, eccentricity group): the cells of one frequency cell are grouped by
-            e (steps of 0.01 in -ln(1 - e)), each group at its weighted mean e, and the
-            frequency cell is split into 4 equal sub-cells in ln f_k. mean zeta^2 is the exact
-            average over the cell (uniform log10 M and q, z by the volume factor).
+            [s^(4/3)]), one entry per (frequency cell, sub-frequency, eccentricity group): the
+            cells of one frequency cell are grouped by e (steps of 0.01 in -ln(1 - e)), each group
+            at its weighted mean e, and the frequency cell is split into 4 equal sub-cells in
+            ln f_k. mean zeta^2 is the exact average over the cell (uniform log10 M and q, z by
+            the volume factor). ``e_cells`` and ``count_cells``: the cell-centre e and expected
+            count of every faint cell.
         """
         g = self.grid
         idx = self._cells["faint"][0]
@@ -500,14 +500,13 @@ class Distribution:
         uniq, inv = np.unique(key, return_inverse=True)
         w_sum = np.bincount(inv, weights=weight)
         e_mean = np.bincount(inv, weights=weight * e) / w_sum
-        count = np.bincount(inv, weights=lam)
         jf_g = uniq // n_u
         n_sub = 4
         sub = (np.arange(n_sub) + 0.5) / n_sub
         lnf = g.lnf_edges[jf_g][:, None] + sub[None] * (g.lnf_edges[1] - g.lnf_edges[0])
         rep = np.repeat
         return {"fk": np.exp(lnf).ravel(), "e": rep(e_mean, n_sub), "weight": rep(w_sum / n_sub, n_sub),
-                "count": rep(count / n_sub, n_sub), "e_cells": e, "count_cells": lam}
+                "e_cells": e, "count_cells": lam}
 
     @functools.cached_property
     def faint_backgrounds(self) -> dict:
@@ -784,8 +783,8 @@ def population_record(pop: pd.DataFrame, bgs: dict, study: dict, faint=None, fai
 
     ``pop`` holds the drawn binaries; ``faint`` (:meth:`Distribution.faint_counts`) and
     ``faint_mean_e`` (:meth:`Distribution.faint_mean_e`) add the faint binaries that were not drawn.
-    ``n_h_6e-17`` counts the drawn binaries with h >= 6e-17 (all of them when
-    individual_h_min <= 6e-17)."""
+    ``n_h_6e-17`` counts the drawn binaries with h >= 6e-17 (all the population's when its storage
+    cut is <= 6e-17, the default)."""
     faint = faint or {"n": 0}
     n_ind = int(len(pop))
     rec = {"n_binaries": n_ind + faint["n"], "n_individual": n_ind}
