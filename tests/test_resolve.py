@@ -8,7 +8,7 @@ import pytest
 from eccpta.background import Background
 from eccpta.constants import DAY, YR
 from eccpta.pta import PTA
-from eccpta.resolve import resolve_one_at_a_time, resolve_sources, resolved_table
+from eccpta.resolve import resolve_one_at_a_time, resolve_sources, resolve_sweep, resolved_table
 from eccpta.snr import SourceBatch, snr
 from eccpta.strain import threshold_amplitude
 
@@ -158,3 +158,21 @@ def test_nres_never_grows_with_the_candidate_threshold():
             assert previous <= current
         previous = current
     assert len(previous) >= 3
+
+
+def test_threshold_sweep_equals_separate_resolutions():
+    """resolve_sweep (one SNR batch for all thresholds) gives what separate resolve_sources
+    calls give, threshold by threshold: the same sources, SNRs, candidate counts and passes."""
+    rng = np.random.default_rng(12)
+    pop, pta = population(rng, 200, log_zeta=(-12.5, -9.8)), array(rng)
+    bg = background_of(pop)
+    thresholds = [1e-16, 1e-17, 3e-15, 1e-15, 3e-17]
+    sweep = resolve_sweep(pop, bg, pta, snr_threshold=5.0, h_thresholds=thresholds)
+    assert len({r.index.size for r in sweep}) > 1
+    for h_th, res in zip(thresholds, sweep):
+        ref = resolve_sources(pop, bg, pta, snr_threshold=5.0, h_threshold=h_th)
+        np.testing.assert_array_equal(res.index, ref.index)
+        np.testing.assert_allclose(res.snr, ref.snr, rtol=1e-12)
+        assert (res.n_candidates, res.n_iterations) == (ref.n_candidates, ref.n_iterations)
+        assert ref.n_candidates == int((pop["h"] > h_th).sum())
+        np.testing.assert_allclose(res.background.hc2, ref.background.hc2, rtol=1e-12)

@@ -18,7 +18,7 @@ sources subtracted), which does not depend on the order either.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -118,7 +118,25 @@ def resolve_sources(binaries, background, pta, *, snr_threshold, h_threshold, ba
     A candidate whose SNR without any background is below threshold can never be resolved
     (background only lowers an SNR), so it is dropped before the iterations.
     """
-    require_positive(snr_threshold=snr_threshold, h_threshold=h_threshold)
+    return resolve_sweep(binaries, background, pta, snr_threshold=snr_threshold, h_thresholds=[h_threshold],
+                         background_psd=background_psd, nmax_factor=nmax_factor, **conventions)[0]
+
+
+def resolve_sweep(binaries, background, pta, *, snr_threshold, h_thresholds, background_psd="bin_centre",
+                  nmax_factor=4.0, **conventions):
+    """:func:`resolve_sources` for several candidate thresholds at once (the h_th study).
+
+    The SNR terms of the candidates above the lowest threshold are computed once; each threshold
+    then resolves its own candidate subset, so the results equal separate
+    :func:`resolve_sources` calls (tested).
+
+    Returns
+    -------
+    list of Resolution
+        One per entry of ``h_thresholds``, in the given order.
+    """
+    h_thresholds = np.atleast_1d(np.asarray(h_thresholds, dtype=float))
+    require_positive(snr_threshold=snr_threshold, h_threshold=h_thresholds)
     if background_psd not in PSD_MODES:
         raise ValueError(f"background_psd must be one of {PSD_MODES}, got {background_psd!r}")
     unknown = set(conventions) - set(SNR_CONVENTIONS)
@@ -128,21 +146,33 @@ def resolve_sources(binaries, background, pta, *, snr_threshold, h_threshold, ba
     if missing:
         raise ValueError(f"binaries lacks columns {missing}")
     h = binaries["h"].to_numpy(float)
-    order = np.flatnonzero(h > h_threshold)
+    order = np.flatnonzero(h > h_thresholds.min())
     order = order[np.argsort(-rank_strain(binaries.iloc[order]), kind="stable")]
-    n_candidates = order.size
     batch = SourceBatch(binaries.iloc[order], pta, nmax_factor=nmax_factor, **conventions)
     batch.check_background(background)
+    candidates = h[order]
     viable = batch.snr2() > snr_threshold**2
     order, batch = order[viable], batch.subset(viable)
-    table = binaries.iloc[order]
-    own_hc2, own_sh = _own_contributions(table, background, nmax_factor)
+    own = _own_contributions(binaries.iloc[order], background, nmax_factor)
+    out = []
+    for h_th in h_thresholds:
+        keep = h[order] > h_th
+        res = _iterate(order[keep], batch.subset(keep), (own[0][keep], own[1][keep]), background,
+                       snr_threshold, background_psd)
+        out.append(replace(res, n_candidates=int((candidates > h_th).sum())))
+    return out
+
+
+def _iterate(order, batch, own, background, snr_threshold, background_psd):
+    """The fast form's passes over viable candidates ``order`` (rows, rank order) with SNR terms
+    ``batch`` and own contributions ``own = (own_hc2, own_sh)``; n_candidates left at 0."""
+    own_hc2, own_sh = own
     hc2, sh = background.hc2.copy(), background.sh_vp.copy()
-    resolved = np.zeros(len(table), dtype=bool)
+    resolved = np.zeros(order.size, dtype=bool)
     iterations = 0
     while True:
         iterations += 1
-        snr2 = batch.snr2(_pair_levels(batch, hc2, sh, background_psd, own=(own_hc2, own_sh)))
+        snr2 = batch.snr2(_pair_levels(batch, hc2, sh, background_psd, own=own))
         new = np.flatnonzero(~resolved & (snr2 > snr_threshold**2))
         if new.size == 0:
             break
@@ -155,10 +185,10 @@ def resolve_sources(binaries, background, pta, *, snr_threshold, h_threshold, ba
     pairs = batch.snr2_pairs(_pair_levels(batch, hc2, sh, background_psd))
     return Resolution(
         index=order[final],
-        snr=np.sqrt(np.bincount(batch.source, weights=pairs, minlength=len(table))[final]),
+        snr=np.sqrt(np.bincount(batch.source, weights=pairs, minlength=order.size)[final]),
         harmonics=[batch.n[batch.source == j] for j in final],
         snr2=[pairs[batch.source == j] for j in final],
-        n_candidates=n_candidates,
+        n_candidates=0,
         n_iterations=iterations,
         background=Background(background.span, background.cadence, hc2, sh),
     )

@@ -16,7 +16,7 @@ import numpy as np
 import pandas as pd
 
 from .background import Background
-from .resolve import ARRAY_BACKGROUND, resolve_settings, resolve_sources
+from .resolve import ARRAY_BACKGROUND, resolve_settings, resolve_sources, resolve_sweep
 
 ARRAY_LABELS = {"mpta": "MPTA", "ska": "SKA", "ska_white": "SKA, white noise only"}
 #: the conventions of the convention study: name -> the signal-config change it makes
@@ -108,9 +108,9 @@ def threshold_study(paths, config, *, h_thresholds, n_per_e0, array="ska_white",
         pop, bg = _population(cat.path, cat.row, array)
         seed = draws.population_seed(study, cat.model, cat.e0, cat.C, cat.draw).entropy
         pta = array_from_config(array, config.get("arrays"), seed=seed, pool=pool)
-        for h_th in h_thresholds:
-            res = resolve_sources(pop, bg, pta, snr_threshold=settings["snr_threshold"][array], h_threshold=h_th,
-                                  background_psd=psd, nmax_factor=nmax_factor, **conventions)
+        sweep = resolve_sweep(pop, bg, pta, snr_threshold=settings["snr_threshold"][array], h_thresholds=h_thresholds,
+                              background_psd=psd, nmax_factor=nmax_factor, **conventions)
+        for h_th, res in zip(h_thresholds, sweep):
             rows.append({"model": cat.model, "e0": cat.e0, "C": cat.C, "draw": cat.draw, "h_threshold": h_th,
                          "n_res": int(res.index.size), "n_candidates": res.n_candidates})
     return pd.DataFrame(rows)
