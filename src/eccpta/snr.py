@@ -144,7 +144,10 @@ class SourceBatch:
         n_groups = rep.size
         products = np.stack([fplus**2, fplus * fcross, fcross**2])  # (3, m, n_psr)
         sums = np.zeros((3, self.size, n_groups))
-        for g in range(n_groups):
+        members = np.bincount(group, minlength=n_groups)
+        alone = members[group] == 1  # pulsars with a noise of their own: no sum needed
+        sums[:, :, group[alone]] = products[:, :, alone]
+        for g in np.flatnonzero(members > 1):
             sums[:, :, g] = products[:, :, group == g].sum(axis=2)
         #: pattern sums of each noise group at each pair, shape (3, n_groups, n_pairs)
         self.pattern_sums = np.moveaxis(sums[:, self.source, :], 2, 1)
