@@ -1,12 +1,13 @@
 """Distributions and Monte-Carlo populations (issue 5): config defaults, the volume factor, the
 g(n, e) table and the fast background against the exact one, power conservation over harmonics,
 the h_c ~ f^(-2/3) slope of a circular GW-driven population, unbiased Poisson draws,
-reproducibility and bit-identical rechunking."""
+reproducibility and bit-identical rechunking (of the populations and of their resolution)."""
 
 from pathlib import Path
 
 import h5py
 import numpy as np
+import pandas as pd
 import pytest
 import yaml
 from scipy import stats
@@ -287,6 +288,37 @@ def test_draw_population_api(tmp_path, study, tracks05, monkeypatch):
     assert a.equals(b) and a.equals(ref) and len(a) > 100
     with pytest.raises(ValueError, match="model"):
         draws.draw_population(1, 0.5, 1.0, 1, config=config)
+    draws._cached_distribution.cache_clear()
+
+
+def test_resolving_is_identical_across_chunkings_and_equals_the_api(tmp_path, study, tracks05, monkeypatch):
+    """resolve_chunk on a two-model file gives, row for row, what it gives on the one-model files,
+    and resolve_population (the API) resolves the same sources with the same SNRs."""
+    from eccpta.resolve import resolve_chunk, resolve_population
+
+    d4, d9 = synthetic_density(study, 2e-5, seed=4), synthetic_density(study, 2e-5, seed=9)
+    config = {"populations": dict(SMALL)}
+    draws.write_chunk(tmp_path / "ab.h5", [4, 9], ["a", "b"], np.stack([d4, d9]), tracks05, 0.5, 1.0, study, {})
+    draws.write_chunk(tmp_path / "a.h5", [4], ["a"], d4[None], tracks05, 0.5, 1.0, study, {})
+    draws.write_chunk(tmp_path / "b.h5", [9], ["b"], d9[None], tracks05, 0.5, 1.0, study, {})
+    nres, sources, harm = resolve_chunk(tmp_path / "ab.h5", config)
+    parts = [resolve_chunk(tmp_path / f, config) for f in ("a.h5", "b.h5")]
+    assert nres.equals(pd.concat([p[0] for p in parts], ignore_index=True))
+    assert sources.equals(pd.concat([p[1] for p in parts], ignore_index=True))
+    np.testing.assert_array_equal(harm["snr2"], np.concatenate([p[2]["snr2"] for p in parts]))
+    assert nres["n_res"].sum() > 10 and (nres.groupby("array")["n_res"].sum() > 0).sum() >= 2
+
+    csv = tmp_path / "models.csv"
+    csv.write_text("model_id,model_key\n" + "".join(f"{i},m{i}\n" for i in range(10)))  # every density is d9
+    monkeypatch.setattr(draws, "model_density", lambda key, st: d9)
+    monkeypatch.setattr(draws, "model_tracks", lambda C, e0, st: tracks05)
+    draws._cached_distribution.cache_clear()
+    api_config = {"populations": dict(SMALL, models_csv=str(csv))}
+    for array in ("mpta", "ska", "ska_white"):
+        workflow = sources[(sources["model"] == 9) & (sources["draw"] == 1) & (sources["array"] == array)]
+        api = resolve_population(9, 0.5, 1.0, 1, array, config=api_config)
+        np.testing.assert_array_equal(api["fk"], workflow["fk"])
+        np.testing.assert_allclose(api["snr"], workflow["snr"], rtol=1e-6)  # files store f4 (but f_k)
     draws._cached_distribution.cache_clear()
 
 

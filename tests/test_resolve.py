@@ -8,7 +8,15 @@ import pytest
 from eccpta.background import Background
 from eccpta.constants import DAY, YR
 from eccpta.pta import PTA
-from eccpta.resolve import resolve_one_at_a_time, resolve_sources, resolve_sweep, resolved_table
+from eccpta.resolve import (
+    _own_contributions,
+    _pair_levels,
+    floor_snr2,
+    resolve_one_at_a_time,
+    resolve_sources,
+    resolve_sweep,
+    resolved_table,
+)
 from eccpta.snr import SourceBatch, snr
 from eccpta.strain import threshold_amplitude
 
@@ -75,6 +83,30 @@ def test_lower_background_never_lowers_snr(rng):
     assert np.all(batch.snr2(sh) <= batch.snr2(0.5 * sh))
     assert np.all(batch.snr2(0.5 * sh) <= batch.snr2())
     assert np.all(batch.snr2(sh) < batch.snr2())
+
+
+@pytest.mark.parametrize("psd", ["bin_centre", "variance_preserving"])
+def test_floor_snr_bounds_every_reachable_state(psd):
+    """floor_snr2 >= the SNR of a member against the background minus itself and any subset of the
+    other members, and it drops candidates here, none of which the reference would resolve."""
+    rng = np.random.default_rng(4)
+    pop, pta = population(rng, 150), array(rng)
+    bg = background_of(pop)
+    batch = SourceBatch(pop, pta)
+    own = _own_contributions(pop, bg, 4.0)
+    members = rng.uniform(size=len(pop)) < 0.7
+    floor = floor_snr2(batch, own, members, bg, psd)
+    for _ in range(20):
+        subset = members & (rng.uniform(size=len(pop)) < rng.uniform())
+        levels = [np.clip(level - part[subset].sum(axis=0), 0.0, None) for level, part in zip((bg.hc2, bg.sh_vp), own)]
+        reachable = batch.snr2(_pair_levels(batch, *levels, psd, own=own))
+        others = members & ~subset  # a resolved source is not re-examined
+        assert np.all(reachable[others] <= floor[others] * (1 + 1e-12))
+    everyone = np.ones(len(pop), bool)
+    dropped = floor_snr2(batch, own, everyone, bg, psd) <= 25.0
+    reference = resolve_one_at_a_time(pop, bg, pta, snr_threshold=5.0, h_threshold=1e-16, background_psd=psd)
+    assert dropped.sum() > 0.5 * len(pop) and len(reference) >= 3
+    assert not dropped[reference].any()
 
 
 def test_empty_and_quiet_populations(rng):
