@@ -50,10 +50,10 @@ from .constants import DAY, G, MPC, MSUN, YR
 from .cosmology import make_cosmology
 from .evolution import Tracks, chirp_mass, evolve
 from .strain import THRESHOLD_DEFINITIONS, threshold_amplitude
+from .validation import merge_defaults
 
 #: parts of a population that :meth:`Distribution.sample` can draw
 PARTS = ("all", "individual", "faint")
-from .validation import merge_defaults
 
 __all__ = [
     "DEFAULTS",
