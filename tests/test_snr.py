@@ -8,10 +8,11 @@ from scipy.integrate import quad
 from eccpta.arrays.pta import PTA
 from eccpta.constants import DAY, YR
 from eccpta.signal import residuals
-from eccpta.signal.amplitude import mean_square_strain
+from eccpta.signal.amplitude import hc2_harmonic, mean_square_strain
 from eccpta.signal.background import Background
 from eccpta.signal.harmonics import n_max
 from eccpta.signal.snr import (
+    HarmonicTerms,
     SourceBatch,
     harmonic_integrals,
     harmonic_selection,
@@ -239,3 +240,49 @@ def test_batch_subset_keeps_the_selected_sources(rng):
     sub = batch.subset(keep)
     np.testing.assert_allclose(sub.snr2(), batch.snr2()[keep], rtol=1e-13)
     np.testing.assert_allclose(sub.snr2(), SourceBatch({k: v[keep] for k, v in sources.items()}, pta).snr2(), rtol=1e-13)
+
+
+def _random_sources(rng, m):
+    return {
+        "zeta": 10 ** rng.uniform(-11, -9, m), "fk": 10 ** rng.uniform(-9.7, -7.5, m), "e": rng.uniform(0, 0.9, m),
+        "inc": rng.uniform(0, np.pi, m), "psi": rng.uniform(0, np.pi, m), "l0": rng.uniform(0, 2 * np.pi, m),
+        "gamma": rng.uniform(0, 2 * np.pi, m), "ra": rng.uniform(0, 2 * np.pi, m), "dec": np.arcsin(rng.uniform(-1, 1, m)),
+    }
+
+
+@pytest.mark.parametrize("kwargs", [{}, {"subtract_t0": True, "harmonics_below_band": True}])
+def test_snr2_bound_is_an_upper_bound_and_not_loose(rng, kwargs):
+    """HarmonicTerms.snr2_bound >= the exact SNR^2 (red noise, several white levels, a background),
+    within a factor a few of it (its use: dropping hopeless candidates cheaply)."""
+    n = 40
+    red = np.where(rng.random(n) < 0.3, rng.uniform(-15, -14, n), np.nan)
+    sigma = 10 ** rng.uniform(-7.5, -6, n)
+    pta = PTA(rng.uniform(0, 2 * np.pi, n), np.arcsin(rng.uniform(-1, 1, n)), T30, DT, sigma,
+              red_log10_A=red, red_gamma=np.where(np.isfinite(red), 4.5, np.nan))
+    sources = _random_sources(rng, 200)
+    batch = SourceBatch(sources, pta, **kwargs)
+    sh = 10 ** rng.uniform(-13, -11, batch.n.size)
+    for level in (None, sh):
+        exact, bound = batch.snr2(level), batch.snr2_bound(pta, level)
+        assert np.all(bound >= exact)
+        assert np.median(bound / exact) < 10
+    # one white level: a single class, and the sky part of the bound alone (|F|^2 >= F.M.F / lambda)
+    white = PTA(pta.psr_ra, pta.psr_dec, T30, DT, 1e-7)
+    wb = SourceBatch(sources, white, **kwargs)
+    assert np.all(wb.snr2_bound(white) >= wb.snr2())
+
+
+def test_harmonic_terms_strain_and_from_terms(rng):
+    """HarmonicTerms.hc2 equals hc2_harmonic per pair; a SourceBatch made from terms equals a direct one."""
+    pta = PTA(rng.uniform(0, 2 * np.pi, 10), np.arcsin(rng.uniform(-1, 1, 10)), T30, DT, 1e-7)
+    sources = _random_sources(rng, 20)
+    terms = HarmonicTerms(sources, pta.span, pta.n_bins, harmonics_below_band=True)
+    k = terms.source
+    expect = hc2_harmonic(sources["zeta"][k], sources["fk"][k], sources["e"][k], sources["inc"][k], terms.n, T30)
+    np.testing.assert_allclose(terms.hc2, expect, rtol=1e-12)
+    keep = rng.random(20) < 0.5
+    direct = SourceBatch({key: v[keep] for key, v in sources.items()}, pta, harmonics_below_band=True)
+    np.testing.assert_allclose(SourceBatch.from_terms(terms.subset(keep), pta).snr2(), direct.snr2(), rtol=1e-13)
+    other = PTA(pta.psr_ra, pta.psr_dec, T30 / 3, DT, 1e-7)
+    with pytest.raises(ValueError, match="span"):
+        SourceBatch.from_terms(terms, other)

@@ -72,8 +72,12 @@ def mean_square_strain(zeta, fk, e, n):
     """
     require_positive(zeta=zeta, fk=fk)
     require_eccentricity(e)
-    n = np.asarray(n)
-    return 32 / 5 * np.asarray(zeta) ** 2 * (2 * np.pi * np.asarray(fk)) ** (4 / 3) * g_ne(n, e) * (2.0 / n) ** 2
+    return _mean_square_from_power(zeta, fk, np.asarray(n), g_ne(n, e))
+
+
+def _mean_square_from_power(zeta, fk, n, g):
+    """<h_n^2> of :func:`mean_square_strain` from g = g(n, e)."""
+    return 32 / 5 * np.asarray(zeta) ** 2 * (2 * np.pi * np.asarray(fk)) ** (4 / 3) * g * (2.0 / n) ** 2
 
 
 def hc2_harmonic(zeta, fk, e, inc, n, span):
@@ -88,6 +92,13 @@ def hc2_harmonic(zeta, fk, e, inc, n, span):
     span : float
         Observing span T [s] (the frequency resolution is 1/T).
     """
-    require_positive(span=span)
+    require_eccentricity(e)
+    return hc2_from_power(zeta, fk, inc, n, g_ne(n, e), span)
+
+
+def hc2_from_power(zeta, fk, inc, n, g, span):
+    """:func:`hc2_harmonic` from a precomputed relative power ``g`` = g(n, e) (same broadcasting)."""
+    require_positive(span=span, zeta=zeta, fk=fk)
     ratio = orientation_factor(inc) / (8 / 5)  # (A^2+B^2)/2 relative to its orientation average
-    return ratio * mean_square_strain(zeta, fk, e, n) * np.asarray(n) * np.asarray(fk) * span
+    n = np.asarray(n)
+    return ratio * _mean_square_from_power(zeta, fk, n, g) * n * np.asarray(fk) * span

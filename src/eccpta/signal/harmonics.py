@@ -79,7 +79,11 @@ def bessel_table(e, nmax):
 
 def g_ne(n, e):
     """Relative GW power of harmonic n, g(n, e) (Peters & Mathews 1963); sum_n g = F(e)."""
-    A, B, J = bessel_terms(n, e)
+    return power_from_terms(n, e, *bessel_terms(n, e))
+
+
+def power_from_terms(n, e, A, B, J):
+    """g(n, e) from the :func:`bessel_terms` A_n, B_n, J_n(ne) (same broadcasting)."""
     n = np.asarray(n, dtype=float)
     e = np.asarray(e, dtype=float)
     return n**4 / 32 * (B**2 + (1 - e**2) * A**2 + 4 / (3 * n**2) * J**2)

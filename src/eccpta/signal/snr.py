@@ -14,8 +14,9 @@ import numpy as np
 
 from ..validation import check_source, check_sources
 from .background import PSD_MODES, harmonic_bin
-from .geometry import antenna_patterns
-from .harmonics import bessel_table, bessel_terms, n_max
+from .geometry import antenna_patterns, unit_vector
+from .amplitude import hc2_from_power
+from .harmonics import bessel_table, bessel_terms, n_max, power_from_terms
 from .waveform import polarisation_coefficients
 
 
@@ -90,38 +91,41 @@ def _all_bessel_terms(e, n, source):
     return _BESSEL_MEMO[key]
 
 
-class SourceBatch:
-    """Everything of the SNRs of many sources in one PTA that does not depend on the background.
-
-    The (source, harmonic) pairs that count are flattened into arrays of length n_pairs.
-    Pulsars with identical noise are grouped, so the sum over pulsars costs one term per noise
-    group (one group for an array of white-noise pulsars of one level).
+class HarmonicTerms:
+    """The (source, harmonic) pairs of many sources that count in a PTA of span T and N bins, and
+    their polarisation integrals: everything of the SNRs that depends on neither the pulsars nor
+    the background.
 
     Parameters
     ----------
     sources : pandas.DataFrame or mapping
         Columns :data:`eccpta.validation.SOURCE_KEYS`, shape (m,) each.
-    pta : eccpta.arrays.pta.PTA
+    span : float
+        T [s].
+    n_bins : int
+        Background bins above 1/T (:attr:`eccpta.arrays.pta.PTA.n_bins`).
     subtract_t0, harmonics_below_band, harmonics_above_nyquist, nmax_factor
         Conventions; see the module docstring and config/config.yaml ``signal``.
 
     Attributes
     ----------
-    source, n, f, bins : ndarray, shape (n_pairs,)
-        Source index, harmonic number, frequency n f_k [Hz] and background bin floor(n f_k T)
-        of every pair that counts.
+    source, n, f, bins, hc2 : ndarray, shape (n_pairs,)
+        Source index, harmonic number, frequency n f_k [Hz], background bin floor(n f_k T) and
+        characteristic strain squared h_c,n^2 of every pair that counts.
+    basis : ndarray, shape (3, n_pairs)
+        I_n = F+^2 basis[0] + F+ Fx basis[1] + Fx^2 basis[2] of a pulsar with patterns F+, Fx [s^3].
+    sources : dict of ndarray, shape (m,) each
     """
 
-    def __init__(self, sources, pta, *, subtract_t0=False, harmonics_below_band=False,
+    def __init__(self, sources, span, n_bins, *, subtract_t0=False, harmonics_below_band=False,
                  harmonics_above_nyquist=False, nmax_factor=4.0):
         src = check_sources(sources)
-        self.size = src["zeta"].size
-        self.span, self.cadence = pta.span, pta.cadence
+        self.sources, self.size, self.span = src, src["zeta"].size, span
         counts = np.atleast_1d(n_max(src["e"], nmax_factor)) if self.size else np.zeros(0, int)
         source = np.repeat(np.arange(self.size), counts)
         n = np.arange(source.size) - np.repeat(np.cumsum(counts) - counts, counts) + 1
-        bins = harmonic_bin(n * src["fk"][source], pta.span)
-        keep = harmonic_selection(bins, pta.n_bins, below_band=harmonics_below_band,
+        bins = harmonic_bin(n * src["fk"][source], span)
+        keep = harmonic_selection(bins, n_bins, below_band=harmonics_below_band,
                                   above_nyquist=harmonics_above_nyquist)
         self.source, self.n, self.bins = source[keep], n[keep], bins[keep]
         self.f = self.n * src["fk"][self.source]
@@ -130,14 +134,94 @@ class SourceBatch:
         else:
             A, B, J = (v[keep] for v in _all_bessel_terms(src["e"], n, source))
         pick = {k: v[self.source] for k, v in src.items()}
+        #: h_c,n^2 of every pair (dimensionless; docs/equations.md §5a)
+        self.hc2 = hc2_from_power(pick["zeta"], pick["fk"], pick["inc"], self.n, power_from_terms(self.n, pick["e"], A, B, J), span)
         pp, px, qp, qx = polarisation_coefficients(pick["zeta"], pick["fk"], pick["e"], pick["inc"],
                                                    pick["gamma"], self.n, A, B, J)
         i_plus, i_cross, i_both = harmonic_integrals(
             np.stack([pp, px, pp + px]), np.stack([qp, qx, qp + qx]), self.n * pick["l0"],
-            2 * np.pi * self.f, pta.span, subtract_t0=subtract_t0,
+            2 * np.pi * self.f, span, subtract_t0=subtract_t0,
         )
-        #: I_n = F+^2 basis[0] + F+ Fx basis[1] + Fx^2 basis[2], shape (3, n_pairs) [s^3]
         self.basis = np.stack([i_plus, i_both - i_plus - i_cross, i_cross])
+
+    def subset(self, keep):
+        """The terms of the sources selected by the boolean mask ``keep`` (shape (m,)), renumbered."""
+        return self._subset(keep)[0]
+
+    def _subset(self, keep):
+        """:meth:`subset` and the mask of the pairs kept, shape (n_pairs,)."""
+        keep = np.asarray(keep, dtype=bool)
+        out = object.__new__(type(self))
+        out.sources = {k: v[keep] for k, v in self.sources.items()}
+        out.size, out.span = int(keep.sum()), self.span
+        pairs = keep[self.source]
+        out.source = (np.cumsum(keep) - 1)[self.source[pairs]]
+        out.n, out.bins, out.f, out.hc2 = self.n[pairs], self.bins[pairs], self.f[pairs], self.hc2[pairs]
+        out.basis = self.basis[:, pairs]
+        return out, pairs
+
+    def snr2_bound(self, pta, sh=None, *, n_classes=8):
+        """Upper bound on every source's SNR^2 in ``pta`` that costs O(n_classes) per pair
+        instead of one term per noise group; shape (m,).
+
+        Two bounds: I_n <= lambda_max |F|^2 with lambda_max the larger eigenvalue of the
+        quadratic form ``basis`` and |F|^2 = F+^2 + Fx^2 = (1 + n.p)^2 / 4; and a pulsar's noise
+        >= its white level, taken as the lowest in its class (``n_classes`` classes of equal
+        size in white level, or one per level if there are at most ``n_classes``). ``sh`` (shape (n_pairs,)) is a lower bound on S_h at each pair
+        [s^2/Hz]; None: no background. The bound is raised by 1e-9 (relative) against rounding.
+        """
+        if sh is None:
+            sh = np.zeros(self.n.size)
+        b0, b1, b2 = self.basis
+        lam = (b0 + b2) / 2 + np.sqrt(((b0 - b2) / 2) ** 2 + b1**2 / 4)
+        cos = unit_vector(self.sources["ra"], self.sources["dec"]) @ pta.unit_vectors.T  # (m, n_psr)
+        response = 0.25 * (1 + cos) ** 2
+        white = pta.white_psd
+        levels, level_of = np.unique(white, return_inverse=True)
+        if levels.size <= n_classes:  # e.g. one class for an array of one white level
+            classes = [np.flatnonzero(level_of == k) for k in range(levels.size)]
+        else:
+            classes = np.array_split(np.argsort(white, kind="stable"), n_classes)
+        weights = np.zeros(self.n.size)
+        for members in classes:
+            weights += response[:, members].sum(axis=1)[self.source] / (white[members].min() + sh)
+        return np.bincount(self.source, weights=2 * lam * weights, minlength=self.size) * (1 + 1e-9)
+
+
+class SourceBatch(HarmonicTerms):
+    """Everything of the SNRs of many sources in one PTA that does not depend on the background.
+
+    The (source, harmonic) pairs that count are flattened into arrays of length n_pairs
+    (:class:`HarmonicTerms`). Pulsars with identical noise are grouped, so the sum over pulsars
+    costs one term per noise group (one group for an array of white-noise pulsars of one level).
+
+    Parameters
+    ----------
+    sources : pandas.DataFrame or mapping
+        Columns :data:`eccpta.validation.SOURCE_KEYS`, shape (m,) each.
+    pta : eccpta.arrays.pta.PTA
+    subtract_t0, harmonics_below_band, harmonics_above_nyquist, nmax_factor
+        Conventions; see the module docstring and config/config.yaml ``signal``.
+    """
+
+    def __init__(self, sources, pta, **conventions):
+        super().__init__(sources, pta.span, pta.n_bins, **conventions)
+        self._add_pulsars(pta)
+
+    @classmethod
+    def from_terms(cls, terms, pta):
+        """The batch of precomputed :class:`HarmonicTerms` (made for ``pta``'s span and bins) in ``pta``."""
+        if not np.isclose(terms.span, pta.span):
+            raise ValueError(f"terms made for span {terms.span} s, not this PTA's {pta.span} s")
+        out = object.__new__(cls)
+        out.__dict__.update(terms.__dict__)
+        out._add_pulsars(pta)
+        return out
+
+    def _add_pulsars(self, pta):
+        """Antenna-pattern sums and pulsar noise of each noise group at each pair."""
+        self.cadence = pta.cadence
+        src = self.sources
         fplus, fcross = antenna_patterns(src["ra"], src["dec"], src["psi"], pta.unit_vectors)
         fplus, fcross = np.atleast_2d(fplus), np.atleast_2d(fcross)  # (m, n_psr)
         rep, group = _noise_groups(pta)
@@ -156,14 +240,9 @@ class SourceBatch:
 
     def subset(self, keep):
         """The batch of the sources selected by the boolean mask ``keep`` (shape (m,)), renumbered."""
-        keep = np.asarray(keep, dtype=bool)
-        out = object.__new__(SourceBatch)
-        out.size, out.span, out.cadence = int(keep.sum()), self.span, self.cadence
-        pairs = keep[self.source]
-        out.source = (np.cumsum(keep) - 1)[self.source[pairs]]
-        out.n, out.bins, out.f = self.n[pairs], self.bins[pairs], self.f[pairs]
-        out.basis, out.pattern_sums = self.basis[:, pairs], self.pattern_sums[:, :, pairs]
-        out.group_noise = self.group_noise[:, pairs]
+        out, pairs = self._subset(keep)
+        out.cadence = self.cadence
+        out.pattern_sums, out.group_noise = self.pattern_sums[:, :, pairs], self.group_noise[:, pairs]
         return out
 
     def check_background(self, background):
