@@ -2,15 +2,17 @@
 # resolves all populations of its draws files (every e0) in the MPTA, the SKA and the SKA with
 # white noise only. Rerunning it after a change of thresholds or conventions keeps the draws.
 
-# what the resolve scripts read: seeds and the e0/C grids (population seeds), the signal
-# conventions, the arrays and the resolve settings
+# what the resolve and Fisher scripts read: seeds and the e0/C grids (population seeds), the
+# signal conventions, the arrays and the candidate and SNR thresholds (and the subsample); the h_th
+# and convention studies also their own settings
 _RESOLVE_SECTIONS = {
     "seed": config["seed"],
     "populations": {k: config["populations"][k] for k in ("e0_values", "C_values")},
     "signal": config["signal"],
     "arrays": config["arrays"],
-    "resolve": config["resolve"],
+    "resolve": {k: config["resolve"][k] for k in ("h_threshold", "snr_threshold", "subsample")},
 }
+_STUDY_SECTIONS = {**_RESOLVE_SECTIONS, "resolve": config["resolve"]}
 
 
 # The convention presets resolved: the headline preset (signal.conventions) on every population,
@@ -128,7 +130,7 @@ rule resolve_threshold_study:
     log:
         "results/logs/resolve/threshold_study.log",
     params:
-        sections=_RESOLVE_SECTIONS,
+        sections=_STUDY_SECTIONS,
     script:
         "../scripts/resolve_threshold_study.py"
 
@@ -146,7 +148,7 @@ rule resolve_convention_study:
     log:
         "results/logs/resolve/convention_study.log",
     params:
-        sections=_RESOLVE_SECTIONS,
+        sections=_STUDY_SECTIONS,
     script:
         "../scripts/resolve_convention_study.py"
 
