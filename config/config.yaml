@@ -1,6 +1,9 @@
 # eccpta configuration reproducing Truant et al. (the paper). Every key is documented here and
 # in workflow/schemas/*.schema.yaml (the schemas are authoritative and fill in defaults).
 
+# Directory of every output of this config (config/quick.yaml writes to results/quick/).
+results_dir: results
+
 # Base seed. Every random draw comes from numpy.random.SeedSequence([seed, ...ids]) keyed by
 # what it draws (pool, array draw, population), so results never depend on job order.
 seed: 20240917
@@ -53,12 +56,13 @@ arrays:
     n_gain: 31
     ks_tolerance: 0.15       # accepted KS distance to the known-MSP catalogue (|b|, log DM)
   curves:
+    n_psr: null              # pulsars of the SKA draw whose curves are computed; null = ska.n_psr
     n_freq: 300              # hasasia frequencies, log-spaced from f_min_factor/T to 1/(2 dt)
     f_min_factor: 0.2
   fig2:
     curve: gwb               # gwb (GWBSensitivityCurve) or det (DeterSensitivityCurve)
-    # rms background h_c of the populations per e0 overlaid (rule population_summary); null = none
-    background: results/populations/summary/mean_background.h5
+    # overlay the rms background h_c of this run's populations per e0 (rule population_summary)
+    background: true
 
 # MBHB population-model library (paper Sect. 4.1; docs/population_models.md).
 population_models:
@@ -109,8 +113,9 @@ populations:
   models: null
   # The models are split into this many chunks; one job per (chunk, e0, C) holds all draws.
   n_model_chunks: 9
-  # The population-model table (output of rule population_models).
-  models_csv: results/model_library/models.csv
+  # The population-model table: null = <results_dir>/model_library/models.csv (rule
+  # population_models); a path reuses a library built elsewhere.
+  models_csv: null
   # Redshift cells on [0, population_models.z_max] and sub-nodes of the volume factor per cell.
   n_z: 26
   n_z_sub: 16

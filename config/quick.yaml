@@ -2,6 +2,9 @@
 #   snakemake --cores 2 <targets> --configfile=config/quick.yaml
 # Only coarser grids and smaller samples; every section keeps the paper's logic.
 
+# Its own result tree: a quick look never overwrites the full run's results/.
+results_dir: results/quick
+
 # Population-model library: coarser grids (the selection logic still runs on all candidates).
 population_models:
   n_z: 26                 # dz = 0.05
@@ -11,10 +14,9 @@ population_models:
   n_bulge_fraction_nodes: 4
 
 # Arrays: a small SKA pool and comparison population, few hasasia frequencies, a 40-pulsar SKA
-# draw for the curves (the logic is that of the full run).
+# draw for the curves (the logic is that of the full run); the populations are resolved with
+# the paper's 200-pulsar SKA.
 arrays:
-  ska:
-    n_psr: 40               # pulsars of the SKA draw whose curves are computed
   ska_pool:
     size: 5000              # SKA-detectable pulsars in the pool
     chunk: 20000
@@ -22,6 +24,7 @@ arrays:
     n_sim: 200000           # MSPs simulated for the catalogue-like survey
     n_gain: 16
   curves:
+    n_psr: 40               # pulsars of the SKA draw whose curves are computed (hasasia's cost)
     n_freq: 40              # hasasia frequencies
 
 # Populations: three models, e0 in {0, 0.5, 0.9}, one C, two draws, coarser cells.

@@ -71,8 +71,9 @@ def cross_key_errors(config):
     if int(pop["n_model_chunks"]) > n_used:
         errors.append(f"populations.n_model_chunks = {pop['n_model_chunks']} exceeds the {n_used} models used")
     ska, pool = arr["ska"], arr["ska_pool"]
-    if int(ska["n_psr"]) > int(pool["size"]):
-        errors.append(f"arrays.ska.n_psr = {ska['n_psr']} exceeds the pool, arrays.ska_pool.size = {pool['size']}")
+    for key, n_psr in (("arrays.ska.n_psr", ska["n_psr"]), ("arrays.curves.n_psr", arr["curves"].get("n_psr"))):
+        if n_psr is not None and int(n_psr) > int(pool["size"]):
+            errors.append(f"{key} = {n_psr} exceeds the pool, arrays.ska_pool.size = {pool['size']}")
     if not float(ska["red_log10_A_min"]) < float(ska["red_log10_A_max"]):
         errors.append(f"arrays.ska.red_log10_A_min = {ska['red_log10_A_min']} must be < "
                       f"arrays.ska.red_log10_A_max = {ska['red_log10_A_max']}")

@@ -36,6 +36,8 @@ __all__ = [
 
 #: base seed of config/config.yaml
 SEED = 20240917
+#: default directory of every output of a run (config key ``results_dir``)
+RESULTS_DIR = "results"
 
 #: the convention presets: the two switches that separate the paper's printed procedure from the
 #: physics of docs/equations.md (§2b, §6). ``paper``: the residual minus s(t0), harmonics below 1/T
@@ -90,7 +92,7 @@ POPULATIONS_DEFAULTS = {
     "n_draws": 10,
     "models": None,
     "n_model_chunks": 9,
-    "models_csv": "results/model_library/models.csv",
+    "models_csv": None,
     "n_z": 26,
     "n_z_sub": 16,
     "log10_m_min": 9.0,
@@ -219,6 +221,14 @@ def population_models_settings(config=None) -> dict:
     return cfg
 
 
+def results_models_csv(config=None) -> str:
+    """The population-model table of a full config: ``populations.models_csv``, or when that is
+    null the one rule population_models writes, ``<results_dir>/model_library/models.csv``."""
+    config = config or {}
+    path = (config.get("populations") or {}).get("models_csv")
+    return str(path) if path is not None else f"{config.get('results_dir', RESULTS_DIR).rstrip('/')}/model_library/models.csv"
+
+
 def populations_settings(config=None) -> dict:
     """The ``populations`` section (orbital evolution and Monte-Carlo draws) with defaults;
     ``config`` is the section or a full config."""
@@ -289,7 +299,7 @@ def draw_settings(config=None) -> dict:
         raise ValueError("seed must be >= 0")
     return {
         "seed": seed,
-        "populations": populations_settings(config.get("populations")),
+        "populations": {**populations_settings(config.get("populations")), "models_csv": results_models_csv(config)},
         "population_models": population_models_settings(config.get("population_models")),
         "signal": {k: signal[k] for k in ("nmax_factor", "threshold_definition")},
         "arrays": array_timing(config),

@@ -6,11 +6,11 @@
 rule arrays_ska_pool:
     """Pool of SKA-detectable simulated MSPs (seeded chunks; eccpta.arrays.msp_population.build_pool)."""
     output:
-        pool="results/arrays/ska_pool.h5",
+        pool=RESULTS + "/arrays/ska_pool.h5",
     log:
-        "results/logs/arrays/ska_pool.log",
+        RESULTS + "/logs/arrays/ska_pool.log",
     benchmark:
-        "results/benchmarks/arrays/ska_pool.tsv"
+        RESULTS + "/benchmarks/arrays/ska_pool.tsv"
     params:
         seed=config["seed"],
         arrays={"ska_pool": config["arrays"]["ska_pool"]},
@@ -23,13 +23,13 @@ rule arrays_catalogue_comparison:
     input:
         pool=rules.arrays_ska_pool.output.pool,
     output:
-        json="results/arrays/catalogue_comparison.json",
-        png="results/arrays/fig_catalogue_comparison.png",
-        pdf="results/arrays/fig_catalogue_comparison.pdf",
+        json=RESULTS + "/arrays/catalogue_comparison.json",
+        png=RESULTS + "/arrays/fig_catalogue_comparison.png",
+        pdf=RESULTS + "/arrays/fig_catalogue_comparison.pdf",
     log:
-        "results/logs/arrays/catalogue_comparison.log",
+        RESULTS + "/logs/arrays/catalogue_comparison.log",
     benchmark:
-        "results/benchmarks/arrays/catalogue_comparison.tsv"
+        RESULTS + "/benchmarks/arrays/catalogue_comparison.tsv"
     params:
         seed=config["seed"],
         arrays={"comparison": config["arrays"]["comparison"]},
@@ -43,11 +43,11 @@ rule arrays_sensitivity:
         # the SKA draw needs the pool; the MPTA needs only the shipped table
         pool=lambda wc: rules.arrays_ska_pool.output.pool if wc.array == "ska" else [],
     output:
-        h5="results/arrays/sensitivity_{array}.h5",
+        h5=RESULTS + "/arrays/sensitivity_{array}.h5",
     log:
-        "results/logs/arrays/sensitivity_{array}.log",
+        RESULTS + "/logs/arrays/sensitivity_{array}.log",
     benchmark:
-        "results/benchmarks/arrays/sensitivity_{array}.tsv"
+        RESULTS + "/benchmarks/arrays/sensitivity_{array}.tsv"
     wildcard_constraints:
         array="mpta|ska",
     params:
@@ -63,10 +63,10 @@ rule arrays_fig1:
     input:
         pool=rules.arrays_ska_pool.output.pool,
     output:
-        png=report("results/arrays/fig1_sky.png", caption="../report/fig1.rst", category="Arrays"),
-        pdf="results/arrays/fig1_sky.pdf",
+        png=report(RESULTS + "/arrays/fig1_sky.png", caption="../report/fig1.rst", category="Arrays"),
+        pdf=RESULTS + "/arrays/fig1_sky.pdf",
     log:
-        "results/logs/arrays/fig1.log",
+        RESULTS + "/logs/arrays/fig1.log",
     script:
         "../scripts/arrays_fig1.py"
 
@@ -74,15 +74,15 @@ rule arrays_fig1:
 rule arrays_fig2:
     """Fig. 2: sensitivity curves with 1/T lines (+ the mean background when configured)."""
     input:
-        mpta="results/arrays/sensitivity_mpta.h5",
-        ska="results/arrays/sensitivity_ska.h5",
-        # optional mean background per e0 (population workflow); none until configured
-        background=lambda wc: config["arrays"]["fig2"]["background"] or [],
+        mpta=RESULTS + "/arrays/sensitivity_mpta.h5",
+        ska=RESULTS + "/arrays/sensitivity_ska.h5",
+        # the mean background per e0 of the populations (arrays.fig2.background)
+        background=[RESULTS + "/populations/summary/mean_background.h5"] if config["arrays"]["fig2"]["background"] else [],
     output:
-        png=report("results/arrays/fig2_sensitivity.png", caption="../report/fig2.rst", category="Arrays"),
-        pdf="results/arrays/fig2_sensitivity.pdf",
+        png=report(RESULTS + "/arrays/fig2_sensitivity.png", caption="../report/fig2.rst", category="Arrays"),
+        pdf=RESULTS + "/arrays/fig2_sensitivity.pdf",
     log:
-        "results/logs/arrays/fig2.log",
+        RESULTS + "/logs/arrays/fig2.log",
     params:
         arrays={"fig2": config["arrays"]["fig2"]},
     script:
@@ -94,8 +94,8 @@ ALL_TARGETS.extend(
         rules.arrays_ska_pool.output.pool,
         rules.arrays_catalogue_comparison.output.json,
         rules.arrays_catalogue_comparison.output.png,
-        "results/arrays/sensitivity_mpta.h5",
-        "results/arrays/sensitivity_ska.h5",
+        RESULTS + "/arrays/sensitivity_mpta.h5",
+        RESULTS + "/arrays/sensitivity_ska.h5",
         rules.arrays_fig1.output.png,
         rules.arrays_fig2.output.png,
     ]

@@ -6,7 +6,7 @@ from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
 from eccpta.config_checks import cross_key_errors, unknown_keys
-from eccpta.settings import population_models_settings, resolve_settings, signal_settings
+from eccpta.settings import population_models_settings, resolve_settings, results_models_csv, signal_settings
 
 # The top-level schema lists the sections (no unknown keys allowed); each section has its own
 # schema, workflow/schemas/<section>.schema.yaml, which also fills in the defaults.
@@ -40,3 +40,7 @@ for _section, _check in (("signal", signal_settings), ("population_models", popu
 _cross = cross_key_errors(config)
 if _cross:
     raise WorkflowError("Invalid config (constraints across keys):\n  " + "\n  ".join(_cross))
+
+# Every output lies under results_dir; the model table defaults to the one built there.
+RESULTS = config["results_dir"].rstrip("/")
+config["populations"]["models_csv"] = results_models_csv(config)

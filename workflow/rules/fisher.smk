@@ -6,13 +6,13 @@
 rule fisher_chunk:
     input:
         draws=lambda wc: [
-            f"results/populations/draws/chunk~{wc.pchunk}_C~{wc.C}_e0~{e}.h5" for e in _E0
+            f"{RESULTS}/populations/draws/chunk~{wc.pchunk}_C~{wc.C}_e0~{e}.h5" for e in _E0
         ],
         pool=rules.arrays_ska_pool.output.pool,
     output:
-        csv="results/fisher/{conventions}/fisher_chunk~{pchunk}_C~{C}.csv",
+        csv=RESULTS + "/fisher/{conventions}/fisher_chunk~{pchunk}_C~{C}.csv",
     log:
-        "results/logs/fisher/{conventions}/chunk~{pchunk}_C~{C}.log",
+        RESULTS + "/logs/fisher/{conventions}/chunk~{pchunk}_C~{C}.log",
     params:
         sections=_RESOLVE_SECTIONS,
     script:
@@ -25,16 +25,16 @@ _FISHER_FIGURES = {"ska": "fig08_fisher_ska", "mpta": "figA1_fisher_mpta"}
 rule fisher_figures:
     input:
         csv=lambda wc: [
-            f"results/fisher/{wc.conventions}/fisher_chunk~{k}_C~{c}.csv"
+            f"{RESULTS}/fisher/{wc.conventions}/fisher_chunk~{k}_C~{c}.csv"
             for k in range(len(_POP_CHUNKS))
             for c in _CN
         ],
     output:
-        table="results/fisher/{conventions}/{figure}_medians.csv",
-        png=report("results/figures/{conventions}/{figure}.png", caption="../report/fisher.rst", category="Parameter estimation"),
-        pdf="results/figures/{conventions}/{figure}.pdf",
+        table=RESULTS + "/fisher/{conventions}/{figure}_medians.csv",
+        png=report(RESULTS + "/figures/{conventions}/{figure}.png", caption="../report/fisher.rst", category="Parameter estimation"),
+        pdf=RESULTS + "/figures/{conventions}/{figure}.pdf",
     log:
-        "results/logs/fisher/{conventions}/{figure}.log",
+        RESULTS + "/logs/fisher/{conventions}/{figure}.log",
     wildcard_constraints:
         figure="fig08_fisher_ska|figA1_fisher_mpta",
     params:
@@ -45,5 +45,5 @@ rule fisher_figures:
 
 
 ALL_TARGETS.extend(
-    expand("results/figures/{conventions}/{figure}.png", conventions=_PRESETS, figure=_FISHER_FIGURES.values())
+    expand(RESULTS + "/figures/{conventions}/{figure}.png", conventions=_PRESETS, figure=_FISHER_FIGURES.values())
 )

@@ -5,11 +5,11 @@
 
 rule population_models:
     output:
-        candidates="results/model_library/candidates.csv",
-        models="results/model_library/models.csv",
-        provenance="results/model_library/models.provenance.json",
+        candidates=RESULTS + "/model_library/candidates.csv",
+        models=RESULTS + "/model_library/models.csv",
+        provenance=RESULTS + "/model_library/models.provenance.json",
     log:
-        "results/logs/population_models.log",
+        RESULTS + "/logs/population_models.log",
     params:
         section=config["population_models"],
     script:

@@ -35,9 +35,9 @@ wildcard_constraints:
 
 rule population_tracks:
     output:
-        "results/populations/tracks/C~{C}_e0~{e0}.h5",
+        RESULTS + "/populations/tracks/C~{C}_e0~{e0}.h5",
     log:
-        "results/logs/populations/tracks_C~{C}_e0~{e0}.log",
+        RESULTS + "/logs/populations/tracks_C~{C}_e0~{e0}.log",
     params:
         C=lambda wc: _CN[wc.C],
         e0=lambda wc: _E0[wc.e0],
@@ -50,9 +50,9 @@ rule population_density:
     input:
         models=config["populations"]["models_csv"],
     output:
-        "results/populations/density/chunk~{pchunk}.h5",
+        RESULTS + "/populations/density/chunk~{pchunk}.h5",
     log:
-        "results/logs/populations/density_chunk~{pchunk}.log",
+        RESULTS + "/logs/populations/density_chunk~{pchunk}.log",
     params:
         models=lambda wc: _POP_CHUNKS[int(wc.pchunk)],
         sections={k: config[k] for k in ("populations", "population_models")},
@@ -62,13 +62,13 @@ rule population_density:
 
 rule population_draws:
     input:
-        density="results/populations/density/chunk~{pchunk}.h5",
-        tracks="results/populations/tracks/C~{C}_e0~{e0}.h5",
+        density=RESULTS + "/populations/density/chunk~{pchunk}.h5",
+        tracks=RESULTS + "/populations/tracks/C~{C}_e0~{e0}.h5",
     output:
-        h5="results/populations/draws/chunk~{pchunk}_C~{C}_e0~{e0}.h5",
-        csv="results/populations/draws/chunk~{pchunk}_C~{C}_e0~{e0}.csv",
+        h5=RESULTS + "/populations/draws/chunk~{pchunk}_C~{C}_e0~{e0}.h5",
+        csv=RESULTS + "/populations/draws/chunk~{pchunk}_C~{C}_e0~{e0}.csv",
     log:
-        "results/logs/populations/draws_chunk~{pchunk}_C~{C}_e0~{e0}.log",
+        RESULTS + "/logs/populations/draws_chunk~{pchunk}_C~{C}_e0~{e0}.log",
     params:
         C=lambda wc: _CN[wc.C],
         e0=lambda wc: _E0[wc.e0],
@@ -85,21 +85,21 @@ _DRAW_JOBS = [
 rule population_summary:
     input:
         h5=[
-            f"results/populations/draws/chunk~{k}_C~{c}_e0~{e}.h5"
+            f"{RESULTS}/populations/draws/chunk~{k}_C~{c}_e0~{e}.h5"
             for k, c, e in _DRAW_JOBS
         ],
         csv=[
-            f"results/populations/draws/chunk~{k}_C~{c}_e0~{e}.csv"
+            f"{RESULTS}/populations/draws/chunk~{k}_C~{c}_e0~{e}.csv"
             for k, c, e in _DRAW_JOBS
         ],
     output:
-        distributions="results/populations/summary/distributions.csv",
-        populations="results/populations/summary/populations.csv",
-        a_yr="results/populations/summary/a_yr.csv",
-        background="results/populations/summary/mean_background.h5",
-        provenance="results/populations/summary/summary.json",
+        distributions=RESULTS + "/populations/summary/distributions.csv",
+        populations=RESULTS + "/populations/summary/populations.csv",
+        a_yr=RESULTS + "/populations/summary/a_yr.csv",
+        background=RESULTS + "/populations/summary/mean_background.h5",
+        provenance=RESULTS + "/populations/summary/summary.json",
     log:
-        "results/logs/populations/summary.log",
+        RESULTS + "/logs/populations/summary.log",
     script:
         "../scripts/populations_summary.py"
 

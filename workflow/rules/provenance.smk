@@ -3,9 +3,9 @@
 
 rule provenance:
     output:
-        "results/provenance.json",
+        RESULTS + "/provenance.json",
     log:
-        "results/logs/provenance.log",
+        RESULTS + "/logs/provenance.log",
     params:
         config=config,
     script:

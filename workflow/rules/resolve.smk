@@ -29,14 +29,14 @@ wildcard_constraints:
 rule resolve_chunk:
     input:
         draws=lambda wc: [
-            f"results/populations/draws/chunk~{wc.pchunk}_C~{wc.C}_e0~{e}.h5" for e in _E0
+            f"{RESULTS}/populations/draws/chunk~{wc.pchunk}_C~{wc.C}_e0~{e}.h5" for e in _E0
         ],
         pool=rules.arrays_ska_pool.output.pool,
     output:
-        h5="results/resolve/{conventions}/chunk~{pchunk}_C~{C}.h5",
-        csv="results/resolve/{conventions}/nres_chunk~{pchunk}_C~{C}.csv",
+        h5=RESULTS + "/resolve/{conventions}/chunk~{pchunk}_C~{C}.h5",
+        csv=RESULTS + "/resolve/{conventions}/nres_chunk~{pchunk}_C~{C}.csv",
     log:
-        "results/logs/resolve/{conventions}/chunk~{pchunk}_C~{C}.log",
+        RESULTS + "/logs/resolve/{conventions}/chunk~{pchunk}_C~{C}.log",
     params:
         sections=_RESOLVE_SECTIONS,
         # the headline preset: every population (or resolve.draws); the others: the subsample
@@ -48,15 +48,15 @@ rule resolve_chunk:
 rule resolve_summary:
     input:
         csv=lambda wc: [
-            f"results/resolve/{wc.conventions}/nres_chunk~{k}_C~{c}.csv"
+            f"{RESULTS}/resolve/{wc.conventions}/nres_chunk~{k}_C~{c}.csv"
             for k in range(len(_POP_CHUNKS))
             for c in _CN
         ],
     output:
-        nres="results/resolve/{conventions}/nres.csv",
-        summary="results/resolve/{conventions}/nres_summary.csv",
+        nres=RESULTS + "/resolve/{conventions}/nres.csv",
+        summary=RESULTS + "/resolve/{conventions}/nres_summary.csv",
     log:
-        "results/logs/resolve/{conventions}/summary.log",
+        RESULTS + "/logs/resolve/{conventions}/summary.log",
     script:
         "../scripts/resolve_summary.py"
 
@@ -65,13 +65,13 @@ rule resolve_presets:
     """N_res per array and e0 in every preset, on all populations and on the subsample, beside
     the paper (table and the N_res-vs-e0 figure)."""
     input:
-        nres=expand("results/resolve/{conventions}/nres.csv", conventions=_PRESETS),
+        nres=expand(RESULTS + "/resolve/{conventions}/nres.csv", conventions=_PRESETS),
     output:
-        table="results/resolve/nres_presets.csv",
-        png=report("results/resolve/nres_vs_e0.png", caption="../report/nres_vs_e0.rst", category="Resolved sources"),
-        pdf="results/resolve/nres_vs_e0.pdf",
+        table=RESULTS + "/resolve/nres_presets.csv",
+        png=report(RESULTS + "/resolve/nres_vs_e0.png", caption="../report/nres_vs_e0.rst", category="Resolved sources"),
+        pdf=RESULTS + "/resolve/nres_vs_e0.pdf",
     log:
-        "results/logs/resolve/presets.log",
+        RESULTS + "/logs/resolve/presets.log",
     params:
         presets=_PRESETS,
         subsample_draws=config["resolve"]["subsample"]["draws"],
@@ -82,17 +82,17 @@ rule resolve_presets:
 rule resolve_e0_decomposition:
     """Candidates and resolved sources per population in bins of f_k and Mc (the e0 trend)."""
     input:
-        draws=[f"results/populations/draws/chunk~{k}_C~{c}_e0~{e}.h5" for k, c, e in _DRAW_JOBS],
+        draws=[f"{RESULTS}/populations/draws/chunk~{k}_C~{c}_e0~{e}.h5" for k, c, e in _DRAW_JOBS],
         resolved=[
-            f"results/resolve/{p}/chunk~{k}_C~{c}.h5"
+            f"{RESULTS}/resolve/{p}/chunk~{k}_C~{c}.h5"
             for p in _PRESETS
             for k in range(len(_POP_CHUNKS))
             for c in _CN
         ],
     output:
-        table="results/resolve/e0_decomposition.csv",
+        table=RESULTS + "/resolve/e0_decomposition.csv",
     log:
-        "results/logs/resolve/e0_decomposition.log",
+        RESULTS + "/logs/resolve/e0_decomposition.log",
     params:
         presets=_PRESETS,
         h_threshold=config["resolve"]["h_threshold"],
@@ -103,14 +103,14 @@ rule resolve_e0_decomposition:
 
 ALL_TARGETS.extend(
     [rules.resolve_e0_decomposition.output.table]
-    + expand("results/resolve/{conventions}/nres_summary.csv", conventions=_PRESETS)
+    + expand(RESULTS + "/resolve/{conventions}/nres_summary.csv", conventions=_PRESETS)
     + [rules.resolve_presets.output.table, rules.resolve_presets.output.png]
 )
 
 
 # The h_th study (paper Fig. 3) on the deep-stored populations, and the convention study.
 _DEEP_DRAWS = [
-    f"results/populations/draws/chunk~{k}_C~{_label(c)}_e0~{_label(e)}.h5"
+    f"{RESULTS}/populations/draws/chunk~{k}_C~{_label(c)}_e0~{_label(e)}.h5"
     for k in range(len(_POP_CHUNKS))
     for c in config["populations"]["deep_C_values"]
     for e in config["populations"]["deep_e0_values"]
@@ -123,12 +123,12 @@ rule resolve_threshold_study:
         draws=_DEEP_DRAWS,
         pool=rules.arrays_ska_pool.output.pool,
     output:
-        table="results/resolve/threshold_study.csv",
-        summary="results/resolve/threshold_summary.csv",
-        png=report("results/resolve/fig3_threshold.png", caption="../report/fig3.rst", category="Resolved sources"),
-        pdf="results/resolve/fig3_threshold.pdf",
+        table=RESULTS + "/resolve/threshold_study.csv",
+        summary=RESULTS + "/resolve/threshold_summary.csv",
+        png=report(RESULTS + "/resolve/fig3_threshold.png", caption="../report/fig3.rst", category="Resolved sources"),
+        pdf=RESULTS + "/resolve/fig3_threshold.pdf",
     log:
-        "results/logs/resolve/threshold_study.log",
+        RESULTS + "/logs/resolve/threshold_study.log",
     params:
         sections=_STUDY_SECTIONS,
     script:
@@ -138,15 +138,15 @@ rule resolve_threshold_study:
 rule resolve_convention_study:
     input:
         draws=[
-            f"results/populations/draws/chunk~{k}_C~{c}_e0~{e}.h5"
+            f"{RESULTS}/populations/draws/chunk~{k}_C~{c}_e0~{e}.h5"
             for k, c, e in _DRAW_JOBS
         ],
         pool=rules.arrays_ska_pool.output.pool,
     output:
-        table="results/resolve/convention_study.csv",
-        summary="results/resolve/convention_summary.csv",
+        table=RESULTS + "/resolve/convention_study.csv",
+        summary=RESULTS + "/resolve/convention_summary.csv",
     log:
-        "results/logs/resolve/convention_study.log",
+        RESULTS + "/logs/resolve/convention_study.log",
     params:
         sections=_STUDY_SECTIONS,
     script:

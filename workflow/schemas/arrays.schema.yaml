@@ -140,6 +140,11 @@ properties:
     additionalProperties: false
     default: {}
     properties:
+      n_psr:
+        type: [integer, "null"]
+        minimum: 1
+        default: null
+        description: Pulsars of the SKA draw whose curves are computed; null = arrays.ska.n_psr.
       n_freq:
         type: integer
         minimum: 2
@@ -161,9 +166,9 @@ properties:
         default: gwb
         description: Curve shown, hasasia GWBSensitivityCurve (gwb) or DeterSensitivityCurve (det).
       background:
-        type: [string, "null"]
-        default: results/populations/summary/mean_background.h5
+        type: boolean
+        default: true
         description: >
-          Mean background of the populations (rule population_summary; the rms h_c over
-          populations per e0, SKA bins) to overlay; null = curves only.
+          Overlay the mean background of this run's populations (rule population_summary; the
+          rms h_c over populations per e0, SKA bins); false = curves only.
 required: []

@@ -5,6 +5,12 @@ description: >
 type: object
 additionalProperties: false
 properties:
+  results_dir:
+    type: string
+    minLength: 1
+    pattern: "^[^{}]*$"
+    default: results
+    description: Directory of every output of the run (a quick look does not overwrite a full run).
   seed:
     type: integer
     minimum: 0

@@ -36,9 +36,11 @@ properties:
     default: 9
     description: Number of model chunks; one job per (model chunk, e0, C) draws all its populations.
   models_csv:
-    type: string
-    default: results/model_library/models.csv
-    description: The population-model table written by rule population_models.
+    type: [string, "null"]
+    default: null
+    description: >
+      The population-model table; null = the one rule population_models writes,
+      <results_dir>/model_library/models.csv. A path reuses a library built elsewhere.
   n_z:
     type: integer
     minimum: 1

@@ -20,6 +20,8 @@ if name == "mpta":
     extra = {"white_noise": cfg["mpta"]["white_noise"]}
 else:
     s = cfg["ska"]
+    if cfg["curves"].get("n_psr") is not None:  # a smaller draw for the curves alone
+        cfg = {**cfg, "ska": {**s, "n_psr": cfg["curves"]["n_psr"]}}
     pta = array_from_config("ska", cfg, seed=[sm.params.seed, s["curve_draw"]], pool=sm.input.pool)
     rel = red_noise_relation(gamma_min=s["red_fit_gamma_min"])
     extra = {"curve_draw": s["curve_draw"], "red_relation": json.dumps({k: rel[k] for k in ("slope", "intercept", "n", "rms")})}

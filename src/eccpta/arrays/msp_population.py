@@ -385,9 +385,11 @@ class MSPPool:
         """Write the pool (one dataset per column; meta and provenance as JSON attributes)."""
         import h5py
 
+        from ..checksums import create_dataset
+
         with h5py.File(path, "w", track_order=True) as f:
             for c in POOL_COLUMNS:
-                f.create_dataset(c, data=self.columns[c])
+                create_dataset(f, c, self.columns[c])
             f.attrs["meta"] = json.dumps(self.meta, sort_keys=True)
             if provenance is not None:
                 f.attrs["provenance"] = json.dumps(provenance, sort_keys=True, default=str)
@@ -395,10 +397,10 @@ class MSPPool:
     @classmethod
     def from_hdf5(cls, path):
         """Read a pool written by :meth:`to_hdf5`."""
-        import h5py
+        from ..checksums import open_hdf5, read_dataset
 
-        with h5py.File(path, "r") as f:
-            cols = {c: f[c][()] for c in POOL_COLUMNS}
+        with open_hdf5(path) as f:
+            cols = {c: read_dataset(f, c) for c in POOL_COLUMNS}
             meta = json.loads(f.attrs["meta"])
         return cls(cols, meta)
 

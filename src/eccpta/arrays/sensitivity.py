@@ -141,12 +141,14 @@ def write_curves(path, curves, provenance=None, **attrs):
     """Write :func:`array_curves` output to HDF5 (datasets freqs, {white,red}/{hc,seff}_{gwb,det})."""
     import h5py
 
+    from ..checksums import create_dataset
+
     with h5py.File(path, "w", track_order=True) as f:
-        f.create_dataset("freqs", data=curves["freqs"])
+        create_dataset(f, "freqs", curves["freqs"])
         for kind in ("white", "red"):
             g = f.create_group(kind)
             for key in ("hc_gwb", "seff_gwb", "hc_det", "seff_det"):
-                g.create_dataset(key, data=curves[kind][key])
+                create_dataset(g, key, curves[kind][key])
             g.attrs["seconds"] = curves[kind]["seconds"]
         f.attrs["span_s"] = curves["span_s"]
         f.attrs["span_yr"] = curves["span_s"] / YR
@@ -161,10 +163,10 @@ def write_curves(path, curves, provenance=None, **attrs):
 
 def read_curves(path):
     """Read a curve file written by :func:`write_curves` into nested dicts."""
-    import h5py
+    from ..checksums import open_hdf5, read_dataset
 
-    with h5py.File(path, "r") as f:
-        out = {"freqs": f["freqs"][()], "attrs": {k: f.attrs[k] for k in f.attrs}}
+    with open_hdf5(path) as f:
+        out = {"freqs": read_dataset(f, "freqs"), "attrs": {k: f.attrs[k] for k in f.attrs}}
         for kind in ("white", "red"):
-            out[kind] = {k: f[kind][k][()] for k in f[kind]}
+            out[kind] = {k: read_dataset(f[kind], k) for k in f[kind]}
     return out

@@ -61,7 +61,7 @@ def load_models(study) -> pd.DataFrame:
     path = Path(study["populations"]["models_csv"])
     if not path.exists():
         raise ValueError(f"populations.models_csv {str(path)!r} does not exist; build it with "
-                         "`snakemake --cores 2 results/model_library/models.csv`")
+                         f"`snakemake --cores 2 {path}`")
     models = pd.read_csv(path, index_col="model_id")
     if "density_scale" not in models:
         models["density_scale"] = 1.0

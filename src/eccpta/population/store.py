@@ -1,7 +1,8 @@
 """The population step's HDF5 files: the one module that knows their layouts.
 
-Every file is written atomically (:func:`eccpta.provenance.atomic_output`) and carries its
-provenance record as the root attribute ``provenance`` (JSON).
+Every file is written atomically (:func:`eccpta.provenance.atomic_output`), carries its
+provenance record as the root attribute ``provenance`` (JSON), and every dataset carries its
+checksum, verified when it is read (:mod:`eccpta.checksums`).
 
 * tracks (rule population_tracks): datasets ``ln_f``, ``e``, ``residence`` (:class:`Tracks`).
 * densities (rule population_density): ``density`` (n_models, n_z, n_m, n_q), ``model``,
@@ -25,6 +26,7 @@ import h5py
 import numpy as np
 import pandas as pd
 
+from ..checksums import CorruptFileError, create_dataset, open_hdf5, read_dataset
 from ..provenance import atomic_output
 from ..signal.background import Background, n_bins
 from .evolution import Tracks
@@ -67,7 +69,7 @@ def save_arrays(path, attrs=None, **arrays):
             for k, v in (attrs or {}).items():
                 h5.attrs[k] = v
             for k, v in arrays.items():
-                h5.create_dataset(k, data=v)
+                create_dataset(h5, k, v)
 
 
 def save_tracks(path, tracks: Tracks, attrs=None):
@@ -77,8 +79,8 @@ def save_tracks(path, tracks: Tracks, attrs=None):
 
 def load_tracks(path) -> Tracks:
     """Tracks saved by :func:`save_tracks`."""
-    with h5py.File(path, "r") as h5:
-        return Tracks(ln_f=h5["ln_f"][()], e=h5["e"][()], residence=h5["residence"][()])
+    with open_hdf5(path) as h5:
+        return Tracks(ln_f=read_dataset(h5, "ln_f"), e=read_dataset(h5, "e"), residence=read_dataset(h5, "residence"))
 
 
 def save_densities(path, model_ids, model_keys, densities, attrs=None):
@@ -89,8 +91,9 @@ def save_densities(path, model_ids, model_keys, densities, attrs=None):
 
 def read_densities(path):
     """Model ids, model keys and densities (n_models, n_z, n_m, n_q) [Mpc^-3] of a density file."""
-    with h5py.File(path, "r") as h5:
-        return ([int(i) for i in h5["model"][()]], [k.decode() for k in h5["model_key"][()]], h5["density"][()])
+    with open_hdf5(path) as h5:
+        return ([int(i) for i in read_dataset(h5, "model")], [k.decode() for k in read_dataset(h5, "model_key")],
+                read_dataset(h5, "density"))
 
 
 def write_draws(path, *, e0, C, model_ids, table, binaries, e_hist, e_hist_edges, backgrounds, arrays,
@@ -126,22 +129,22 @@ def write_draws(path, *, e0, C, model_ids, table, binaries, e_hist, e_hist_edges
             h5.attrs["e0"] = float(e0)
             h5.attrs["C"] = float(C)
             h5.attrs["models"] = np.asarray(model_ids, dtype=np.int64)
-            h5.create_dataset("populations", data=records)
-            h5.create_dataset("binaries", data=np.concatenate(binaries) if binaries else np.empty(0, BINARY_DTYPE))
-            h5.create_dataset("e_hist_edges", data=edges)
-            h5.create_dataset("e_hist", data=np.asarray(e_hist, dtype=float).reshape(-1, edges.size - 1))
+            create_dataset(h5, "populations", records)
+            create_dataset(h5, "binaries", np.concatenate(binaries) if binaries else np.empty(0, BINARY_DTYPE))
+            create_dataset(h5, "e_hist_edges", edges)
+            create_dataset(h5, "e_hist", np.asarray(e_hist, dtype=float).reshape(-1, edges.size - 1))
             for name, a in arrays.items():
                 grp = h5.create_group(f"bg/{name}")
                 grp.attrs["span"] = a["span"]
                 grp.attrs["cadence"] = a["cadence"]
                 size = n_bins(a["span"], a["cadence"]) + 1
-                grp.create_dataset("f_centres", data=(np.arange(size) + 0.5) / a["span"])
-                grp.create_dataset("hc2", data=np.asarray(backgrounds[name][0]).reshape(-1, size))
-                grp.create_dataset("sh_vp", data=np.asarray(backgrounds[name][1]).reshape(-1, size))
+                create_dataset(grp, "f_centres", (np.arange(size) + 0.5) / a["span"])
+                create_dataset(grp, "hc2", np.asarray(backgrounds[name][0]).reshape(-1, size))
+                create_dataset(grp, "sh_vp", np.asarray(backgrounds[name][1]).reshape(-1, size))
 
 
 class DrawsFile:
-    """A draws chunk file (:func:`write_draws`), read on demand.
+    """A draws chunk file (:func:`write_draws`), read and verified against its checksums at once.
 
     Attributes
     ----------
@@ -153,38 +156,41 @@ class DrawsFile:
 
     def __init__(self, path):
         self.path = str(path)
-        with h5py.File(self.path, "r") as h5:
+        with open_hdf5(self.path) as h5:
             self.e0, self.C = float(h5.attrs["e0"]), float(h5.attrs["C"])
-            self.records = h5["populations"][()]
+            self.records = read_dataset(h5, "populations")
+            self._binaries = read_dataset(h5, "binaries")
+            self._bg = {name: (read_dataset(grp, "hc2"), read_dataset(grp, "sh_vp"), read_dataset(grp, "f_centres"),
+                               float(grp.attrs["span"]), float(grp.attrs["cadence"]))
+                        for name, grp in h5["bg"].items()}
+        stops = self.records["stop"]
+        if stops.size and int(stops.max()) > self._binaries.size:
+            raise CorruptFileError(f"{self.path}: the populations table ends at row {int(stops.max())} but the file "
+                                   f"holds {self._binaries.size} binaries")
 
     def arrays(self):
         """Names of the arrays whose binned backgrounds the file holds."""
-        with h5py.File(self.path, "r") as h5:
-            return sorted(h5["bg"])
+        return sorted(self._bg)
 
     def backgrounds(self, array):
         """Every population's background in ``array``'s bins: (hc2, sh_vp) of shape
         (n_populations, N + 1), span [s], cadence [s]."""
-        with h5py.File(self.path, "r") as h5:
-            grp = h5[f"bg/{array}"]
-            return grp["hc2"][()], grp["sh_vp"][()], float(grp.attrs["span"]), float(grp.attrs["cadence"])
+        hc2, sh, _, span, cadence = self._bg[array]
+        return hc2, sh, span, cadence
 
     def background(self, array, row) -> Background:
         """The :class:`Background` of population ``row`` (file order) in ``array``'s bins."""
-        with h5py.File(self.path, "r") as h5:
-            grp = h5[f"bg/{array}"]
-            return Background(float(grp.attrs["span"]), float(grp.attrs["cadence"]), grp["hc2"][row], grp["sh_vp"][row])
+        hc2, sh, _, span, cadence = self._bg[array]
+        return Background(span, cadence, hc2[row], sh[row])
 
     def f_centres(self, array):
         """Bin centres (i + 1/2)/T [Hz] of ``array``'s bins, i = 0..N."""
-        with h5py.File(self.path, "r") as h5:
-            return h5[f"bg/{array}/f_centres"][()]
+        return self._bg[array][2]
 
     def binaries(self, row) -> pd.DataFrame:
         """Stored binaries of population ``row`` (file order), columns :data:`COLUMNS`."""
         rec = self.records[row]
-        with h5py.File(self.path, "r") as h5:
-            rows = h5["binaries"][int(rec["start"]):int(rec["stop"])]
+        rows = self._binaries[int(rec["start"]):int(rec["stop"])]
         return pd.DataFrame({c: rows[c].astype(float) for c in COLUMNS})
 
     def row(self, model, draw) -> int:
@@ -218,12 +224,12 @@ def write_mean_backgrounds(path, freqs, stats, attrs=None):
             for k, v in (attrs or {}).items():
                 h5.attrs[k] = v
             for name, f in sorted(freqs.items()):
-                h5.create_dataset(f"{name}/f_centres", data=f)
+                create_dataset(h5, f"{name}/f_centres", f)
             for (name, e0, C), (n, mean_hc, rms_hc) in sorted(stats.items()):
                 grp = h5.require_group(f"{name}/e0~{label(e0)}" + ("" if C < 0 else f"/C~{label(C)}"))
                 grp.attrs["n_populations"] = n
-                grp.create_dataset("mean_hc", data=mean_hc)
-                grp.create_dataset("rms_hc", data=rms_hc)
+                create_dataset(grp, "mean_hc", mean_hc)
+                create_dataset(grp, "rms_hc", rms_hc)
 
 
 def read_mean_background(path, array="ska", stat="rms_hc"):
@@ -245,11 +251,11 @@ def read_mean_background(path, array="ska", stat="rms_hc"):
     """
     if stat not in ("rms_hc", "mean_hc"):
         raise ValueError(f"stat must be 'rms_hc' or 'mean_hc', got {stat!r}")
-    with h5py.File(path, "r") as h5:
+    with open_hdf5(path) as h5:
         grp = h5[array]
         keys = sorted((k for k in grp if k.startswith("e0~")), key=lambda k: float(k[3:]))
         return {
-            "freqs": grp["f_centres"][1:],
+            "freqs": read_dataset(grp, "f_centres")[1:],
             "e0": np.array([float(k[3:]) for k in keys]),
-            "hc_mean": np.array([grp[k][stat][1:] for k in keys]),
+            "hc_mean": np.array([read_dataset(grp[k], stat)[1:] for k in keys]),
         }
