@@ -469,7 +469,8 @@ def sample_population(dist: Distribution, rng, part="individual") -> pd.DataFram
     Returns
     -------
     pandas.DataFrame
-        One row per binary, columns :data:`COLUMNS`: ``mc`` rest-frame chirp mass [Msun], ``z``,
+        One row per binary, columns :data:`COLUMNS`: ``mc`` rest-frame chirp mass [Msun], ``q``
+        mass ratio m2/m1, ``z``,
         ``fk`` observed Keplerian frequency [Hz], ``e``, ``zeta`` [s^(2/3)], ``inc``, ``psi``,
         ``l0``, ``gamma``, ``ra``, ``dec`` [rad] and ``h`` (threshold amplitude).
     """
@@ -505,7 +506,7 @@ def sample_population(dist: Distribution, rng, part="individual") -> pd.DataFram
     zeta = amplitude_parameter(mc, z, dl)
     h = threshold_amplitude(zeta, fk, dist.study["signal"]["threshold_definition"]) if n else np.zeros(0)
     return pd.DataFrame({
-        "mc": mc, "z": z, "fk": fk, "e": e, "zeta": zeta,
+        "mc": mc, "q": q, "z": z, "fk": fk, "e": e, "zeta": zeta,
         "inc": np.arccos(1 - 2 * ang[0]), "psi": np.pi * ang[1], "l0": 2 * np.pi * ang[2],
         "gamma": 2 * np.pi * ang[3], "ra": 2 * np.pi * ang[4], "dec": np.arcsin(2 * ang[5] - 1),
     }).assign(h=h)[list(COLUMNS)]

@@ -48,7 +48,7 @@ __all__ = [
 ]
 
 #: columns of a population table
-COLUMNS = ("mc", "z", "fk", "e", "zeta", "inc", "psi", "l0", "gamma", "ra", "dec", "h")
+COLUMNS = ("mc", "q", "z", "fk", "e", "zeta", "inc", "psi", "l0", "gamma", "ra", "dec", "h")
 #: storage dtype of a binary: f_k in double precision, everything else single
 BINARY_DTYPE = np.dtype([(c, "f8" if c == "fk" else "f4") for c in COLUMNS])
 
