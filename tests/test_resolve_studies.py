@@ -104,7 +104,7 @@ def test_convention_study_against_the_default(draws_files, pool):
 
 def test_e0_decomposition_counts_candidates_and_resolved_per_bin(draws_files, pool):
     from eccpta.population.store import DrawsFile
-    from eccpta.resolve.decomposition import FK_EDGES, e0_decomposition
+    from eccpta.resolve.decomposition import E_EDGES, FK_EDGES, e0_decomposition
     from eccpta.resolve.study import resolve_chunk
 
     resolved = {}
@@ -120,6 +120,9 @@ def test_e0_decomposition_counts_candidates_and_resolved_per_bin(draws_files, po
         cand = fk[(fk["array"] == "candidates") & (fk["populations"] == "all") & (fk["e0"] == e0)]
         assert len(cand) == len(FK_EDGES) - 1
         assert cand["mean_per_population"].sum() == pytest.approx(np.mean(n))
+        ecc = table[(table["binning"] == "e") & (table["array"] == "candidates") & (table["populations"] == "all")
+                    & (table["e0"] == e0)]
+        assert len(ecc) == len(E_EDGES) - 1 and ecc["mean_per_population"].sum() == pytest.approx(np.mean(n))
     # resolved: the bins add up to the mean N_res of each preset, array and e0
     for preset, sets in (("paper", ("all", "subsample")), ("corrected", ("subsample",))):
         got = fk[fk["conventions"] == preset]

@@ -2,13 +2,20 @@
 an end-to-end run of the quick config in a scratch directory."""
 
 import json
+import os
 import shutil
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
+import h5py
+import pandas as pd
 import pytest
 import yaml
+
+from eccpta.checksums import verify_file
 
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake", "--snakefile", str(ROOT / "Snakefile")]
@@ -92,19 +99,93 @@ def test_bad_config_stops_before_any_job(tmp_path, overrides, key):
     assert not (tmp_path / "results").exists()
 
 
-def test_quick_config_end_to_end(tmp_path):
-    """`snakemake --cores 2` on the quick config builds every target, with provenance."""
-    wd = workdir(tmp_path)
-    shutil.copy(ROOT / "config" / "quick.yaml", wd / "config" / "quick.yaml")
-    run(["--cores", "2", "--configfile=config/quick.yaml"], cwd=wd)
-    prov = json.loads((wd / "results" / "provenance.json").read_text())
+TINY = ["--configfile", "config/quick.yaml", "config/tiny.yaml"]
+#: files that legitimately differ between two runs of the same config: logs, Snakemake benchmarks
+#: (timings) and the report of wall times
+VOLATILE = ("logs", "benchmarks")
+
+
+def tiny_workdir(path):
+    wd = workdir(path)
+    for name in ("quick.yaml", "tiny.yaml"):
+        shutil.copy(ROOT / "config" / name, wd / "config" / name)
+    return wd
+
+
+def result_files(results):
+    """Every output under a result tree except :data:`VOLATILE`, by relative path."""
+    return {p.relative_to(results): p for p in sorted(results.rglob("*"))
+            if p.is_file() and p.relative_to(results).parts[0] not in VOLATILE}
+
+
+@pytest.fixture(scope="module")
+def tiny_run(tmp_path_factory):
+    """The tiny config run once end to end in a scratch directory."""
+    wd = tiny_workdir(tmp_path_factory.mktemp("tiny"))
+    run(["--cores", "2", *TINY], cwd=wd)
+    return wd
+
+
+def test_tiny_config_end_to_end(tiny_run):
+    """`snakemake --cores 2` on the tiny config builds every target under its own results_dir,
+    with provenance, checksummed HDF5 files, and nothing left to do afterwards."""
+    wd = tiny_run
+    assert sorted(p.name for p in (wd / "results").iterdir()) == ["tiny"]  # nothing outside results_dir
+    prov = json.loads((wd / "results" / "tiny" / "provenance.json").read_text())
     assert prov["config"]["seed"] == yaml.safe_load((ROOT / "config" / "config.yaml").read_text())["seed"]
     assert len(prov["config_sha256"]) == 64
-    assert "Nothing to be done" in run(["-n", "--cores", "2", "--configfile=config/quick.yaml"], cwd=wd).stdout
+    for name in ("fig01_sky", "fig02_sensitivity", "fig03_threshold", "fig04_nres_vs_e0"):
+        assert (wd / "results" / "tiny" / "figures" / f"{name}.png").stat().st_size > 0
+    headline = pd.read_csv(wd / "results" / "tiny" / "tables" / "headline.csv")
+    assert {"n_res", "frac_snr_below_15", "fisher_sky_area_deg2"} <= set(headline["quantity"])
+    assert "| claim (where) | paper |" in (wd / "results" / "tiny" / "report" / "comparison.md").read_text()
+    h5 = [p for p in (wd / "results" / "tiny").rglob("*.h5")]
+    assert len(h5) > 10 and all(verify_file(p) > 0 for p in h5)
+    assert "Nothing to be done" in run(["-n", "--cores", "2", *TINY], cwd=wd).stdout
     # a change of pulsar noise or of an SNR convention reruns the resolving, never a population job
     changes = {"arrays": {"ska": {"sigma_w_ns": 50.0}, "mpta": {"white_noise": "efac_equad"}},
                "signal": {"subtract_t0": True}}
     (wd / "config" / "change.yaml").write_text(yaml.safe_dump(changes))
-    counts = job_counts(["--configfile", "config/quick.yaml", "config/change.yaml"], wd)
+    counts = job_counts([*TINY, "config/change.yaml"], wd)
     assert counts.get("resolve_chunk", 0) >= 1, counts
     assert not [rule for rule in counts if rule.startswith("population")], counts
+
+
+def test_corrupted_or_truncated_draws_file_stops_the_job_naming_it(tiny_run, tmp_path):
+    """Rows swapped in a draws file (same size, valid values) or a truncated file: the job that
+    reads it fails, and the message names the file."""
+    wd = tmp_path / "wd"
+    shutil.copytree(tiny_run, wd, symlinks=True)
+    draws = sorted((wd / "results" / "tiny" / "populations" / "draws").glob("*.h5"))[0]
+    rel = draws.relative_to(wd)
+    with h5py.File(draws, "r+") as h5:
+        rows = h5["binaries"][()]
+        h5["binaries"][0], h5["binaries"][1] = rows[1], rows[0]
+    proc = run(["--cores", "2", *TINY, "--forcerun", "resolve_chunk"], cwd=wd, check=False)
+    assert proc.returncode != 0
+    assert f"dataset /binaries of {rel} does not match" in proc.stdout + proc.stderr
+    os.truncate(draws, draws.stat().st_size // 2)
+    proc = run(["--cores", "2", *TINY, "--forcerun", "resolve_chunk"], cwd=wd, check=False)
+    assert proc.returncode != 0 and f"cannot read {rel}" in proc.stdout + proc.stderr
+
+
+def test_killed_run_resumes_with_identical_outputs(tiny_run, tmp_path):
+    """SIGKILL the tiny workflow's whole process tree mid-run, unlock, rerun: every output is
+    byte-identical to the uninterrupted run and every HDF5 file opens and verifies."""
+    wd = tiny_workdir(tmp_path)
+    proc = subprocess.Popen(SNAKEMAKE + ["--cores", "2", *TINY], cwd=wd, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL, start_new_session=True)
+    draws = wd / "results" / "tiny" / "populations" / "draws"
+    deadline = time.monotonic() + 600
+    while not (draws.is_dir() and any(draws.glob("*.h5"))) and proc.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert proc.poll() is None, "the run ended before it could be killed mid-way"
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    run(["--unlock", *TINY], cwd=wd)
+    run(["--cores", "2", *TINY], cwd=wd)
+    ref, got = result_files(tiny_run / "results" / "tiny"), result_files(wd / "results" / "tiny")
+    assert sorted(got) == sorted(ref)
+    differ = [str(k) for k in ref if ref[k].read_bytes() != got[k].read_bytes()]
+    assert not differ, f"outputs differ after the resumed run: {differ}"
+    assert all(verify_file(p) > 0 for p in got.values() if p.suffix == ".h5")

@@ -24,8 +24,8 @@ rule arrays_catalogue_comparison:
         pool=rules.arrays_ska_pool.output.pool,
     output:
         json=RESULTS + "/arrays/catalogue_comparison.json",
-        png=RESULTS + "/arrays/fig_catalogue_comparison.png",
-        pdf=RESULTS + "/arrays/fig_catalogue_comparison.pdf",
+        png=report(RESULTS + "/figures/fig_catalogue_comparison.png", caption="../report/catalogue_comparison.rst", category="Arrays"),
+        pdf=RESULTS + "/figures/fig_catalogue_comparison.pdf",
     log:
         RESULTS + "/logs/arrays/catalogue_comparison.log",
     benchmark:
@@ -59,12 +59,13 @@ rule arrays_sensitivity:
 
 
 rule arrays_fig1:
-    """Fig. 1: Mollweide sky map (equatorial) of the MPTA pulsars and the SKA pool."""
+    """Fig. 1: Mollweide sky map (equatorial) of the MPTA pulsars, the SKA pool and one SKA draw."""
     input:
         pool=rules.arrays_ska_pool.output.pool,
+        ska=RESULTS + "/arrays/sensitivity_ska.h5",
     output:
-        png=report(RESULTS + "/arrays/fig1_sky.png", caption="../report/fig1.rst", category="Arrays"),
-        pdf=RESULTS + "/arrays/fig1_sky.pdf",
+        png=report(RESULTS + "/figures/fig01_sky.png", caption="../report/fig1.rst", category="Arrays"),
+        pdf=RESULTS + "/figures/fig01_sky.pdf",
     log:
         RESULTS + "/logs/arrays/fig1.log",
     script:
@@ -79,8 +80,8 @@ rule arrays_fig2:
         # the mean background per e0 of the populations (arrays.fig2.background)
         background=[RESULTS + "/populations/summary/mean_background.h5"] if config["arrays"]["fig2"]["background"] else [],
     output:
-        png=report(RESULTS + "/arrays/fig2_sensitivity.png", caption="../report/fig2.rst", category="Arrays"),
-        pdf=RESULTS + "/arrays/fig2_sensitivity.pdf",
+        png=report(RESULTS + "/figures/fig02_sensitivity.png", caption="../report/fig2.rst", category="Arrays"),
+        pdf=RESULTS + "/figures/fig02_sensitivity.pdf",
     log:
         RESULTS + "/logs/arrays/fig2.log",
     params:

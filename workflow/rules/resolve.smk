@@ -63,13 +63,14 @@ rule resolve_summary:
 
 rule resolve_presets:
     """N_res per array and e0 in every preset, on all populations and on the subsample, beside
-    the paper (table and the N_res-vs-e0 figure)."""
+    the paper (table and Fig. 4 with the eccentricity distributions)."""
     input:
         nres=expand(RESULTS + "/resolve/{conventions}/nres.csv", conventions=_PRESETS),
+        decomposition=RESULTS + "/resolve/e0_decomposition.csv",
     output:
         table=RESULTS + "/resolve/nres_presets.csv",
-        png=report(RESULTS + "/resolve/nres_vs_e0.png", caption="../report/nres_vs_e0.rst", category="Resolved sources"),
-        pdf=RESULTS + "/resolve/nres_vs_e0.pdf",
+        png=report(RESULTS + "/figures/fig04_nres_vs_e0.png", caption="../report/fig04.rst", category="Resolved sources"),
+        pdf=RESULTS + "/figures/fig04_nres_vs_e0.pdf",
     log:
         RESULTS + "/logs/resolve/presets.log",
     params:
@@ -125,8 +126,8 @@ rule resolve_threshold_study:
     output:
         table=RESULTS + "/resolve/threshold_study.csv",
         summary=RESULTS + "/resolve/threshold_summary.csv",
-        png=report(RESULTS + "/resolve/fig3_threshold.png", caption="../report/fig3.rst", category="Resolved sources"),
-        pdf=RESULTS + "/resolve/fig3_threshold.pdf",
+        png=report(RESULTS + "/figures/fig03_threshold.png", caption="../report/fig3.rst", category="Resolved sources"),
+        pdf=RESULTS + "/figures/fig03_threshold.pdf",
     log:
         RESULTS + "/logs/resolve/threshold_study.log",
     params:

@@ -149,7 +149,6 @@ def write_curves(path, curves, provenance=None, **attrs):
             g = f.create_group(kind)
             for key in ("hc_gwb", "seff_gwb", "hc_det", "seff_det"):
                 create_dataset(g, key, curves[kind][key])
-            g.attrs["seconds"] = curves[kind]["seconds"]
         f.attrs["span_s"] = curves["span_s"]
         f.attrs["span_yr"] = curves["span_s"] / YR
         f.attrs["n_psr"] = curves["n_psr"]

@@ -18,8 +18,11 @@ def _mollweide_lon(ra_rad):
     return -lon
 
 
-def fig1_sky(mpta_ra, mpta_dec, pool_ra, pool_dec):
-    """Fig. 1: equatorial Mollweide map of the MPTA pulsars and of the SKA pool.
+def fig1_sky(mpta_ra, mpta_dec, pool_ra, pool_dec, ska_ra=None, ska_dec=None):
+    """Fig. 1: equatorial Mollweide maps of the MPTA pulsars and of the SKA pool.
+
+    The pool (~1e5 pulsars) is drawn as its density on the sky (pulsars per 3 x 3 deg cell,
+    log colour scale), with one SKA draw on top.
 
     Parameters
     ----------
@@ -27,20 +30,31 @@ def fig1_sky(mpta_ra, mpta_dec, pool_ra, pool_dec):
         [rad].
     pool_ra, pool_dec : array_like, shape (n_pool,)
         [rad].
+    ska_ra, ska_dec : array_like, shape (n_psr,), optional
+        One SKA PTA draw [rad].
     """
     plt = pyplot()
-    fig, axes = plt.subplots(2, 1, figsize=(7.0, 7.5), subplot_kw={"projection": "mollweide"})
-    for ax, ra, dec, colour, label, size in (
-        (axes[0], mpta_ra, mpta_dec, MPTA_COLOUR, f"MPTA ({np.size(mpta_ra)} pulsars)", 12),
-        (axes[1], pool_ra, pool_dec, SKA_COLOUR, f"SKA pool ({np.size(pool_ra)} pulsars)", 0.3),
-    ):
-        ax.scatter(_mollweide_lon(ra), dec, s=size, c=colour, alpha=0.9 if size > 1 else 0.3,
-                   linewidths=0, rasterized=size < 1, label=label)
+    from matplotlib.colors import LogNorm
+
+    fig, axes = plt.subplots(2, 1, figsize=(7.0, 7.8), subplot_kw={"projection": "mollweide"})
+    axes[0].scatter(_mollweide_lon(mpta_ra), mpta_dec, s=12, c=MPTA_COLOUR, linewidths=0)
+    axes[0].set_title(f"MPTA ({np.size(mpta_ra)} pulsars)", fontsize=10)
+    lon_edges, lat_edges = np.radians(np.arange(-180, 181, 3)), np.radians(np.arange(-90, 91, 3))
+    counts, _, _ = np.histogram2d(_mollweide_lon(pool_ra), np.asarray(pool_dec), bins=(lon_edges, lat_edges))
+    mesh = axes[1].pcolormesh(lon_edges, lat_edges, np.where(counts > 0, counts, np.nan).T, cmap="Oranges",
+                              norm=LogNorm(vmin=1, vmax=max(counts.max(), 2)), rasterized=True)
+    fig.colorbar(mesh, ax=axes[1], orientation="horizontal", fraction=0.05, pad=0.08, label="pool pulsars per 3° × 3° cell")
+    title = f"SKA pool ({np.size(pool_ra)} pulsars)"
+    if ska_ra is not None:
+        axes[1].scatter(_mollweide_lon(ska_ra), ska_dec, s=7, c="k", linewidths=0, label=f"one SKA draw ({np.size(ska_ra)})")
+        axes[1].legend(loc="lower right", fontsize=7)
+        title += " and one SKA PTA draw"
+    axes[1].set_title(title, fontsize=10)
+    for ax in axes:
         ticks = np.radians(np.arange(-150, 181, 30))
         ax.set_xticks(ticks)
         ax.set_xticklabels([f"{int(round(np.mod(-np.degrees(t), 360) / 15)) % 24}h" for t in ticks], fontsize=7)
         ax.grid(True, lw=0.4)
-        ax.set_title(label, fontsize=10)
     fig.tight_layout()
     return fig
 

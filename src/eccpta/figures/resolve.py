@@ -1,13 +1,14 @@
-"""Figures of the resolve step: Fig. 3 (N_res against the candidate threshold h_th) and N_res
-against e0 in the convention presets."""
+"""Figures of the resolve step: Fig. 3 (N_res against the candidate threshold h_th) and Fig. 4
+(N_res against e0 in the convention presets, and the eccentricity distributions)."""
 
 from __future__ import annotations
 
 import numpy as np
+import pandas as pd
 
 from .style import ARRAY_LABELS, pyplot
 
-__all__ = ["plot_threshold_study", "plot_nres_vs_e0"]
+__all__ = ["plot_threshold_study", "plot_nres_vs_e0", "eccentricity_distributions"]
 
 #: line style of each (preset, population set)
 _PRESET_STYLE = {("paper", "all"): ("tab:red", "o-"), ("paper", "subsample"): ("tab:red", "s--"),
@@ -36,10 +37,14 @@ def plot_threshold_study(summary, path_png, path_pdf, *, h_default, array):
     plt.close(fig)
 
 
-def plot_nres_vs_e0(table, paper):
-    """N_res against e0 in each array: median and 16-84% of every (preset, population set) of
-    :func:`eccpta.resolve.study.preset_table`, the mean with its standard error as a thin line, and
-    the paper's medians and 68% intervals (``paper``: ``{(array, e0): (median, p16, p84)}``).
+def plot_nres_vs_e0(table, paper, decomposition=None, preset="paper"):
+    """Fig. 4. Top: N_res against e0 in each array, median and 16-84% of every (preset, population
+    set) of :func:`eccpta.resolve.study.preset_table`, the mean as a thin line, and the paper's
+    medians and 68% intervals (``paper``: ``{(array, e0): (median, p16, p84)}``). Bottom (with
+    ``decomposition``, the table of :func:`eccpta.resolve.decomposition.e0_decomposition`): the
+    eccentricity distribution of the candidates (h > h_th) and of the sources resolved by the SKA
+    and the MPTA in ``preset`` (all its populations, else its subsample), each e0 normalised to
+    the same peak.
 
     Returns
     -------
@@ -47,18 +52,19 @@ def plot_nres_vs_e0(table, paper):
     """
     plt = pyplot()
     arrays = [a for a in ("mpta", "ska", "ska_white") if a in set(table["array"])]
-    fig, axes = plt.subplots(1, len(arrays), figsize=(4.2 * len(arrays), 3.6), squeeze=False)
+    rows = 1 if decomposition is None else 2
+    fig, axes = plt.subplots(rows, len(arrays), figsize=(4.2 * len(arrays), 3.6 * rows), squeeze=False)
     keys = list(dict.fromkeys(zip(table["conventions"], table["populations"])))
     for ax, array in zip(axes[0], arrays):
-        for k, (preset, pops) in enumerate(keys):
-            grp = table[(table["array"] == array) & (table["conventions"] == preset) & (table["populations"] == pops)]
+        for k, (name, pops) in enumerate(keys):
+            grp = table[(table["array"] == array) & (table["conventions"] == name) & (table["populations"] == pops)]
             if grp.empty:
                 continue
-            colour, style = _PRESET_STYLE.get((preset, pops), ("k", "o-"))
+            colour, style = _PRESET_STYLE.get((name, pops), ("k", "o-"))
             x = grp["e0"].to_numpy() + 0.012 * (k - (len(keys) - 1) / 2)  # offset so every curve shows
             ax.errorbar(x, grp["median"], yerr=[grp["median"] - grp["p16"], grp["p84"] - grp["median"]],
                         fmt=style, color=colour, ms=4, capsize=2, lw=1,
-                        label=f"{preset}, {pops} ({int(grp['n_populations'].iloc[0])} per $e_0$)")
+                        label=f"{name}, {pops} ({int(grp['n_populations'].iloc[0])} per $e_0$)")
             ax.plot(x, grp["mean"], ":", color=colour, lw=0.8)
         ref = [(e0, v) for (a, e0), v in paper.items() if a == array]
         if ref:
@@ -71,6 +77,52 @@ def plot_nres_vs_e0(table, paper):
         ax.set_title(ARRAY_LABELS.get(array, array))
         ax.set_ylim(bottom=0)
     axes[0][0].legend(fontsize=7)
+    if decomposition is not None:
+        _eccentricity_panels(axes[1], decomposition, preset)
     fig.tight_layout()
     return fig
 
+
+def eccentricity_distributions(decomposition, preset):
+    """The e-binned rows of an e0 decomposition for Fig. 4's lower panels: candidates and the
+    sources resolved by the SKA and the MPTA in ``preset`` ("all" populations where the preset
+    resolved them all, else its subsample), each (group, e0) scaled to peak 1.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns group ("candidates", "ska", "mpta"), e0, e_lo, e_hi, mean_per_population, relative.
+    """
+    ecc = decomposition[decomposition["binning"] == "e"]
+    resolved = ecc[ecc["conventions"] == preset]
+    pops = "all" if (resolved["populations"] == "all").any() else "subsample"
+    parts = [ecc[(ecc["array"] == "candidates") & (ecc["populations"] == pops)].assign(group="candidates")]
+    parts += [resolved[(resolved["array"] == a) & (resolved["populations"] == pops)].assign(group=a)
+              for a in ("ska", "mpta")]
+    out = pd.concat(parts, ignore_index=True)
+    bounds = out["bin"].str.removeprefix("e ").str.split("..", n=1, expand=True, regex=False).astype(float)
+    out["e_lo"], out["e_hi"] = bounds[0], bounds[1]
+    peak = out.groupby(["group", "e0"])["mean_per_population"].transform("max")
+    out["relative"] = np.where(peak > 0, out["mean_per_population"] / peak.where(peak > 0, 1.0), 0.0)
+    return out[["group", "e0", "e_lo", "e_hi", "mean_per_population", "relative"]]
+
+
+def _eccentricity_panels(axes, decomposition, preset):
+    plt = pyplot()
+    dist = eccentricity_distributions(decomposition, preset)
+    e0s = sorted(dist["e0"].unique())
+    cmap = plt.get_cmap("viridis")
+    titles = {"candidates": r"binaries with $h > h_{th}$", "ska": f"resolved, SKA ({preset})",
+              "mpta": f"resolved, MPTA ({preset})"}
+    for ax, group in zip(axes, ("candidates", "ska", "mpta")):
+        for i, e0 in enumerate(e0s):
+            g = dist[(dist["group"] == group) & (dist["e0"] == e0)].sort_values("e_lo")
+            if g.empty:
+                continue
+            ax.step(np.append(g["e_lo"], g["e_hi"].iloc[-1]), np.append(g["relative"], g["relative"].iloc[-1]),
+                    where="post", color=cmap(0.85 * i / max(len(e0s) - 1, 1)), lw=1, label=f"$e_0$ = {e0:g}")
+        ax.set_xlabel("eccentricity $e$ of the binary")
+        ax.set_ylabel("relative number (peak 1)")
+        ax.set_title(titles[group], fontsize=9)
+        ax.set_xlim(0, 1)
+    axes[0].legend(fontsize=6, ncol=2)

@@ -1,5 +1,6 @@
 """Where N_res changes with e0: candidates and resolved sources per population in bins of the
-Keplerian frequency f_k and of the chirp mass, per convention preset, array and e0.
+Keplerian frequency f_k, of the chirp mass and of the eccentricity, per convention preset, array
+and e0 (the eccentricity binning is the lower panel of Fig. 4).
 
 The paper's N_res (SKA) rises from e0 = 0 to 0.9 through eccentric binaries at f_k < 1e-9 Hz whose
 higher harmonics reach the band, against a loss of lighter binaries at mid-band frequencies. This
@@ -16,15 +17,19 @@ import pandas as pd
 from ..arrays.pta import ARRAY_NAMES
 from ..population.store import DrawsFile
 
-__all__ = ["FK_EDGES", "MC_EDGES", "e0_decomposition"]
+__all__ = ["FK_EDGES", "MC_EDGES", "E_EDGES", "e0_decomposition"]
 
 #: f_k bin edges [Hz]: below 1e-9, 1e-9 to 10^-8.5, 10^-8.5 to 1e-8, above 1e-8
 FK_EDGES = (0.0, 1e-9, 10**-8.5, 1e-8, np.inf)
 #: chirp-mass bin edges [Msun] (rest frame)
 MC_EDGES = (0.0, 10**8.5, 1e9, 10**9.5, 1e10, np.inf)
+#: eccentricity bin edges: 20 bins of 0.05 on [0, 1)
+E_EDGES = tuple(np.round(np.linspace(0.0, 1.0, 21), 2))
 
 
 def _labels(edges, unit):
+    if unit == "e":
+        return [f"e {lo:.2f}..{hi:.2f}" for lo, hi in zip(edges[:-1], edges[1:])]
     out = []
     for lo, hi in zip(edges[:-1], edges[1:]):
         lo_s = f"{np.log10(lo):.1f}" if lo > 0 else "-inf"
@@ -62,10 +67,11 @@ def e0_decomposition(draws_paths, resolved, *, h_threshold, subsample_draws):
     -------
     pandas.DataFrame
         Long table: conventions, populations ("all"/"subsample"), array (or "candidates"), e0,
-        binning ("fk"/"mc"), bin, mean_per_population, n_populations, median_e (resolved only).
+        binning ("fk"/"mc"/"e"), bin, mean_per_population, n_populations, median_e (resolved only).
     """
     sub = {int(d) for d in subsample_draws}
-    fk_labels, mc_labels = _labels(FK_EDGES, "f_k/Hz"), _labels(MC_EDGES, "Mc/Msun")
+    binnings = {"fk": (FK_EDGES, _labels(FK_EDGES, "f_k/Hz")), "mc": (MC_EDGES, _labels(MC_EDGES, "Mc/Msun")),
+                "e": (E_EDGES, _labels(E_EDGES, "e"))}
     # candidates per population, binned, from the draws files
     cand = []
     for path in draws_paths:
@@ -73,14 +79,14 @@ def e0_decomposition(draws_paths, resolved, *, h_threshold, subsample_draws):
         for k, rec in enumerate(f.records):
             pop = f.binaries(k)
             c = pop[pop["h"] > h_threshold]
-            cand.append({"e0": f.e0, "draw": int(rec["draw"]), "fk": _binned(c["fk"].to_numpy(), FK_EDGES),
-                         "mc": _binned(c["mc"].to_numpy(), MC_EDGES)})
+            cand.append({"e0": f.e0, "draw": int(rec["draw"]),
+                         **{b: _binned(c[b].to_numpy(), edges) for b, (edges, _) in binnings.items()}})
     rows = []
     sets = {"all": cand, "subsample": [c for c in cand if c["draw"] in sub]}
     for name, group in sets.items():
         for e0 in sorted({c["e0"] for c in group}):
             g = [c for c in group if c["e0"] == e0]
-            for binning, labels in (("fk", fk_labels), ("mc", mc_labels)):
+            for binning, (_, labels) in binnings.items():
                 mean = np.mean([c[binning] for c in g], axis=0)
                 rows += [{"conventions": "", "populations": name, "array": "candidates", "e0": e0,
                           "binning": binning, "bin": lab, "mean_per_population": m, "n_populations": len(g),
@@ -93,7 +99,7 @@ def e0_decomposition(draws_paths, resolved, *, h_threshold, subsample_draws):
             for array in ARRAY_NAMES:
                 for e0, n in sorted(n_pop.items()):
                     g = t[(t["array"] == array) & (t["e0"] == e0)]
-                    for binning, edges, labels in (("fk", FK_EDGES, fk_labels), ("mc", MC_EDGES, mc_labels)):
+                    for binning, (edges, labels) in binnings.items():
                         idx = _bin_index(g[binning], edges)
                         e = g["e"].to_numpy(float)
                         rows += [{"conventions": preset, "populations": name, "array": array, "e0": e0,

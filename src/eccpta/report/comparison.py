@@ -1,0 +1,206 @@
+"""The comparison report: every headline number of the paper beside ours in both convention
+presets, the difference, and its cause where an experiment of the pipeline measures one.
+
+Causes are read from the pipeline's own tables: the convention study (each switch of the paper
+preset on the same populations), the e0 decomposition (candidates and resolved sources per f_k
+bin) and the Fisher degeneracy flags. A difference no experiment isolates is reported as such.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+
+__all__ = ["Claim", "PAPER_CLAIMS", "comparison_table", "comparison_markdown"]
+
+
+@dataclass(frozen=True)
+class Claim:
+    """One number the paper states.
+
+    ``kind``: "interval" (median and 68% interval ``low``..``high``), "approx" (≈ value, agreeing
+    within ``tolerance``, absolute), "upper" (below value).
+    """
+
+    key: str
+    text: str
+    where: str
+    quantity: str
+    array: str
+    e0: float
+    selection: str
+    value: float
+    kind: str
+    low: float = np.nan
+    high: float = np.nan
+    tolerance: float = np.nan
+
+
+NAN = np.nan
+#: the paper's headline numbers (abstract, Sects. 5.1-5.3, conclusions)
+PAPER_CLAIMS = (
+    Claim("nres_mpta_0", "MPTA (SNR > 3) resolves 4 (+3/-2) sources", "Conclusions; Sect. 5.1", "n_res", "mpta", 0.0,
+          "", 4, "interval", 2, 7),
+    Claim("nres_mpta_09", "MPTA: 4 sources, independent of e0", "Sect. 5.1", "n_res", "mpta", 0.9, "", 4, "interval", 2, 7),
+    Claim("nres_ska_0", "SKA (SNR > 5) resolves 30 (+11/-10) for circular populations", "Conclusions", "n_res", "ska",
+          0.0, "", 30, "interval", 20, 41),
+    Claim("nres_ska_09", "SKA: 40 (+15/-15) at e0 = 0.9", "Conclusions", "n_res", "ska", 0.9, "", 40, "interval", 25, 55),
+    Claim("white_excess", "SKA with white noise only resolves ~30% more", "Sect. 5.1", "white_excess", "ska_white",
+          NAN, "median over e0", 0.30, "approx", tolerance=0.10),
+    Claim("snr15", "90% of the SKA detections have SNR < 15", "Sect. 5.1", "frac_snr_below_15", "ska", NAN, "", 0.90,
+          "approx", tolerance=0.05),
+    Claim("mc_mpta", "median chirp mass ~10^9.5 Msun (MPTA)", "Conclusions", "median_log10_mc", "mpta", NAN, "", 9.5,
+          "approx", tolerance=0.25),
+    Claim("mc_ska", "median chirp mass ~10^9 Msun (SKA)", "Conclusions", "median_log10_mc", "ska", NAN, "", 9.0,
+          "approx", tolerance=0.25),
+    Claim("f2_ska", "f_2 ~10^-8.5 Hz (SKA)", "Conclusions", "median_log10_f2", "ska", NAN, "", -8.5, "approx",
+          tolerance=0.25),
+    Claim("f2_mpta", "f_2 ~10^-8 Hz (MPTA)", "Conclusions", "median_log10_f2", "mpta", NAN, "", -8.0, "approx",
+          tolerance=0.25),
+    Claim("f2_below_T_mpta", "up to half of the MPTA detections at e0 = 0.9 have f_2 < 1/T", "Sect. 5.2",
+          "frac_f2_below_1_over_T", "mpta", 0.9, "", 0.5, "approx", tolerance=0.15),
+    Claim("dfk", "Δf_k/f_k always < 1% (SKA)", "Sect. 5.3", "fisher_d_fk_rel", "ska", NAN, "SNR 5-10", 0.01, "upper"),
+    Claim("zeta_15", "Δζ/ζ 0.2-0.3 at SNR > 15 (SKA)", "Sect. 5.3", "fisher_d_zeta_rel", "ska", NAN, "SNR > 15", 0.25,
+          "approx", tolerance=0.05),
+    Claim("sky_5_10", "ΔΩ ~200 deg^2 at 5 < SNR < 10 (SKA)", "Sect. 5.3; Conclusions", "fisher_sky_area_deg2", "ska",
+          NAN, "SNR 5-10", 200, "approx", tolerance=60),
+    Claim("sky_15", "ΔΩ ~20 deg^2 at SNR > 15 (SKA)", "Sect. 5.3; Conclusions", "fisher_sky_area_deg2", "ska", NAN,
+          "SNR > 15", 20, "approx", tolerance=6),
+    Claim("l0_low_e", "Δl_0 ~10 deg at 10 < SNR < 15 for e < 0.2 (SKA)", "Sect. 5.3", "fisher_d_l0_deg", "ska", NAN,
+          "SNR 10-15, e < 0.2", 10, "approx", tolerance=3),
+    Claim("l0_high_e", "Δl_0 ~1 deg at 10 < SNR < 15 for e > 0.6 (SKA)", "Sect. 5.3", "fisher_d_l0_deg", "ska", NAN,
+          "SNR 10-15, e > 0.6", 1, "approx", tolerance=0.5),
+)
+
+
+def _ours(headline, claim, preset):
+    """Our row for a claim in a preset: its own population set if it resolved all, else the subsample."""
+    h = headline[(headline["quantity"] == claim.quantity) & (headline["conventions"] == preset)
+                 & (headline["array"] == claim.array) & (headline["selection"] == claim.selection)]
+    h = h[h["e0"].isna()] if np.isnan(claim.e0) else h[np.isclose(h["e0"], claim.e0)]
+    for pops in ("all", "subsample"):
+        if (h["populations"] == pops).any():
+            return h[h["populations"] == pops].iloc[0]
+    return None
+
+
+def _agrees(claim, row):
+    if row is None or not np.isfinite(row["value"]):
+        return "no value"
+    v = float(row["value"])
+    if claim.kind == "interval":
+        inside = claim.low <= v <= claim.high and row["p16"] <= claim.value <= row["p84"]
+        return "agrees" if inside else "differs"
+    if claim.kind == "upper":
+        return "agrees" if v < claim.value else "differs"
+    return "agrees" if abs(v - claim.value) <= claim.tolerance else "differs"
+
+
+def _fmt(row):
+    if row is None:
+        return "–"
+    v = float(row["value"])
+    text = f"{v:.3g}"
+    if np.isfinite(row["p16"]) and row["quantity"] == "n_res":
+        text += f" [{row['p16']:.3g}, {row['p84']:.3g}]"
+    return text + (f" ({row['populations']}, n = {int(row['n'])})" if np.isfinite(row["n"]) else f" ({row['populations']})")
+
+
+def _convention_cause(conventions, array):
+    """The convention study's split of corrected vs paper for an array (mean N_res, same populations)."""
+    c = conventions[conventions["array"] == array].set_index("convention")
+    if not {"corrected", "paper"} <= set(c.index):
+        return ""
+    base = c.loc["corrected", "mean_n_res"]
+    parts = [f"{name}: {c.loc[name, 'mean_n_res']:.3g}" for name in ("subtract_t0_only", "harmonics_below_band_only")
+             if name in c.index]
+    return (f"corrected vs paper preset = the two convention switches (convention_summary.csv, "
+            f"{int(c.loc['paper', 'n_populations'])} populations): mean N_res corrected {base:.3g} → paper "
+            f"{c.loc['paper', 'mean_n_res']:.3g}; each switch alone, " + ", ".join(parts))
+
+
+def _e0_cause(decomposition, preset, array):
+    """Change from e0 = 0 to 0.9 of the mean resolved sources per f_k bin and of the candidates."""
+    d = decomposition[(decomposition["binning"] == "fk")]
+    pops = "all" if ((d["conventions"] == preset) & (d["populations"] == "all")).any() else "subsample"
+    out = []
+    for who, sel in (("resolved", (d["conventions"] == preset) & (d["array"] == array)),
+                     ("candidates", d["array"] == "candidates")):
+        g = d[sel & (d["populations"] == pops)]
+        lo, hi = g[np.isclose(g["e0"], 0.0)].set_index("bin"), g[np.isclose(g["e0"], 0.9)].set_index("bin")
+        if lo.empty or hi.empty:
+            return ""
+        change = (hi["mean_per_population"] - lo["mean_per_population"]).reindex(lo.index)
+        out.append(f"{who} " + ", ".join(f"{b.removeprefix('log10 f_k/Hz ')}: {v:+.3g}" for b, v in change.items()))
+    return ("e0 trend: from e0 = 0 to 0.9 the mean number per population changes by log10 f_k bin "
+            "(e0_decomposition.csv): " + "; ".join(out))
+
+
+def _cause(claim, verdict, ours, context):
+    """Cause of a difference, from the experiments in ``context``; '' where none applies."""
+    notes = []
+    if claim.quantity == "n_res":
+        if "conventions" in context:
+            notes.append(_convention_cause(context["conventions"], claim.array))
+        if claim.e0 == 0.9 and "decomposition" in context:
+            notes.append(_e0_cause(context["decomposition"], context["headline_preset"], claim.array))
+    if claim.key == "l0_low_e" and "fisher" in context:
+        f = context["fisher"]
+        g = f[(f["array"] == claim.array) & (f["e"] < 0.2) & (f["snr"] > 10) & (f["snr"] <= 15)]
+        if len(g):
+            flagged = g["flags"].fillna("").str.contains("degenerate").mean()
+            notes.append(f"e → 0 degeneracy: {flagged:.0%} of these {len(g)} sources are flagged (only l_0 + γ is "
+                         "measured; docs/fisher.md), so Δl_0 is the error on l_0 + γ")
+    if verdict == "differs" and not notes:
+        notes.append("not isolated by an experiment of the pipeline")
+    return "; ".join(n for n in notes if n)
+
+
+def comparison_table(headline, context, presets=("paper", "corrected")):
+    """One row per :data:`PAPER_CLAIMS` entry: the paper's value, ours in each preset, the verdict
+    (agrees/differs, against the headline preset) and the cause.
+
+    Parameters
+    ----------
+    headline : pandas.DataFrame
+        :func:`eccpta.report.headline.headline_table`.
+    context : dict
+        ``headline_preset`` (str) and optionally ``conventions`` (convention_summary.csv),
+        ``decomposition`` (e0_decomposition.csv) and ``fisher`` (the headline preset's per-source
+        Fisher errors).
+    presets : sequence of str
+    """
+    rows = []
+    for claim in PAPER_CLAIMS:
+        ours = {p: _ours(headline, claim, p) for p in presets}
+        main = ours.get(context["headline_preset"])
+        verdict = _agrees(claim, main)
+        paper = f"{claim.value:g}" + (f" [{claim.low:g}, {claim.high:g}]" if claim.kind == "interval" else "")
+        paper = ("< " if claim.kind == "upper" else ("~" if claim.kind == "approx" else "")) + paper
+        rows.append({"key": claim.key, "claim": claim.text, "where": claim.where, "paper": paper,
+                     **{f"ours_{p}": _fmt(ours[p]) for p in presets},
+                     "difference": (f"{float(main['value']) - claim.value:+.3g}" if main is not None else "–"),
+                     "verdict": verdict, "cause": _cause(claim, verdict, main, context)})
+    return pd.DataFrame(rows)
+
+
+def comparison_markdown(table, *, headline_preset, sources):
+    """The comparison as Markdown: a table and the files each line can be checked against."""
+    cols = [c for c in table.columns if c.startswith("ours_")]
+    lines = [
+        "# Headline numbers: the paper beside this run",
+        "",
+        f"Verdicts compare the paper with the headline preset `{headline_preset}` (N_res: the paper's median "
+        "inside our 16-84% and ours inside the paper's 68% interval; ≈ values: within the stated tolerance). "
+        "Differences: ours minus the paper's. Every number comes from the files listed at the end.",
+        "",
+        "| claim (where) | paper | " + " | ".join(c.removeprefix("ours_") for c in cols) + " | difference | verdict | cause |",
+        "|---|---|" + "---|" * len(cols) + "---|---|---|",
+    ]
+    for r in table.itertuples():
+        ours = " | ".join(getattr(r, c) for c in cols)
+        lines.append(f"| {r.claim} ({r.where}) | {r.paper} | {ours} | {r.difference} | {r.verdict} | {r.cause or '–'} |")
+    lines += ["", "## Files", ""] + [f"- `{s}`" for s in sources] + [""]
+    return "\n".join(lines)

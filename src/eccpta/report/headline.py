@@ -1,0 +1,147 @@
+"""The study's headline numbers (``headline.csv``): N_res per preset, array and e0, and the other
+quantities the paper quotes — the SNR and source-property statistics of the resolved sources and
+the Fisher medians — each computed from the pipeline's outputs.
+
+The table is long: one row per (quantity, conventions, populations, array, e0, selection) with the
+value, its 16/84 percentiles where it is a distribution's median, and the number of objects.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+__all__ = ["HEADLINE_COLUMNS", "nres_rows", "source_rows", "fisher_rows", "headline_table"]
+
+HEADLINE_COLUMNS = ("quantity", "conventions", "populations", "array", "e0", "selection", "value", "p16", "p84", "n")
+#: the paper's SNR bins of the Fisher errors (lower edge per array, 10, 15, inf)
+_FISHER_SNR = {"ska": (5.0, 10.0, 15.0, np.inf), "mpta": (3.0, 10.0, 15.0, np.inf)}
+
+
+def _row(quantity, preset, pops, array, e0, value, *, selection="", p16=np.nan, p84=np.nan, n=np.nan):
+    return {"quantity": quantity, "conventions": preset, "populations": pops, "array": array, "e0": e0,
+            "selection": selection, "value": value, "p16": p16, "p84": p84, "n": n}
+
+
+def nres_rows(presets):
+    """N_res median and 16/84% per (preset, population set, array, e0), and the SKA white-noise excess
+    (median N_res of the SKA with white noise only over the SKA's, minus 1) per e0 and over all e0.
+
+    Parameters
+    ----------
+    presets : pandas.DataFrame
+        :func:`eccpta.resolve.study.preset_table` (``nres_presets.csv``).
+    """
+    rows = [_row("n_res", r.conventions, r.populations, r.array, float(r.e0), float(r.median), p16=float(r.p16),
+                 p84=float(r.p84), n=int(r.n_populations)) for r in presets.itertuples()]
+    for (preset, pops), grp in presets.groupby(["conventions", "populations"], sort=False):
+        wide = grp.pivot(index="e0", columns="array", values="median")
+        if not {"ska", "ska_white"} <= set(wide.columns):
+            continue
+        for e0, r in wide.iterrows():
+            rows.append(_row("white_excess", preset, pops, "ska_white", float(e0), r["ska_white"] / r["ska"] - 1))
+        rows.append(_row("white_excess", preset, pops, "ska_white", np.nan,
+                         float(np.median(wide["ska_white"] / wide["ska"]) - 1), selection="median over e0"))
+    return rows
+
+
+def _median_rows(quantity, values, preset, pops, array, e0, transform=None):
+    v = np.asarray(values, dtype=float)
+    if transform is not None:
+        v = transform(v)
+    if v.size == 0:
+        return []
+    p16, med, p84 = np.percentile(v, [16, 50, 84])
+    return [_row(quantity, preset, pops, array, e0, med, p16=p16, p84=p84, n=v.size)]
+
+
+def source_rows(sources, preset, pops, spans):
+    """Statistics of the resolved sources of one preset, per array and e0 (and over all e0):
+    the fraction with SNR < 15, medians of log10 Mc, z, log10 f_2 and e, the fraction with
+    e < 0.6 and the fraction with f_2 < 1/T.
+
+    Parameters
+    ----------
+    sources : pandas.DataFrame
+        Resolved sources (:func:`eccpta.resolve.catalogue.read_resolved`): array, e0, mc, z, f2, e, snr.
+    preset, pops : str
+        Labels of the rows (conventions, population set).
+    spans : dict
+        ``{array: T [s]}``.
+    """
+    rows = []
+    for array, by_array in sources.groupby("array", sort=True):
+        groups = [(float(e0), g) for e0, g in by_array.groupby("e0", sort=True)] + [(np.nan, by_array)]
+        for e0, g in groups:
+            n = len(g)
+            rows.append(_row("frac_snr_below_15", preset, pops, array, e0, float((g["snr"] < 15).mean()), n=n))
+            rows += _median_rows("median_log10_mc", g["mc"], preset, pops, array, e0, np.log10)
+            rows += _median_rows("median_z", g["z"], preset, pops, array, e0)
+            rows += _median_rows("median_log10_f2", g["f2"], preset, pops, array, e0, np.log10)
+            rows += _median_rows("median_e", g["e"], preset, pops, array, e0)
+            rows.append(_row("frac_e_below_0.6", preset, pops, array, e0, float((g["e"] < 0.6).mean()), n=n))
+            rows.append(_row("frac_f2_below_1_over_T", preset, pops, array, e0,
+                             float((g["f2"] * spans[array] < 1).mean()), n=n))
+    return rows
+
+
+def fisher_rows(fisher, preset, pops):
+    """Medians (16/84%) of the Fisher errors the paper quotes, per array and SNR bin: Δf_k/f_k,
+    ΔΩ [deg^2], Δζ/ζ; Δl_0 [deg] for e < 0.2 and e > 0.6, and Δe for e > 0.6.
+
+    Parameters
+    ----------
+    fisher : pandas.DataFrame
+        Per-source Fisher errors (``fisher_chunk~*.csv``: array, snr, e, d_fk_rel, sky_area_deg2,
+        d_zeta_rel, d_l0 [rad], d_e).
+    """
+    rows = []
+    for array, by_array in fisher.groupby("array", sort=True):
+        edges = _FISHER_SNR.get(array, (5.0, 10.0, 15.0, np.inf))
+        for lo, hi in zip(edges[:-1], edges[1:]):
+            g = by_array[(by_array["snr"] > lo) & (by_array["snr"] <= hi)]
+            snr = f"SNR {lo:g}-{hi:g}" if np.isfinite(hi) else f"SNR > {lo:g}"
+            for quantity, column, scale, sel in (
+                ("fisher_d_fk_rel", "d_fk_rel", 1.0, None), ("fisher_sky_area_deg2", "sky_area_deg2", 1.0, None),
+                ("fisher_d_zeta_rel", "d_zeta_rel", 1.0, None),
+                ("fisher_d_l0_deg", "d_l0", 180 / np.pi, ("e < 0.2", g["e"] < 0.2)),
+                ("fisher_d_l0_deg", "d_l0", 180 / np.pi, ("e > 0.6", g["e"] > 0.6)),
+                ("fisher_d_e", "d_e", 1.0, ("e > 0.6", g["e"] > 0.6)),
+            ):
+                part, selection = (g, snr) if sel is None else (g[sel[1]], f"{snr}, {sel[0]}")
+                values = part[column].dropna().to_numpy(float) * scale
+                for r in _median_rows(quantity, values, preset, pops, array, np.nan):
+                    rows.append({**r, "selection": selection})
+    return rows
+
+
+def headline_table(presets, sources, fisher, spans, subsample_draws):
+    """The headline table.
+
+    Parameters
+    ----------
+    presets : pandas.DataFrame
+        ``nres_presets.csv``.
+    sources : dict
+        ``{preset: resolved sources}``; a preset whose sources all come from ``subsample_draws``
+        counts as having resolved the subsample only.
+    fisher : dict
+        ``{preset: per-source Fisher errors}`` (the subsample).
+    spans : dict
+        ``{array: T [s]}``.
+    subsample_draws : sequence of int
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns :data:`HEADLINE_COLUMNS`.
+    """
+    sub = [int(d) for d in subsample_draws]
+    rows = nres_rows(presets)
+    for preset, table in sources.items():
+        if not set(table["draw"].unique()) <= set(sub):
+            rows += source_rows(table, preset, "all", spans)
+        rows += source_rows(table[table["draw"].isin(sub)], preset, "subsample", spans)
+    for preset, table in fisher.items():
+        rows += fisher_rows(table, preset, "subsample")
+    return pd.DataFrame(rows, columns=list(HEADLINE_COLUMNS))

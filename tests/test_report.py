@@ -1,0 +1,86 @@
+"""The headline table and the comparison with the paper, on small tables with known answers."""
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from eccpta.report.comparison import PAPER_CLAIMS, comparison_markdown, comparison_table
+from eccpta.report.headline import headline_table, nres_rows, source_rows
+
+T = {"mpta": 10.0, "ska": 30.0, "ska_white": 30.0}
+
+
+def _presets():
+    rows = []
+    for preset, pops, scale in (("paper", "all", 1.0), ("paper", "subsample", 1.0), ("corrected", "subsample", 0.5)):
+        for e0 in (0.0, 0.9):
+            for array, med in (("mpta", 4), ("ska", 30 if e0 == 0 else 40), ("ska_white", 39 if e0 == 0 else 52)):
+                m = med * scale
+                rows.append({"conventions": preset, "populations": pops, "array": array, "e0": e0,
+                             "n_populations": 10, "median": m, "p16": m * 0.6, "p84": m * 1.4, "mean": m})
+    return pd.DataFrame(rows)
+
+
+def _sources(n=200, seed=1):
+    rng = np.random.default_rng(seed)
+    return pd.DataFrame({
+        "array": np.repeat(["ska", "mpta"], n // 2), "e0": np.tile([0.0, 0.9], n // 2), "draw": np.arange(n) % 2,
+        "mc": 10 ** rng.uniform(8.5, 10, n), "z": rng.uniform(0, 1, n), "f2": np.tile([0.05, 0.2], n // 2),
+        "e": np.linspace(0, 0.99, n), "snr": np.tile([6.0, 20.0, 7.0, 8.0], n // 4),
+    })
+
+
+def test_nres_rows_and_white_excess():
+    rows = pd.DataFrame(nres_rows(_presets()))
+    n = rows[(rows["quantity"] == "n_res") & (rows["conventions"] == "paper") & (rows["populations"] == "all")]
+    assert len(n) == 6 and n[(n["array"] == "ska") & (n["e0"] == 0.9)]["value"].item() == 40
+    white = rows[(rows["quantity"] == "white_excess") & (rows["conventions"] == "paper") & (rows["populations"] == "all")]
+    assert white[white["e0"] == 0.0]["value"].item() == pytest.approx(39 / 30 - 1)
+    assert white[white["e0"].isna()]["value"].item() == pytest.approx(np.median([39 / 30, 52 / 40]) - 1)
+
+
+def test_source_rows_fractions_and_medians():
+    src = _sources()
+    rows = pd.DataFrame(source_rows(src, "paper", "all", T))
+    ska_all = rows[(rows["array"] == "ska") & rows["e0"].isna()].set_index("quantity")
+    assert ska_all.loc["frac_snr_below_15", "value"] == pytest.approx(0.75)  # 3 of every 4 SNR values
+    g = src[src["array"] == "ska"]
+    assert ska_all.loc["median_log10_mc", "value"] == pytest.approx(np.median(np.log10(g["mc"])))
+    assert ska_all.loc["frac_e_below_0.6", "value"] == pytest.approx((g["e"] < 0.6).mean())
+    # f_2 T < 1: 0.05 * 30 = 1.5 and 0.2 * 30 = 6 for the SKA (none); 0.05 * 10 = 0.5 for the MPTA (half)
+    assert ska_all.loc["frac_f2_below_1_over_T", "value"] == 0.0
+    mpta = rows[(rows["array"] == "mpta") & rows["e0"].isna()].set_index("quantity")
+    assert mpta.loc["frac_f2_below_1_over_T", "value"] == pytest.approx(0.5)
+
+
+def _fisher(n=400, seed=2):
+    rng = np.random.default_rng(seed)
+    return pd.DataFrame({"array": "ska", "snr": rng.uniform(5, 30, n), "e": rng.uniform(0, 0.9, n),
+                         "d_fk_rel": rng.uniform(1e-3, 5e-3, n), "sky_area_deg2": rng.uniform(10, 300, n),
+                         "d_zeta_rel": rng.uniform(0.1, 0.4, n), "d_l0": np.deg2rad(rng.uniform(0.5, 20, n)),
+                         "d_e": rng.uniform(0.01, 0.05, n), "flags": ""})
+
+
+def test_comparison_verdicts_follow_the_numbers():
+    src, fisher = _sources(), _fisher()
+    headline = headline_table(_presets(), {"paper": src, "corrected": src[src["draw"] == 0]}, {"paper": fisher},
+                              T, subsample_draws=[0])
+    table = comparison_table(headline, {"headline_preset": "paper"}).set_index("key")
+    assert set(table.index) == {c.key for c in PAPER_CLAIMS}
+    assert table.loc["nres_ska_0", "verdict"] == "agrees"  # 30 [18, 42] against the paper's 30 [20, 41]
+    assert table.loc["dfk", "verdict"] == "agrees"  # all below 1%
+    assert table.loc["snr15", "verdict"] == "differs"  # 0.75 against ~0.90
+    assert table.loc["snr15", "cause"] == "not isolated by an experiment of the pipeline"
+    assert table.loc["nres_ska_0", "ours_corrected"].startswith("15 [9, 21] (subsample")
+    md = comparison_markdown(table.reset_index(), headline_preset="paper", sources=["tables/headline.csv"])
+    assert md.count("\n| ") == len(PAPER_CLAIMS) + 1 and "`tables/headline.csv`" in md
+
+
+def test_convention_study_is_the_cause_of_the_preset_gap():
+    headline = headline_table(_presets(), {"paper": _sources()}, {}, T, subsample_draws=[0])
+    conventions = pd.DataFrame({"array": "ska", "convention": ["corrected", "subtract_t0_only", "harmonics_below_band_only", "paper"],
+                                "n_populations": 200, "mean_n_res": [14.0, 31.0, 14.2, 31.4]})
+    table = comparison_table(headline, {"headline_preset": "paper", "conventions": conventions}).set_index("key")
+    assert "corrected vs paper preset" in table.loc["nres_ska_0", "cause"]
+    assert "corrected 14 → paper 31.4" in table.loc["nres_ska_0", "cause"]
+    assert "subtract_t0_only: 31" in table.loc["nres_ska_0", "cause"]

@@ -1,0 +1,34 @@
+"""Rule report_comparison: the headline table and the comparison with the paper."""
+
+import sys
+
+sys.stderr = open(snakemake.log[0], "w")  # noqa: F821 (snakemake object)
+
+import pandas as pd  # noqa: E402
+
+from eccpta.constants import YR  # noqa: E402
+from eccpta.provenance import atomic_output, write_csv  # noqa: E402
+from eccpta.report.comparison import comparison_markdown, comparison_table  # noqa: E402
+from eccpta.report.headline import headline_table  # noqa: E402
+from eccpta.resolve.catalogue import read_resolved  # noqa: E402
+
+sm = snakemake  # noqa: F821
+presets = sm.params.presets
+sources = {p: pd.concat([read_resolved(f)[0] for f in sm.input.resolved if f"/resolve/{p}/" in f], ignore_index=True)
+           for p in presets}
+fisher = {p: pd.concat([pd.read_csv(f, keep_default_na=False, na_values=[""]) for f in sm.input.fisher
+                        if f"/fisher/{p}/" in f], ignore_index=True) for p in presets}
+spans = {a: float(t) * YR for a, t in sm.params.span_yr.items()}
+spans["ska_white"] = spans["ska"]
+headline = headline_table(pd.read_csv(sm.input.presets), sources, fisher, spans, sm.params.subsample_draws)
+write_csv(sm.output.headline, headline, float_format="%.6g")
+context = {"headline_preset": presets[0], "conventions": pd.read_csv(sm.input.conventions),
+           "decomposition": pd.read_csv(sm.input.decomposition), "fisher": fisher[presets[0]]}
+table = comparison_table(headline, context, presets)
+write_csv(sm.output.table, table)
+cited = [sm.output.headline, sm.input.presets, sm.input.conventions, sm.input.decomposition,
+         f"{len(sm.input.resolved)} resolved catalogues (resolve/<preset>/chunk~*.h5)",
+         f"{len(sm.input.fisher)} Fisher tables (fisher/<preset>/fisher_chunk~*.csv)"]
+with atomic_output(sm.output.markdown) as tmp:
+    tmp.write_text(comparison_markdown(table, headline_preset=presets[0], sources=cited))
+print(table[["key", "verdict"]].to_string(index=False), file=sys.stderr)
