@@ -221,5 +221,7 @@ def test_figures_draw_curves_lines_and_optional_background():
     assert len(fig2_sensitivity(curves, background=bg).axes[0].get_lines()) == 8
     with pytest.raises(ValueError, match="curve"):
         fig2_sensitivity(curves, curve="x")
-    sky = fig1_sky(np.zeros(3), np.zeros(3), np.ones(5), np.zeros(5))
-    assert len(sky.axes) == 2
+    sky = fig1_sky(np.zeros(3), np.zeros(3), np.ones(5), np.zeros(5), np.ones(2), np.zeros(2))
+    assert len(sky.axes) == 3  # two maps and the colour bar of the pool density
+    assert sky.axes[1].collections[0].get_array().sum() == 5  # every pool pulsar in the density
+    assert sky.axes[1].collections[1].get_offsets().shape == (2, 2)  # the SKA draw on top
