@@ -10,7 +10,7 @@ rule arrays_ska_pool:
     log:
         RESULTS + "/logs/arrays/ska_pool.log",
     benchmark:
-        RESULTS + "/benchmarks/arrays/ska_pool.tsv"
+        RESULTS + "/benchmarks/arrays_ska_pool/pool.tsv"
     params:
         seed=config["seed"],
         arrays={"ska_pool": config["arrays"]["ska_pool"]},
@@ -29,7 +29,7 @@ rule arrays_catalogue_comparison:
     log:
         RESULTS + "/logs/arrays/catalogue_comparison.log",
     benchmark:
-        RESULTS + "/benchmarks/arrays/catalogue_comparison.tsv"
+        RESULTS + "/benchmarks/arrays_catalogue_comparison/comparison.tsv"
     params:
         seed=config["seed"],
         arrays={"comparison": config["arrays"]["comparison"]},
@@ -47,7 +47,7 @@ rule arrays_sensitivity:
     log:
         RESULTS + "/logs/arrays/sensitivity_{array}.log",
     benchmark:
-        RESULTS + "/benchmarks/arrays/sensitivity_{array}.tsv"
+        RESULTS + "/benchmarks/arrays_sensitivity/{array}.tsv"
     wildcard_constraints:
         array="mpta|ska",
     params:

@@ -13,6 +13,8 @@ rule fisher_chunk:
         csv=RESULTS + "/fisher/{conventions}/fisher_chunk~{pchunk}_C~{C}.csv",
     log:
         RESULTS + "/logs/fisher/{conventions}/chunk~{pchunk}_C~{C}.log",
+    benchmark:
+        RESULTS + "/benchmarks/fisher_chunk/{conventions}/chunk~{pchunk}_C~{C}.tsv"
     params:
         sections=_RESOLVE_SECTIONS,
     script:

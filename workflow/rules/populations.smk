@@ -38,6 +38,8 @@ rule population_tracks:
         RESULTS + "/populations/tracks/C~{C}_e0~{e0}.h5",
     log:
         RESULTS + "/logs/populations/tracks_C~{C}_e0~{e0}.log",
+    benchmark:
+        RESULTS + "/benchmarks/population_tracks/C~{C}_e0~{e0}.tsv"
     params:
         C=lambda wc: _CN[wc.C],
         e0=lambda wc: _E0[wc.e0],
@@ -53,6 +55,8 @@ rule population_density:
         RESULTS + "/populations/density/chunk~{pchunk}.h5",
     log:
         RESULTS + "/logs/populations/density_chunk~{pchunk}.log",
+    benchmark:
+        RESULTS + "/benchmarks/population_density/chunk~{pchunk}.tsv"
     params:
         models=lambda wc: _POP_CHUNKS[int(wc.pchunk)],
         sections={k: config[k] for k in ("populations", "population_models")},
@@ -69,6 +73,8 @@ rule population_draws:
         csv=RESULTS + "/populations/draws/chunk~{pchunk}_C~{C}_e0~{e0}.csv",
     log:
         RESULTS + "/logs/populations/draws_chunk~{pchunk}_C~{C}_e0~{e0}.log",
+    benchmark:
+        RESULTS + "/benchmarks/population_draws/chunk~{pchunk}_C~{C}_e0~{e0}.tsv"
     params:
         C=lambda wc: _CN[wc.C],
         e0=lambda wc: _E0[wc.e0],

@@ -37,6 +37,8 @@ rule resolve_chunk:
         csv=RESULTS + "/resolve/{conventions}/nres_chunk~{pchunk}_C~{C}.csv",
     log:
         RESULTS + "/logs/resolve/{conventions}/chunk~{pchunk}_C~{C}.log",
+    benchmark:
+        RESULTS + "/benchmarks/resolve_chunk/{conventions}/chunk~{pchunk}_C~{C}.tsv"
     params:
         sections=_RESOLVE_SECTIONS,
         # the headline preset: every population (or resolve.draws); the others: the subsample
