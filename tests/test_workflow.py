@@ -88,6 +88,8 @@ def test_paper_dag_is_small(tmp_path):
         ({"arrays": {"ska": {"red_log10_A_min": -13.0, "red_log10_A_max": -14.0}}}, "arrays.ska.red_log10_A_min"),
         ({"arrays": {"mpta": {"span_yr": 0.05}}}, "arrays.mpta.span_yr"),
         ({"populations": {"models": [0, 1], "n_model_chunks": 5}}, "populations.n_model_chunks"),
+        ({"arrays": {"curves": {"n_psr": 200000}}}, "arrays.curves.n_psr"),
+        ({"results_dir": ""}, "results_dir"),
     ],
 )
 def test_bad_config_stops_before_any_job(tmp_path, overrides, key):
