@@ -276,7 +276,7 @@ def test_harmonic_terms_strain_and_from_terms(rng):
     """HarmonicTerms.hc2 equals hc2_harmonic per pair; a SourceBatch made from terms equals a direct one."""
     pta = PTA(rng.uniform(0, 2 * np.pi, 10), np.arcsin(rng.uniform(-1, 1, 10)), T30, DT, 1e-7)
     sources = _random_sources(rng, 20)
-    terms = HarmonicTerms(sources, pta.span, pta.n_bins, harmonics_below_band=True)
+    terms = HarmonicTerms(sources, pta.span, pta.cadence, harmonics_below_band=True)
     k = terms.source
     expect = hc2_harmonic(sources["zeta"][k], sources["fk"][k], sources["e"][k], sources["inc"][k], terms.n, T30)
     np.testing.assert_allclose(terms.hc2, expect, rtol=1e-12)
@@ -284,5 +284,5 @@ def test_harmonic_terms_strain_and_from_terms(rng):
     direct = SourceBatch({key: v[keep] for key, v in sources.items()}, pta, harmonics_below_band=True)
     np.testing.assert_allclose(SourceBatch.from_terms(terms.subset(keep), pta).snr2(), direct.snr2(), rtol=1e-13)
     other = PTA(pta.psr_ra, pta.psr_dec, T30 / 3, DT, 1e-7)
-    with pytest.raises(ValueError, match="span"):
+    with pytest.raises(ValueError, match="terms made for span"):
         SourceBatch.from_terms(terms, other)

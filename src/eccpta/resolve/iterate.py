@@ -75,13 +75,13 @@ _TERMS_MEMO = {}
 
 
 def _candidate_terms(table, pta, nmax_factor, conventions):
-    """:class:`HarmonicTerms` of the candidates ``table`` for ``pta``'s span and bins, memoised for
+    """:class:`HarmonicTerms` of the candidates ``table`` for ``pta``'s span and cadence, memoised for
     the last candidates: arrays of one span (the SKA with and without red noise) share them."""
-    key = (pta.span, pta.n_bins, nmax_factor, tuple(sorted(conventions.items())),
+    key = (pta.span, pta.cadence, nmax_factor, tuple(sorted(conventions.items())),
            *(table[c].to_numpy(float).tobytes() for c in SOURCE_KEYS))
     if key not in _TERMS_MEMO:
         _TERMS_MEMO.clear()
-        _TERMS_MEMO[key] = HarmonicTerms(table, pta.span, pta.n_bins, nmax_factor=nmax_factor, **conventions)
+        _TERMS_MEMO[key] = HarmonicTerms(table, pta.span, pta.cadence, nmax_factor=nmax_factor, **conventions)
     return _TERMS_MEMO[key]
 
 
@@ -179,10 +179,10 @@ def resolve_sweep(binaries, background, pta, *, snr_threshold, h_thresholds, bac
     candidates = h[order]
     # cheap bound first: against the background without any candidate (the lowest it can get)
     terms = _candidate_terms(binaries.iloc[order], pta, nmax_factor, conventions)
+    terms.check_background(background)
     floor = _floor_background(terms, background)
     possible = terms.snr2_bound(pta, _pair_levels(terms, *floor, background_psd)) > snr_threshold**2
     order, batch = order[possible], SourceBatch.from_terms(terms.subset(possible), pta)
-    batch.check_background(background)
     viable = batch.snr2() > snr_threshold**2
     order, batch = order[viable], batch.subset(viable)
     own = _own_contributions(binaries.iloc[order], background, nmax_factor)

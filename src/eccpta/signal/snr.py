@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..validation import check_source, check_sources
-from .background import PSD_MODES, harmonic_bin
+from .background import PSD_MODES, harmonic_bin, n_bins
 from .geometry import antenna_patterns, unit_vector
 from .amplitude import hc2_from_power
 from .harmonics import bessel_table, bessel_terms, n_max, power_from_terms
@@ -92,7 +92,7 @@ def _all_bessel_terms(e, n, source):
 
 
 class HarmonicTerms:
-    """The (source, harmonic) pairs of many sources that count in a PTA of span T and N bins, and
+    """The (source, harmonic) pairs of many sources that count in a PTA of span T and cadence dt, and
     their polarisation integrals: everything of the SNRs that depends on neither the pulsars nor
     the background.
 
@@ -100,10 +100,8 @@ class HarmonicTerms:
     ----------
     sources : pandas.DataFrame or mapping
         Columns :data:`eccpta.validation.SOURCE_KEYS`, shape (m,) each.
-    span : float
-        T [s].
-    n_bins : int
-        Background bins above 1/T (:attr:`eccpta.arrays.pta.PTA.n_bins`).
+    span, cadence : float
+        T and dt [s]; the background bins above 1/T number N = floor(T / (2 dt)) - 1.
     subtract_t0, harmonics_below_band, harmonics_above_nyquist, nmax_factor
         Conventions; see the module docstring and config/config.yaml ``signal``.
 
@@ -117,15 +115,15 @@ class HarmonicTerms:
     sources : dict of ndarray, shape (m,) each
     """
 
-    def __init__(self, sources, span, n_bins, *, subtract_t0=False, harmonics_below_band=False,
+    def __init__(self, sources, span, cadence, *, subtract_t0=False, harmonics_below_band=False,
                  harmonics_above_nyquist=False, nmax_factor=4.0):
         src = check_sources(sources)
-        self.sources, self.size, self.span = src, src["zeta"].size, span
+        self.sources, self.size, self.span, self.cadence = src, src["zeta"].size, span, cadence
         counts = np.atleast_1d(n_max(src["e"], nmax_factor)) if self.size else np.zeros(0, int)
         source = np.repeat(np.arange(self.size), counts)
         n = np.arange(source.size) - np.repeat(np.cumsum(counts) - counts, counts) + 1
         bins = harmonic_bin(n * src["fk"][source], span)
-        keep = harmonic_selection(bins, n_bins, below_band=harmonics_below_band,
+        keep = harmonic_selection(bins, n_bins(span, cadence), below_band=harmonics_below_band,
                                   above_nyquist=harmonics_above_nyquist)
         self.source, self.n, self.bins = source[keep], n[keep], bins[keep]
         self.f = self.n * src["fk"][self.source]
@@ -153,12 +151,20 @@ class HarmonicTerms:
         keep = np.asarray(keep, dtype=bool)
         out = object.__new__(type(self))
         out.sources = {k: v[keep] for k, v in self.sources.items()}
-        out.size, out.span = int(keep.sum()), self.span
+        out.size, out.span, out.cadence = int(keep.sum()), self.span, self.cadence
         pairs = keep[self.source]
         out.source = (np.cumsum(keep) - 1)[self.source[pairs]]
         out.n, out.bins, out.f, out.hc2 = self.n[pairs], self.bins[pairs], self.f[pairs], self.hc2[pairs]
         out.basis = self.basis[:, pairs]
         return out, pairs
+
+    def check_background(self, background):
+        """Raise ValueError unless ``background`` belongs to this batch's span and cadence."""
+        if not np.isclose(background.span, self.span) or not np.isclose(background.cadence, self.cadence):
+            raise ValueError(
+                f"background (span {background.span} s, cadence {background.cadence} s) does not belong "
+                f"to this PTA (span {self.span} s, cadence {self.cadence} s)"
+            )
 
     def snr2_bound(self, pta, sh=None, *, n_classes=8):
         """Upper bound on every source's SNR^2 in ``pta`` that costs O(n_classes) per pair
@@ -205,14 +211,15 @@ class SourceBatch(HarmonicTerms):
     """
 
     def __init__(self, sources, pta, **conventions):
-        super().__init__(sources, pta.span, pta.n_bins, **conventions)
+        super().__init__(sources, pta.span, pta.cadence, **conventions)
         self._add_pulsars(pta)
 
     @classmethod
     def from_terms(cls, terms, pta):
-        """The batch of precomputed :class:`HarmonicTerms` (made for ``pta``'s span and bins) in ``pta``."""
-        if not np.isclose(terms.span, pta.span):
-            raise ValueError(f"terms made for span {terms.span} s, not this PTA's {pta.span} s")
+        """The batch of precomputed :class:`HarmonicTerms` (made for ``pta``'s span and cadence) in ``pta``."""
+        if not (np.isclose(terms.span, pta.span) and np.isclose(terms.cadence, pta.cadence)):
+            raise ValueError(f"terms made for span {terms.span} s and cadence {terms.cadence} s, not this PTA's "
+                             f"{pta.span} s and {pta.cadence} s")
         out = object.__new__(cls)
         out.__dict__.update(terms.__dict__)
         out._add_pulsars(pta)
@@ -220,7 +227,6 @@ class SourceBatch(HarmonicTerms):
 
     def _add_pulsars(self, pta):
         """Antenna-pattern sums and pulsar noise of each noise group at each pair."""
-        self.cadence = pta.cadence
         src = self.sources
         fplus, fcross = antenna_patterns(src["ra"], src["dec"], src["psi"], pta.unit_vectors)
         fplus, fcross = np.atleast_2d(fplus), np.atleast_2d(fcross)  # (m, n_psr)
@@ -241,17 +247,8 @@ class SourceBatch(HarmonicTerms):
     def subset(self, keep):
         """The batch of the sources selected by the boolean mask ``keep`` (shape (m,)), renumbered."""
         out, pairs = self._subset(keep)
-        out.cadence = self.cadence
         out.pattern_sums, out.group_noise = self.pattern_sums[:, :, pairs], self.group_noise[:, pairs]
         return out
-
-    def check_background(self, background):
-        """Raise ValueError unless ``background`` belongs to this batch's span and cadence."""
-        if not np.isclose(background.span, self.span) or not np.isclose(background.cadence, self.cadence):
-            raise ValueError(
-                f"background (span {background.span} s, cadence {background.cadence} s) does not belong "
-                f"to this PTA (span {self.span} s, cadence {self.cadence} s)"
-            )
 
     def snr2_pairs(self, sh=None):
         """SNR^2 of every pair, summed over pulsars, shape (n_pairs,).
