@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
-__all__ = ["MPTA_COLOUR", "SKA_COLOUR", "ARRAY_LABELS", "pyplot", "save"]
+__all__ = ["MPTA_COLOUR", "SKA_COLOUR", "ARRAY_LABELS", "E0_COLOURS", "pyplot", "save"]
 
 MPTA_COLOUR = "tab:blue"
 SKA_COLOUR = "tab:orange"
+#: colours of the three reference e0 of the paper's Figs 5-7 (e0 = 0, 0.5, 0.9)
+E0_COLOURS = ("tab:blue", "tab:orange", "tab:purple")
 #: axis and legend labels of the arrays
 ARRAY_LABELS = {"mpta": "MPTA", "ska": "SKA", "ska_white": "SKA, white noise only"}
 
