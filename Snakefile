@@ -20,6 +20,7 @@ include: "workflow/rules/population_models.smk"
 include: "workflow/rules/populations.smk"
 include: "workflow/rules/resolve.smk"
 include: "workflow/rules/fisher.smk"
+include: "workflow/rules/figures.smk"
 
 
 rule all:
