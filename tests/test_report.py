@@ -84,3 +84,17 @@ def test_convention_study_is_the_cause_of_the_preset_gap():
     assert "corrected vs paper preset" in table.loc["nres_ska_0", "cause"]
     assert "corrected 14 → paper 31.4" in table.loc["nres_ska_0", "cause"]
     assert "subtract_t0_only: 31" in table.loc["nres_ska_0", "cause"]
+
+
+def test_drift_fractions_enter_the_headline_and_are_compared():
+    drift = pd.DataFrame({"sample": ["h_above_threshold", "ska_resolved", "ska_resolved"],
+                          "quantity": ["D_f", "D_f", "D_gamma"], "n_total": [1000, 50, 50],
+                          "frac_above_1": [0.0004, 0.02, 0.0]})
+    headline = headline_table(_presets(), {"paper": _sources()}, {}, T, subsample_draws=[0], drift={"paper": drift})
+    rows = headline[headline["quantity"].str.startswith("frac_D")].set_index(["quantity", "array"])
+    assert rows.loc[("frac_D_f_above_1", "candidates"), "populations"] == "subsample"
+    assert rows.loc[("frac_D_f_above_1", "ska"), "populations"] == "all"  # the preset resolved every population
+    table = comparison_table(headline, {"headline_preset": "paper"}).set_index("key")
+    assert table.loc["D_f_h_above_threshold", "verdict"] == "agrees"  # 0.04% < 0.1%
+    assert table.loc["D_f_ska_resolved", "verdict"] == "differs"  # 2% against ~0.1%
+    assert table.loc["D_gamma_ska_resolved", "verdict"] == "agrees"  # 0 within 0.1% of 0.1%

@@ -1,5 +1,5 @@
 # The headline table (every preset, array and e0) and the comparison with the paper
-# (docs/results.md): results_dir/tables/headline.csv, results_dir/report/comparison.{md,csv}.
+# (docs/figures.md): results_dir/tables/headline.csv, results_dir/report/comparison.{md,csv}.
 
 
 rule report_comparison:
@@ -17,6 +17,8 @@ rule report_comparison:
             for k in range(len(_POP_CHUNKS))
             for c in _CN
         ],
+        drift=expand(RESULTS + "/figures/{conventions}/{figure}.csv", conventions=_PRESETS,
+                     figure=("fig09_frequency_drift", "fig10_precession")),
         conventions=rules.resolve_convention_study.output.summary,
         decomposition=rules.resolve_e0_decomposition.output.table,
     output:

@@ -20,13 +20,15 @@ fisher = {p: pd.concat([pd.read_csv(f, keep_default_na=False, na_values=[""]) fo
                         if f"/fisher/{p}/" in f], ignore_index=True) for p in presets}
 spans = {a: float(t) * YR for a, t in sm.params.span_yr.items()}
 spans["ska_white"] = spans["ska"]
-headline = headline_table(pd.read_csv(sm.input.presets), sources, fisher, spans, sm.params.subsample_draws)
+drift = {p: pd.concat([pd.read_csv(f) for f in sm.input.drift if f"/figures/{p}/" in f], ignore_index=True)
+         for p in presets}
+headline = headline_table(pd.read_csv(sm.input.presets), sources, fisher, spans, sm.params.subsample_draws, drift)
 write_csv(sm.output.headline, headline, float_format="%.6g")
 context = {"headline_preset": presets[0], "conventions": pd.read_csv(sm.input.conventions),
            "decomposition": pd.read_csv(sm.input.decomposition), "fisher": fisher[presets[0]]}
 table = comparison_table(headline, context, presets)
 write_csv(sm.output.table, table)
-cited = [sm.output.headline, sm.input.presets, sm.input.conventions, sm.input.decomposition,
+cited = [sm.output.headline, sm.input.presets, sm.input.conventions, sm.input.decomposition, *sm.input.drift,
          f"{len(sm.input.resolved)} resolved catalogues (resolve/<preset>/chunk~*.h5)",
          f"{len(sm.input.fisher)} Fisher tables (fisher/<preset>/fisher_chunk~*.csv)"]
 with atomic_output(sm.output.markdown) as tmp:

@@ -10,7 +10,8 @@ import pandas as pd  # noqa: E402
 from eccpta.figures.resolve import plot_nres_vs_e0  # noqa: E402
 from eccpta.figures.style import save  # noqa: E402
 from eccpta.provenance import atomic_output, write_csv  # noqa: E402
-from eccpta.resolve.study import PAPER_HEADLINE, preset_table  # noqa: E402
+from eccpta.paper import NRES  # noqa: E402
+from eccpta.resolve.study import preset_table  # noqa: E402
 
 sm = snakemake  # noqa: F821
 decomposition = pd.read_csv(sm.input.decomposition)
@@ -19,4 +20,4 @@ table = preset_table(nres, sm.params.subsample_draws)
 print(table.to_string(index=False), file=sys.stderr)
 write_csv(sm.output.table, table, float_format="%.6g")
 with atomic_output(sm.output.png) as png, atomic_output(sm.output.pdf) as pdf:
-    save(plot_nres_vs_e0(table, PAPER_HEADLINE, decomposition, sm.params.presets[0]), png, pdf)
+    save(plot_nres_vs_e0(table, NRES, decomposition, sm.params.presets[0]), png, pdf)

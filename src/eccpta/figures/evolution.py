@@ -11,10 +11,11 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from .. import paper
 from ..population.diagnostics import frequency_drift, precession_drift
 from .style import pyplot
 
-__all__ = ["DRIFT_EDGES", "DRIFT_LABELS", "SAMPLE_LABELS", "PAPER_FRAC_ABOVE_1", "drift_values", "drift_counts",
+__all__ = ["DRIFT_EDGES", "DRIFT_LABELS", "SAMPLE_LABELS", "drift_values", "drift_counts",
            "combine_counts", "drift_distribution", "plot_drift"]
 
 #: log10 D bin edges (0.1 dex; 0 is an edge, so the counts give the fraction with D > 1 exactly);
@@ -28,15 +29,6 @@ DRIFT_LABELS = {
 }
 #: the samples of the two panels
 SAMPLE_LABELS = {"h_above_threshold": "binaries with $h > h^{th}$", "ska_resolved": "resolved by the SKA"}
-#: the paper's fractions with D > 1 (Sect. 6.1, 6.2; computed with its printed gamma''): D_f > 1
-#: for < 0.1% of the binaries with h > h_th and 0.1% of the SKA-resolved; D_gamma > 1 for 0.1% of
-#: the resolved
-PAPER_FRAC_ABOVE_1 = {
-    ("h_above_threshold", "D_f"): 0.001,
-    ("ska_resolved", "D_f"): 0.001,
-    ("ska_resolved", "D_gamma"): 0.001,
-    ("ska_resolved", "D_gamma_paper"): 0.001,
-}
 
 
 def drift_values(binaries, span):
@@ -95,7 +87,7 @@ def drift_distribution(counts):
     -------
     pandas.DataFrame
         The rows of ``counts`` plus n_total, pdf (fraction per dex), cdf (fraction below log10_hi),
-        frac_above_1 (fraction with D > 1) and paper_frac_above_1 (:data:`PAPER_FRAC_ABOVE_1`; NaN
+        frac_above_1 (fraction with D > 1) and paper_frac_above_1 (:data:`eccpta.paper.FRAC_DRIFT_ABOVE_1`; NaN
         where the paper quotes none).
     """
     if not np.any(np.isclose(counts["log10_lo"], 0.0)):
@@ -110,7 +102,7 @@ def drift_distribution(counts):
             g["pdf"] = n / (total * (g["log10_hi"] - g["log10_lo"]).to_numpy())
             g["cdf"] = np.cumsum(n) / total
             g["frac_above_1"] = n[g["log10_lo"].to_numpy() >= -1e-12].sum() / total
-        g["paper_frac_above_1"] = PAPER_FRAC_ABOVE_1.get((sample, quantity), np.nan)
+        g["paper_frac_above_1"] = paper.FRAC_DRIFT_ABOVE_1.get((sample, quantity), np.nan)
         parts.append(g)
     return pd.concat(parts, ignore_index=True)
 

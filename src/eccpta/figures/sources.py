@@ -12,16 +12,14 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from .. import paper
 from ..constants import YR
 from .style import ARRAY_LABELS, E0_COLOURS, pyplot
 
 __all__ = [
     "REFERENCE_E0",
     "SNR_SPLIT",
-    "PAPER_FRAC_SNR_BELOW_SPLIT",
     "E_SPLIT",
-    "PAPER_SOURCE_PROPERTIES",
-    "PAPER_FRAC_F2_BELOW_1_OVER_T",
     "PROPERTY_PANELS",
     "nearest_values",
     "snr_edges",
@@ -36,17 +34,8 @@ __all__ = [
 REFERENCE_E0 = (0.0, 0.5, 0.9)
 #: Sect. 5.1: "90% of the detected systems present SNR < 15" (SKA)
 SNR_SPLIT = 15.0
-PAPER_FRAC_SNR_BELOW_SPLIT = 0.9
 #: abstract: the resolved binaries "prefer low eccentricity values (< 0.6)"
 E_SPLIT = 0.6
-#: the paper's values for Fig. 6 (conclusions): median Mc ~ 1e9 Msun (SKA), ~10^9.5 Msun (MPTA);
-#: median f_2 ~ 10^-8.5 Hz (SKA), ~1e-8 Hz (MPTA); "up to half" of the MPTA sources at e0 = 0.9
-#: have f_2 < 1/T (Sect. 5.2, 6.4)
-PAPER_SOURCE_PROPERTIES = {
-    "ska": {"mc_median": 1e9, "f2_median": 10**-8.5},
-    "mpta": {"mc_median": 10**9.5, "f2_median": 1e-8},
-}
-PAPER_FRAC_F2_BELOW_1_OVER_T = {("mpta", 0.9): 0.5}
 #: the panels of Fig. 6: quantity, axis label, bin width (bins span the data in steps of it)
 PROPERTY_PANELS = (
     ("log10_mc", r"$\log_{10}(\mathcal{M}/M_\odot)$", 0.1),
@@ -123,7 +112,7 @@ def snr_distribution(sources, e0_values, edges, array="ska"):
         rows.append(pd.DataFrame({
             "e0": float(e0), "snr_lo": edges[:-1], "snr_hi": edges[1:], "n_bin": counts[e0], "cdf": cdf,
             "ratio": np.where(counts[e0_values[0]] > 0, ratio, np.nan), "n_sources": snr.size,
-            "frac_snr_below_15": frac, "paper_frac_snr_below_15": PAPER_FRAC_SNR_BELOW_SPLIT,
+            "frac_snr_below_15": frac, "paper_frac_snr_below_15": paper.FRAC_SNR_BELOW_15,
         }))
     return pd.concat(rows, ignore_index=True)
 
@@ -194,10 +183,10 @@ def property_summary(sources, e0_values, spans, arrays=("ska", "mpta")):
                 row.update({f"{col}_median": q[0], f"{col}_p16": q[1], f"{col}_p84": q[2]})
             row[f"frac_e_below_{E_SPLIT:g}"] = np.mean(t["e"].to_numpy(float) < E_SPLIT) if len(t) else np.nan
             row["frac_f2_below_1_over_T"] = np.mean(t["f2"].to_numpy(float) * spans[array] < 1) if len(t) else np.nan
-            paper = PAPER_SOURCE_PROPERTIES.get(array, {})
-            row["paper_mc_median"] = paper.get("mc_median", np.nan)
-            row["paper_f2_median"] = paper.get("f2_median", np.nan)
-            row["paper_frac_f2_below_1_over_T"] = PAPER_FRAC_F2_BELOW_1_OVER_T.get((array, float(e0)), np.nan)
+            quoted = paper.SOURCE_MEDIANS.get(array, {})
+            row["paper_mc_median"] = quoted.get("mc", np.nan)
+            row["paper_f2_median"] = quoted.get("f2", np.nan)
+            row["paper_frac_f2_below_1_over_T"] = paper.FRAC_F2_BELOW_1_OVER_T.get((array, float(e0)), np.nan)
             rows.append(row)
     return pd.DataFrame(rows)
 
@@ -217,7 +206,7 @@ def plot_snr_distribution(table, title=""):
         if k:
             bottom.stairs(g["ratio"].to_numpy(), x, baseline=None, color=colour, lw=1.4, label=f"$e_0 = {e0:g}$")
     top.axvline(SNR_SPLIT, color="k", ls=":", lw=0.9)
-    top.axhline(PAPER_FRAC_SNR_BELOW_SPLIT, color="k", ls="--", lw=0.8, label="paper: 90% below SNR 15")
+    top.axhline(paper.FRAC_SNR_BELOW_15, color="k", ls="--", lw=0.8, label="paper: 90% below SNR 15")
     top.set_xscale("log")
     top.set_ylabel("CDF")
     top.set_ylim(0, 1.02)

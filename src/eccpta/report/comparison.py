@@ -13,6 +13,8 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
+from .. import paper
+
 __all__ = ["Claim", "PAPER_CLAIMS", "comparison_table", "comparison_markdown"]
 
 
@@ -39,39 +41,53 @@ class Claim:
 
 
 NAN = np.nan
-#: the paper's headline numbers (abstract, Sects. 5.1-5.3, conclusions)
+_F = paper.FISHER_SKA
+
+
+def _interval(array, e0):
+    med, lo, hi = paper.NRES[(array, e0)]
+    return med, "interval", lo, hi
+
+
+#: the paper's headline numbers (values from :mod:`eccpta.paper`)
 PAPER_CLAIMS = (
     Claim("nres_mpta_0", "MPTA (SNR > 3) resolves 4 (+3/-2) sources", "Conclusions; Sect. 5.1", "n_res", "mpta", 0.0,
-          "", 4, "interval", 2, 7),
-    Claim("nres_mpta_09", "MPTA: 4 sources, independent of e0", "Sect. 5.1", "n_res", "mpta", 0.9, "", 4, "interval", 2, 7),
+          "", *_interval("mpta", 0.0)),
+    Claim("nres_mpta_09", "MPTA: 4 sources, independent of e0", "Sect. 5.1", "n_res", "mpta", 0.9, "",
+          *_interval("mpta", 0.9)),
     Claim("nres_ska_0", "SKA (SNR > 5) resolves 30 (+11/-10) for circular populations", "Conclusions", "n_res", "ska",
-          0.0, "", 30, "interval", 20, 41),
-    Claim("nres_ska_09", "SKA: 40 (+15/-15) at e0 = 0.9", "Conclusions", "n_res", "ska", 0.9, "", 40, "interval", 25, 55),
+          0.0, "", *_interval("ska", 0.0)),
+    Claim("nres_ska_09", "SKA: 40 (+15/-15) at e0 = 0.9", "Conclusions", "n_res", "ska", 0.9, "",
+          *_interval("ska", 0.9)),
     Claim("white_excess", "SKA with white noise only resolves ~30% more", "Sect. 5.1", "white_excess", "ska_white",
-          NAN, "median over e0", 0.30, "approx", tolerance=0.10),
-    Claim("snr15", "90% of the SKA detections have SNR < 15", "Sect. 5.1", "frac_snr_below_15", "ska", NAN, "", 0.90,
-          "approx", tolerance=0.05),
-    Claim("mc_mpta", "median chirp mass ~10^9.5 Msun (MPTA)", "Conclusions", "median_log10_mc", "mpta", NAN, "", 9.5,
-          "approx", tolerance=0.25),
-    Claim("mc_ska", "median chirp mass ~10^9 Msun (SKA)", "Conclusions", "median_log10_mc", "ska", NAN, "", 9.0,
-          "approx", tolerance=0.25),
-    Claim("f2_ska", "f_2 ~10^-8.5 Hz (SKA)", "Conclusions", "median_log10_f2", "ska", NAN, "", -8.5, "approx",
-          tolerance=0.25),
-    Claim("f2_mpta", "f_2 ~10^-8 Hz (MPTA)", "Conclusions", "median_log10_f2", "mpta", NAN, "", -8.0, "approx",
-          tolerance=0.25),
-    Claim("f2_below_T_mpta", "up to half of the MPTA detections at e0 = 0.9 have f_2 < 1/T", "Sect. 5.2",
-          "frac_f2_below_1_over_T", "mpta", 0.9, "", 0.5, "approx", tolerance=0.15),
-    Claim("dfk", "Δf_k/f_k always < 1% (SKA)", "Sect. 5.3", "fisher_d_fk_rel", "ska", NAN, "SNR 5-10", 0.01, "upper"),
-    Claim("zeta_15", "Δζ/ζ 0.2-0.3 at SNR > 15 (SKA)", "Sect. 5.3", "fisher_d_zeta_rel", "ska", NAN, "SNR > 15", 0.25,
-          "approx", tolerance=0.05),
+          NAN, "median over e0", paper.WHITE_EXCESS, "approx", tolerance=0.10),
+    Claim("snr15", "90% of the SKA detections have SNR < 15", "Sect. 5.1", "frac_snr_below_15", "ska", NAN, "",
+          paper.FRAC_SNR_BELOW_15, "approx", tolerance=0.05),
+    *(Claim(f"{q}_{array}", f"median {label} ~10^{np.log10(m[key]):g} {unit} ({array.upper()})", "Conclusions",
+            f"median_log10_{key}", array, NAN, "", float(np.log10(m[key])), "approx", tolerance=0.25)
+      for array, m in paper.SOURCE_MEDIANS.items()
+      for q, key, label, unit in (("mc", "mc", "chirp mass", "Msun"), ("f2", "f2", "f_2", "Hz"))),
+    *(Claim(f"f2_below_T_{array}", f"up to half of the {array.upper()} detections at e0 = {e0:g} have f_2 < 1/T",
+            "Sect. 5.2", "frac_f2_below_1_over_T", array, e0, "", v, "approx", tolerance=0.15)
+      for (array, e0), v in paper.FRAC_F2_BELOW_1_OVER_T.items()),
+    Claim("dfk", "Δf_k/f_k always < 1% (SKA)", "Sect. 5.3", "fisher_d_fk_rel", "ska", NAN, "SNR 5-10",
+          _F["d_fk_rel_max"], "upper"),
+    Claim("zeta_15", "Δζ/ζ 0.2-0.3 at SNR > 15 (SKA)", "Sect. 5.3", "fisher_d_zeta_rel", "ska", NAN, "SNR > 15",
+          _F["d_zeta_rel_snr15"], "approx", tolerance=0.05),
     Claim("sky_5_10", "ΔΩ ~200 deg^2 at 5 < SNR < 10 (SKA)", "Sect. 5.3; Conclusions", "fisher_sky_area_deg2", "ska",
-          NAN, "SNR 5-10", 200, "approx", tolerance=60),
+          NAN, "SNR 5-10", _F["sky_area_deg2_snr5_10"], "approx", tolerance=60),
     Claim("sky_15", "ΔΩ ~20 deg^2 at SNR > 15 (SKA)", "Sect. 5.3; Conclusions", "fisher_sky_area_deg2", "ska", NAN,
-          "SNR > 15", 20, "approx", tolerance=6),
+          "SNR > 15", _F["sky_area_deg2_snr15"], "approx", tolerance=6),
     Claim("l0_low_e", "Δl_0 ~10 deg at 10 < SNR < 15 for e < 0.2 (SKA)", "Sect. 5.3", "fisher_d_l0_deg", "ska", NAN,
-          "SNR 10-15, e < 0.2", 10, "approx", tolerance=3),
+          "SNR 10-15, e < 0.2", _F["d_l0_deg_low_e"], "approx", tolerance=3),
     Claim("l0_high_e", "Δl_0 ~1 deg at 10 < SNR < 15 for e > 0.6 (SKA)", "Sect. 5.3", "fisher_d_l0_deg", "ska", NAN,
-          "SNR 10-15, e > 0.6", 1, "approx", tolerance=0.5),
+          "SNR 10-15, e > 0.6", _F["d_l0_deg_high_e"], "approx", tolerance=0.5),
+    *(Claim(f"{quantity}_{sample}", f"{quantity} > 1 for {'< ' if sample == 'h_above_threshold' else ''}"
+            f"{100 * v:g}% of the {'binaries with h > h_th' if sample == 'h_above_threshold' else 'SKA-resolved'}"
+            + (" (the paper's printed γ'')" if quantity == "D_gamma_paper" else ""), "Sect. 6",
+            f"frac_{quantity}_above_1", "ska" if sample == "ska_resolved" else "candidates", NAN, "", v,
+            "upper" if sample == "h_above_threshold" else "approx", tolerance=v)
+      for (sample, quantity), v in paper.FRAC_DRIFT_ABOVE_1.items()),
 )
 
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-__all__ = ["HEADLINE_COLUMNS", "nres_rows", "source_rows", "fisher_rows", "headline_table"]
+__all__ = ["HEADLINE_COLUMNS", "nres_rows", "source_rows", "fisher_rows", "drift_rows", "headline_table"]
 
 HEADLINE_COLUMNS = ("quantity", "conventions", "populations", "array", "e0", "selection", "value", "p16", "p84", "n")
 #: the paper's SNR bins of the Fisher errors (lower edge per array, 10, 15, inf)
@@ -115,7 +115,25 @@ def fisher_rows(fisher, preset, pops):
     return rows
 
 
-def headline_table(presets, sources, fisher, spans, subsample_draws):
+def drift_rows(drift, preset, resolved_pops):
+    """The fractions with D_f > 1 and D_gamma > 1 (Figs 9, 10) of the binaries with h > h_th
+    (the subsample; array "candidates") and of the SKA-resolved sources (``resolved_pops``).
+
+    Parameters
+    ----------
+    drift : pandas.DataFrame
+        The rows of ``fig09_frequency_drift.csv`` and ``fig10_precession.csv`` (sample, quantity,
+        n_total, frac_above_1).
+    """
+    rows = []
+    for (sample, quantity), g in drift.groupby(["sample", "quantity"], sort=True):
+        array, pops = ("candidates", "subsample") if sample == "h_above_threshold" else ("ska", resolved_pops)
+        rows.append(_row(f"frac_{quantity}_above_1", preset, pops, array, np.nan, float(g["frac_above_1"].iloc[0]),
+                         n=int(g["n_total"].iloc[0])))
+    return rows
+
+
+def headline_table(presets, sources, fisher, spans, subsample_draws, drift=None):
     """The headline table.
 
     Parameters
@@ -130,6 +148,8 @@ def headline_table(presets, sources, fisher, spans, subsample_draws):
     spans : dict
         ``{array: T [s]}``.
     subsample_draws : sequence of int
+    drift : dict, optional
+        ``{preset: rows of the Fig. 9 and 10 tables}`` (:func:`drift_rows`).
 
     Returns
     -------
@@ -144,4 +164,8 @@ def headline_table(presets, sources, fisher, spans, subsample_draws):
         rows += source_rows(table[table["draw"].isin(sub)], preset, "subsample", spans)
     for preset, table in fisher.items():
         rows += fisher_rows(table, preset, "subsample")
+    for preset, table in (drift or {}).items():
+        resolved = sources.get(preset)
+        only_sub = resolved is None or set(resolved["draw"].unique()) <= set(sub)
+        rows += drift_rows(table, preset, "subsample" if only_sub else "all")
     return pd.DataFrame(rows, columns=list(HEADLINE_COLUMNS))

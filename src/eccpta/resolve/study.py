@@ -13,6 +13,7 @@ import pandas as pd
 
 from ..arrays.msp_population import MSPPool
 from ..arrays.pta import ARRAY_NAMES, array_from_config
+from ..paper import NRES
 from ..population.distribution import population_backgrounds, population_seed
 from ..population.draws import population_distribution
 from ..population.store import DrawsFile
@@ -20,20 +21,11 @@ from ..settings import draw_settings, resolve_settings, signal_settings, snr_con
 from ..signal.background import Background
 from .iterate import resolve_sources, resolved_table
 
-__all__ = ["ARRAY_BACKGROUND", "PAPER_HEADLINE", "PAPER_WHITE_EXCESS", "resolve_in_array",
+__all__ = ["ARRAY_BACKGROUND", "resolve_in_array",
            "resolve_population", "resolve_chunk", "nres_summary", "preset_table"]
 
 #: which binned background (span) each array uses
 ARRAY_BACKGROUND = {"mpta": "mpta", "ska": "ska", "ska_white": "ska"}
-#: the paper's headline N_res (abstract, Sect. 5.1, conclusions): median and 68% interval
-PAPER_HEADLINE = {
-    ("mpta", 0.0): (4, 2, 7),
-    ("mpta", 0.9): (4, 2, 7),
-    ("ska", 0.0): (30, 20, 41),
-    ("ska", 0.9): (40, 25, 55),
-}
-#: the paper's SKA white-noise-only excess over SKA with red noise (Sect. 5.1: "~30%")
-PAPER_WHITE_EXCESS = 0.30
 
 
 def resolve_in_array(binaries, background, array, pta, config=None, conventions=None):
@@ -168,7 +160,7 @@ def nres_summary(nres):
     rows = []
     for (array, e0), grp in nres.groupby(["array", "e0"], sort=True):
         values = grp["n_res"].to_numpy(float)
-        paper = PAPER_HEADLINE.get((array, float(e0)), (np.nan, np.nan, np.nan))
+        paper = NRES.get((array, float(e0)), (np.nan, np.nan, np.nan))
         rows.append({"array": array, "e0": float(e0), "n_populations": int(values.size),
                      "median": float(np.median(values)), "p16": float(np.percentile(values, 16)),
                      "p84": float(np.percentile(values, 84)), "mean": float(values.mean()),
