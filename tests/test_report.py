@@ -98,3 +98,10 @@ def test_drift_fractions_enter_the_headline_and_are_compared():
     assert table.loc["D_f_h_above_threshold", "verdict"] == "agrees"  # 0.04% < 0.1%
     assert table.loc["D_f_ska_resolved", "verdict"] == "differs"  # 2% against ~0.1%
     assert table.loc["D_gamma_ska_resolved", "verdict"] == "agrees"  # 0 within 0.1% of 0.1%
+
+
+def test_a_fraction_of_few_objects_agrees_within_its_binomial_error():
+    drift = pd.DataFrame({"sample": ["ska_resolved"], "quantity": ["D_f"], "n_total": [200], "frac_above_1": [0.005]})
+    headline = headline_table(_presets(), {"paper": _sources()}, {}, T, subsample_draws=[0], drift={"paper": drift})
+    verdict = comparison_table(headline, {"headline_preset": "paper"}).set_index("key").loc["D_f_ska_resolved", "verdict"]
+    assert verdict.startswith("agrees within statistics")  # 1 of 200 against 0.1%: 2 sigma = 0.0045

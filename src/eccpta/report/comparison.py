@@ -23,7 +23,8 @@ class Claim:
     """One number the paper states.
 
     ``kind``: "interval" (median and 68% interval ``low``..``high``), "approx" (≈ value, agreeing
-    within ``tolerance``, absolute), "upper" (below value).
+    within ``tolerance``, absolute, or for a fraction within twice its binomial error), "upper"
+    (below value).
     """
 
     key: str
@@ -111,7 +112,14 @@ def _agrees(claim, row):
         return "agrees" if inside else "differs"
     if claim.kind == "upper":
         return "agrees" if v < claim.value else "differs"
-    return "agrees" if abs(v - claim.value) <= claim.tolerance else "differs"
+    if abs(v - claim.value) <= claim.tolerance:
+        return "agrees"
+    if claim.quantity.startswith("frac_") and np.isfinite(row["n"]):
+        # a fraction of n objects: binomial standard error at the paper's value
+        sigma = np.sqrt(claim.value * (1 - claim.value) / row["n"])
+        if abs(v - claim.value) <= 2 * sigma:
+            return f"agrees within statistics (2σ = {2 * sigma:.2g} for n = {int(row['n'])})"
+    return "differs"
 
 
 def _fmt(row):
@@ -209,7 +217,8 @@ def comparison_markdown(table, *, headline_preset, sources):
         "# Headline numbers: the paper beside this run",
         "",
         f"Verdicts compare the paper with the headline preset `{headline_preset}` (N_res: the paper's median "
-        "inside our 16-84% and ours inside the paper's 68% interval; ≈ values: within the stated tolerance). "
+        "inside our 16-84% and ours inside the paper's 68% interval; ≈ values: within the stated tolerance, "
+        "fractions also within twice their binomial error). "
         "Differences: ours minus the paper's. Every number comes from the files listed at the end.",
         "",
         "| claim (where) | paper | " + " | ".join(c.removeprefix("ours_") for c in cols) + " | difference | verdict | cause |",
