@@ -45,7 +45,7 @@ def test_source_rows_fractions_and_medians():
     ska_all = rows[(rows["array"] == "ska") & rows["e0"].isna()].set_index("quantity")
     assert ska_all.loc["frac_snr_below_15", "value"] == pytest.approx(0.75)  # 3 of every 4 SNR values
     g = src[src["array"] == "ska"]
-    assert ska_all.loc["median_log10_mc", "value"] == pytest.approx(np.median(np.log10(g["mc"])))
+    assert ska_all.loc["median_log10_mc", "value"] == pytest.approx(np.log10(np.median(g["mc"])))
     assert ska_all.loc["frac_e_below_0.6", "value"] == pytest.approx((g["e"] < 0.6).mean())
     # f_2 T < 1: 0.05 * 30 = 1.5 and 0.2 * 30 = 6 for the SKA (none); 0.05 * 10 = 0.5 for the MPTA (half)
     assert ska_all.loc["frac_f2_below_1_over_T", "value"] == 0.0

@@ -25,6 +25,7 @@ __all__ = [
     "snr_edges",
     "snr_distribution",
     "property_histograms",
+    "source_statistics",
     "property_summary",
     "plot_snr_distribution",
     "plot_source_properties",
@@ -153,6 +154,34 @@ def property_histograms(sources, e0_values, arrays=("ska", "mpta")):
     return pd.concat(rows, ignore_index=True)
 
 
+def source_statistics(table, span):
+    """The statistics of a set of resolved sources the paper quotes.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        Resolved sources of one array (columns mc [Msun], z, f2 [Hz], e, snr).
+    span : float
+        The array's T [s].
+
+    Returns
+    -------
+    dict
+        n_sources; ``<x>_median``, ``<x>_p16``, ``<x>_p84`` of mc [Msun], z, f2 [Hz] and e;
+        ``frac_e_below_0.6``, ``frac_f2_below_1_over_T``, ``frac_snr_below_15`` (NaN without sources).
+    """
+    n = len(table)
+    out = {"n_sources": n}
+    for col in ("mc", "z", "f2", "e"):
+        q = np.percentile(table[col], [50, 16, 84]) if n else [np.nan] * 3
+        out.update({f"{col}_median": q[0], f"{col}_p16": q[1], f"{col}_p84": q[2]})
+    fraction = (lambda mask: float(np.mean(mask)) if n else np.nan)
+    out[f"frac_e_below_{E_SPLIT:g}"] = fraction(table["e"].to_numpy(float) < E_SPLIT)
+    out["frac_f2_below_1_over_T"] = fraction(table["f2"].to_numpy(float) * span < 1)
+    out["frac_snr_below_15"] = fraction(table["snr"].to_numpy(float) < SNR_SPLIT)
+    return out
+
+
 def property_summary(sources, e0_values, spans, arrays=("ska", "mpta")):
     """The numbers of Fig. 6 the paper quotes, per (array, e0).
 
@@ -168,21 +197,16 @@ def property_summary(sources, e0_values, spans, arrays=("ska", "mpta")):
     Returns
     -------
     pandas.DataFrame
-        Columns array, e0, n_sources; ``<x>_median``, ``<x>_p16``, ``<x>_p84`` of mc [Msun], z and
-        f2 [Hz]; ``frac_e_below_0.6``; ``frac_f2_below_1_over_T`` (T the array's span);
+        Columns array, e0, then those of :func:`source_statistics` but ``frac_snr_below_15``
+        (Fig. 5 has it; T the array's span);
         the paper's ``paper_mc_median``, ``paper_f2_median``, ``paper_frac_f2_below_1_over_T``
         (NaN where the paper quotes none).
     """
     rows = []
     for array in arrays:
         for e0 in e0_values:
-            t = _select(sources, array, e0)
-            row = {"array": array, "e0": float(e0), "n_sources": len(t)}
-            for col in ("mc", "z", "f2"):
-                q = np.percentile(t[col], [50, 16, 84]) if len(t) else [np.nan] * 3
-                row.update({f"{col}_median": q[0], f"{col}_p16": q[1], f"{col}_p84": q[2]})
-            row[f"frac_e_below_{E_SPLIT:g}"] = np.mean(t["e"].to_numpy(float) < E_SPLIT) if len(t) else np.nan
-            row["frac_f2_below_1_over_T"] = np.mean(t["f2"].to_numpy(float) * spans[array] < 1) if len(t) else np.nan
+            row = {"array": array, "e0": float(e0), **source_statistics(_select(sources, array, e0), spans[array])}
+            row.pop("frac_snr_below_15")
             quoted = paper.SOURCE_MEDIANS.get(array, {})
             row["paper_mc_median"] = quoted.get("mc", np.nan)
             row["paper_f2_median"] = quoted.get("f2", np.nan)

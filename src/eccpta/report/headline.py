@@ -11,6 +11,8 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from ..figures.sources import source_statistics
+
 __all__ = ["HEADLINE_COLUMNS", "nres_rows", "source_rows", "fisher_rows", "drift_rows", "headline_table"]
 
 HEADLINE_COLUMNS = ("quantity", "conventions", "populations", "array", "e0", "selection", "value", "p16", "p84", "n")
@@ -58,7 +60,7 @@ def _median_rows(quantity, values, preset, pops, array, e0, transform=None):
 def source_rows(sources, preset, pops, spans):
     """Statistics of the resolved sources of one preset, per array and e0 (and over all e0):
     the fraction with SNR < 15, medians of log10 Mc, z, log10 f_2 and e, the fraction with
-    e < 0.6 and the fraction with f_2 < 1/T.
+    e < 0.6 and the fraction with f_2 < 1/T (:func:`eccpta.figures.sources.source_statistics`).
 
     Parameters
     ----------
@@ -73,15 +75,15 @@ def source_rows(sources, preset, pops, spans):
     for array, by_array in sources.groupby("array", sort=True):
         groups = [(float(e0), g) for e0, g in by_array.groupby("e0", sort=True)] + [(np.nan, by_array)]
         for e0, g in groups:
-            n = len(g)
-            rows.append(_row("frac_snr_below_15", preset, pops, array, e0, float((g["snr"] < 15).mean()), n=n))
-            rows += _median_rows("median_log10_mc", g["mc"], preset, pops, array, e0, np.log10)
-            rows += _median_rows("median_z", g["z"], preset, pops, array, e0)
-            rows += _median_rows("median_log10_f2", g["f2"], preset, pops, array, e0, np.log10)
-            rows += _median_rows("median_e", g["e"], preset, pops, array, e0)
-            rows.append(_row("frac_e_below_0.6", preset, pops, array, e0, float((g["e"] < 0.6).mean()), n=n))
-            rows.append(_row("frac_f2_below_1_over_T", preset, pops, array, e0,
-                             float((g["f2"] * spans[array] < 1).mean()), n=n))
+            st = source_statistics(g, spans[array])
+            n = st["n_sources"]
+            for quantity, key, log in (("median_log10_mc", "mc", True), ("median_z", "z", False),
+                                       ("median_log10_f2", "f2", True), ("median_e", "e", False)):
+                f = np.log10 if log else float
+                rows.append(_row(quantity, preset, pops, array, e0, f(st[f"{key}_median"]), p16=f(st[f"{key}_p16"]),
+                                 p84=f(st[f"{key}_p84"]), n=n))
+            for quantity in ("frac_snr_below_15", "frac_e_below_0.6", "frac_f2_below_1_over_T"):
+                rows.append(_row(quantity, preset, pops, array, e0, st[quantity], n=n))
     return rows
 
 
