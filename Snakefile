@@ -26,3 +26,19 @@ rule all:
     default_target: True
     input:
         ALL_TARGETS,
+
+
+# Rules that only aggregate finished results, draw figures from them or write the provenance
+# record: with a cluster executor they run on the submit host instead of waiting in the queue
+# (seconds each in the full study; resolve_e0_decomposition, which bins every draws file, ~80 s).
+# Every other rule computes and is submitted as a job.
+localrules:
+    all,
+    provenance,
+    arrays_fig1,
+    arrays_fig2,
+    population_summary,
+    resolve_summary,
+    resolve_presets,
+    resolve_e0_decomposition,
+    fisher_figures,
