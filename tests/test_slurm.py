@@ -1,0 +1,217 @@
+"""profiles/slurm end to end on a single-node SLURM cluster on localhost (tests/slurm_cluster.py):
+the quick config runs once locally and once through the Snakemake SLURM executor plugin, and
+every output must be the same, byte for byte.
+
+Opt-in (``pytest -m slurm``; ``bash .ci/run`` runs it): the fixture installs Debian packages and
+starts root daemons. It skips, with the reason, where it cannot (not root, no apt-get, packages
+not installable, plugin not installed).
+"""
+
+import importlib.util
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pytest
+import yaml
+
+from slurm_cluster import DEFAULT_PARTITION, PARTITION, LocalSlurmCluster, install_packages
+from test_profiles import local_rules, profile_request
+
+pytestmark = pytest.mark.slurm
+
+ROOT = Path(__file__).resolve().parents[1]
+SNAKEMAKE = [sys.executable, "-m", "snakemake", "--snakefile", str(ROOT / "Snakefile")]
+PROFILE = ROOT / "profiles" / "slurm"
+#: plugin flags for a cluster without slurmdbd (tests/slurm_cluster.py)
+NO_ACCOUNTING = ["--slurm-status-command", "squeue", "--slurm-init-seconds-before-status-checks", "1"]
+#: hard limit of one snakemake run [s]; snakemake ignores SIGTERM while jobs are queued
+TIMEOUT = 600
+#: result files that legitimately differ between two runs: logs (timings, host names) and
+#: benchmarks (timings)
+VOLATILE_DIRS = {"logs", "benchmarks"}
+#: HDF5 attributes that hold the wall time of a computation (the sensitivity curves record theirs);
+#: an HDF5 file whose bytes differ must agree on everything else and differ in one of these
+TIMING_ATTRS = {"seconds"}
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    """A running single-node cluster (partitions main and eccpta), stopped and removed afterwards."""
+    if os.geteuid() != 0:
+        pytest.skip("the SLURM test runs slurmctld, slurmd and munged as root: run it as root")
+    if importlib.util.find_spec("snakemake_executor_plugin_slurm") is None:
+        pytest.skip("snakemake-executor-plugin-slurm is not installed: pip install -e '.[slurm]'")
+    reason = install_packages()
+    if reason:
+        pytest.skip(f"cannot install the SLURM packages: {reason}")
+    slurm = LocalSlurmCluster()
+    try:
+        slurm.start()
+        yield slurm
+    finally:
+        slurm.stop()
+        slurm.remove()
+
+
+def run_env(slurm: LocalSlurmCluster) -> dict:
+    """The cluster's environment without the caller's own SLURM settings (sbatch options, a site
+    profile), so that only what a test sets reaches sbatch; a fixed matplotlib backend."""
+    env = {key: val for key, val in slurm.env.items()
+           if not key.startswith(("SBATCH_", "SLURM_", "SNAKEMAKE_")) or key == "SLURM_CONF"}
+    return {**env, "MPLBACKEND": "Agg"}
+
+
+def quick_workdir(path: Path) -> Path:
+    """A scratch working directory with the paper config and the quick config (as in test_workflow)."""
+    (path / "config").mkdir(parents=True)
+    for name in ("config.yaml", "quick.yaml"):
+        shutil.copy(ROOT / "config" / name, path / "config" / name)
+    return path
+
+
+def snakemake(args, cwd: Path, env: dict) -> tuple[subprocess.CompletedProcess, float]:
+    """Run snakemake under a hard ``timeout -s KILL``; the process and its wall time [s]."""
+    t0 = time.monotonic()
+    proc = subprocess.run(["timeout", "-s", "KILL", str(TIMEOUT), *SNAKEMAKE, *args], cwd=cwd, env=env,
+                          capture_output=True, text=True)
+    return proc, time.monotonic() - t0
+
+
+def result_files(workdir: Path) -> dict[str, Path]:
+    """Every file the run wrote, by path relative to ``workdir``, except snakemake's own state
+    (.snakemake/: metadata, the plugin's job logs), the config we put there and VOLATILE_DIRS."""
+    files = {}
+    for path in sorted(workdir.rglob("*")):
+        rel = path.relative_to(workdir)
+        if path.is_file() and rel.parts[0] not in (".snakemake", "config") and not VOLATILE_DIRS & set(rel.parts):
+            files[str(rel)] = path
+    return files
+
+
+def h5_content(path: Path, skip_attrs=frozenset()) -> dict:
+    """Every attribute (but ``skip_attrs``) and every dataset's values of an HDF5 file, by object name."""
+    def canonical(value):
+        value = np.asarray(value)
+        return value.dtype.str, value.shape, repr(value.tolist()) if value.dtype.kind in "OSUV" else value.tobytes()
+
+    content = {}
+
+    def add(name, obj):
+        attrs = {key: canonical(val) for key, val in obj.attrs.items() if key not in skip_attrs}
+        content[name] = attrs, canonical(obj[()]) if isinstance(obj, h5py.Dataset) else None
+
+    with h5py.File(path, "r") as f:
+        add("/", f)
+        f.visititems(add)
+    return content
+
+
+def differs_in_timing_only(a: Path, b: Path) -> bool:
+    """Whether two HDF5 files agree on everything but differ in a TIMING_ATTRS attribute."""
+    return h5_content(a, TIMING_ATTRS) == h5_content(b, TIMING_ATTRS) and h5_content(a) != h5_content(b)
+
+
+def minutes(limit: str) -> float:
+    """A squeue time limit ([days-][hours:]minutes:seconds) in minutes."""
+    days, _, clock = limit.rpartition("-")
+    seconds = 0
+    for part in clock.split(":"):
+        seconds = 60 * seconds + int(part)
+    return int(days or 0) * 1440 + seconds / 60
+
+
+def failure(what: str, proc: subprocess.CompletedProcess, slurm: LocalSlurmCluster, workdir: Path) -> str:
+    """The message of a failed run: snakemake's output, the SLURM logs of failed jobs (the plugin
+    deletes those of successful ones) and the daemons' logs."""
+    job_logs = "".join(f"--- {path.relative_to(workdir)}:\n{path.read_text(errors='replace')[-2000:]}\n"
+                       for path in sorted((workdir / ".snakemake" / "slurm_logs").rglob("*.log")))
+    killed = ", killed by the timeout" if proc.returncode == -9 else ""
+    return (f"{what} failed (exit {proc.returncode}{killed}):\n--- snakemake stdout (tail):\n{proc.stdout[-3000:]}\n"
+            f"--- snakemake stderr (tail):\n{proc.stderr[-6000:]}\n{job_logs}"
+            f"--- slurmctld.log (tail):\n{slurm.log_tail('slurmctld')}\n--- slurmd.log (tail):\n{slurm.log_tail('slurmd')}")
+
+
+def submitted_jobs(log: str, slurm: LocalSlurmCluster) -> list[dict]:
+    """The SLURM jobs a snakemake run (its log) submitted, as slurmctld holds them, with their rule."""
+    jobs = {job["id"]: job for job in slurm.jobs()}
+    found = []
+    for jobid in re.findall(r"has been submitted with SLURM jobid (\d+)", log):
+        job = jobs[jobid]
+        found.append({**job, "rule": re.match(r"rule_(\w+?)(?:_wildcards_|$)", job["comment"]).group(1)})
+    return found
+
+
+def test_quick_config_on_slurm_matches_local_run(cluster, tmp_path, capsys):
+    """The quick config through ``--executor slurm`` with profiles/slurm (account and partition on
+    the command line) writes exactly the files of a local ``--cores 2`` run, byte for byte; every
+    non-local job went through SLURM with the profile's memory and runtime, every local rule ran on
+    the host."""
+    env = run_env(cluster)
+    local, remote = quick_workdir(tmp_path / "local"), quick_workdir(tmp_path / "slurm")
+    proc, t_local = snakemake(["--cores", "2", "--configfile=config/quick.yaml"], local, env)
+    assert proc.returncode == 0, failure("the local run", proc, cluster, local)
+    proc, t_slurm = snakemake(["--workflow-profile", str(PROFILE), "--configfile=config/quick.yaml",
+                               "--default-resources", "slurm_account=eccpta-cli", f"slurm_partition={PARTITION}",
+                               *NO_ACCOUNTING], remote, env)
+    assert proc.returncode == 0, failure("the SLURM run", proc, cluster, remote)
+    with capsys.disabled():
+        print(f"\nquick config: local --cores 2 {t_local:.0f} s, SLURM {t_slurm:.0f} s")
+
+    # every non-local job was a SLURM job with the requested account and partition and the
+    # profile's resources; the local rules ran on the host
+    submitted = submitted_jobs(proc.stderr, cluster)
+    ran_locally = set(re.findall(r"^localrule (\w+):", proc.stderr, re.M))
+    assert submitted and ran_locally, proc.stderr[-3000:]
+    assert ran_locally <= local_rules(), f"rules run on the host but not in localrules: {ran_locally - local_rules()}"
+    for job in submitted:
+        assert job["rule"] not in local_rules(), f"local rule {job['rule']} was submitted to SLURM"
+        assert (job["state"], job["account"], job["partition"]) == ("COMPLETED", "eccpta-cli", PARTITION), job
+        assert job["mem"] == f"{profile_request(job['rule'], 'mem_mb')}M", job
+        assert minutes(job["limit"]) == profile_request(job["rule"], "runtime"), job
+
+    # the same files, byte for byte (HDF5 files: but for their timing attributes), every HDF5 file readable
+    local_files, remote_files = result_files(local), result_files(remote)
+    assert local_files and sorted(local_files) == sorted(remote_files)
+    differ = [rel for rel in local_files if local_files[rel].read_bytes() != remote_files[rel].read_bytes()]
+    unexplained = [rel for rel in differ if not (rel.endswith(".h5") and
+                                                 differs_in_timing_only(local_files[rel], remote_files[rel]))]
+    assert not unexplained, f"files that differ between the local and the SLURM run: {unexplained}"
+    h5 = [path for rel, path in remote_files.items() if rel.endswith(".h5")]
+    assert h5
+    for path in h5:
+        h5_content(path)  # opens the file and reads every dataset
+    with capsys.disabled():
+        print(f"{len(local_files)} result files identical ({len(h5)} HDF5 files readable); "
+              f"HDF5 files differing only in {sorted(TIMING_ATTRS)}: {differ}")
+
+
+@pytest.mark.parametrize("route", ["sbatch_variables", "site_profile"])
+def test_account_and_partition_from_the_environment(cluster, tmp_path, route):
+    """What reaches sbatch from the environment (README, "Running on a cluster"), on one job:
+    SBATCH_ACCOUNT does (the plugin passes no -A of its own), SBATCH_PARTITION does not (the plugin
+    passes the cluster's default partition); a site profile named by $SNAKEMAKE_PROFILE sets both,
+    its values may name environment variables."""
+    env = run_env(cluster)
+    if route == "sbatch_variables":
+        env.update(SBATCH_ACCOUNT="eccpta-env", SBATCH_PARTITION=PARTITION)
+        expected = ("eccpta-env", DEFAULT_PARTITION)
+    else:
+        site = tmp_path / "site-profile"
+        site.mkdir()
+        (site / "profile.yaml").write_text(yaml.safe_dump({"default-resources": {
+            "slurm_account": "$ECCPTA_TEST_ACCOUNT", "slurm_partition": "$ECCPTA_TEST_PARTITION"}}))
+        env.update(SNAKEMAKE_PROFILE=str(site), ECCPTA_TEST_ACCOUNT="eccpta-site", ECCPTA_TEST_PARTITION=PARTITION)
+        expected = ("eccpta-site", PARTITION)
+    workdir = quick_workdir(tmp_path / "run")
+    proc, _ = snakemake(["--workflow-profile", str(PROFILE), "results/arrays/ska_pool.h5",
+                         "--configfile=config/quick.yaml", *NO_ACCOUNTING], workdir, env)
+    assert proc.returncode == 0, failure(f"the SLURM run ({route})", proc, cluster, workdir)
+    [job] = submitted_jobs(proc.stderr, cluster)
+    assert (job["rule"], job["state"], job["account"], job["partition"]) == ("arrays_ska_pool", "COMPLETED", *expected)
