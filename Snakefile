@@ -44,3 +44,8 @@ localrules:
     resolve_presets,
     resolve_e0_decomposition,
     fisher_figures,
+    figures_snr_distribution,
+    figures_source_properties,
+    figures_strain_examples,
+    figures_drift,
+    report_comparison,

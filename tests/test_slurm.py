@@ -1,5 +1,5 @@
 """profiles/slurm end to end on a single-node SLURM cluster on localhost (tests/slurm_cluster.py):
-the quick config runs once locally and once through the Snakemake SLURM executor plugin, and
+the tiny config runs once locally and once through the Snakemake SLURM executor plugin, and
 every output must be the same, byte for byte.
 
 Opt-in (``pytest -m slurm``; ``bash .ci/run`` runs it): the fixture installs Debian packages and
@@ -16,13 +16,17 @@ import sys
 import time
 from pathlib import Path
 
-import h5py
-import numpy as np
 import pytest
 import yaml
-
-from slurm_cluster import DEFAULT_PARTITION, PARTITION, LocalSlurmCluster, install_packages
+from slurm_cluster import (
+    DEFAULT_PARTITION,
+    PARTITION,
+    LocalSlurmCluster,
+    install_packages,
+)
 from test_profiles import local_rules, profile_request
+
+from eccpta.checksums import verify_file
 
 pytestmark = pytest.mark.slurm
 
@@ -36,9 +40,9 @@ TIMEOUT = 600
 #: result files that legitimately differ between two runs: logs (timings, host names) and
 #: benchmarks (timings)
 VOLATILE_DIRS = {"logs", "benchmarks"}
-#: HDF5 attributes that hold the wall time of a computation (the sensitivity curves record theirs);
-#: an HDF5 file whose bytes differ must agree on everything else and differ in one of these
-TIMING_ATTRS = {"seconds"}
+#: the tiny config (layered on the quick one) and its result tree
+CONFIG = ["--configfile", "config/quick.yaml", "config/tiny.yaml"]
+RESULTS = "results/tiny"
 
 
 @pytest.fixture(scope="module")
@@ -68,10 +72,10 @@ def run_env(slurm: LocalSlurmCluster) -> dict:
     return {**env, "MPLBACKEND": "Agg"}
 
 
-def quick_workdir(path: Path) -> Path:
-    """A scratch working directory with the paper config and the quick config (as in test_workflow)."""
+def tiny_workdir(path: Path) -> Path:
+    """A scratch working directory with the paper, quick and tiny configs (as in test_workflow)."""
     (path / "config").mkdir(parents=True)
-    for name in ("config.yaml", "quick.yaml"):
+    for name in ("config.yaml", "quick.yaml", "tiny.yaml"):
         shutil.copy(ROOT / "config" / name, path / "config" / name)
     return path
 
@@ -79,7 +83,7 @@ def quick_workdir(path: Path) -> Path:
 def snakemake(args, cwd: Path, env: dict) -> tuple[subprocess.CompletedProcess, float]:
     """Run snakemake under a hard ``timeout -s KILL``; the process and its wall time [s]."""
     t0 = time.monotonic()
-    proc = subprocess.run(["timeout", "-s", "KILL", str(TIMEOUT), *SNAKEMAKE, *args], cwd=cwd, env=env,
+    proc = subprocess.run(["timeout", "-s", "KILL", str(TIMEOUT), *SNAKEMAKE, *args], cwd=cwd, env=env, check=False,
                           capture_output=True, text=True)
     return proc, time.monotonic() - t0
 
@@ -93,29 +97,6 @@ def result_files(workdir: Path) -> dict[str, Path]:
         if path.is_file() and rel.parts[0] not in (".snakemake", "config") and not VOLATILE_DIRS & set(rel.parts):
             files[str(rel)] = path
     return files
-
-
-def h5_content(path: Path, skip_attrs=frozenset()) -> dict:
-    """Every attribute (but ``skip_attrs``) and every dataset's values of an HDF5 file, by object name."""
-    def canonical(value):
-        value = np.asarray(value)
-        return value.dtype.str, value.shape, repr(value.tolist()) if value.dtype.kind in "OSUV" else value.tobytes()
-
-    content = {}
-
-    def add(name, obj):
-        attrs = {key: canonical(val) for key, val in obj.attrs.items() if key not in skip_attrs}
-        content[name] = attrs, canonical(obj[()]) if isinstance(obj, h5py.Dataset) else None
-
-    with h5py.File(path, "r") as f:
-        add("/", f)
-        f.visititems(add)
-    return content
-
-
-def differs_in_timing_only(a: Path, b: Path) -> bool:
-    """Whether two HDF5 files agree on everything but differ in a TIMING_ATTRS attribute."""
-    return h5_content(a, TIMING_ATTRS) == h5_content(b, TIMING_ATTRS) and h5_content(a) != h5_content(b)
 
 
 def minutes(limit: str) -> float:
@@ -148,26 +129,26 @@ def submitted_jobs(log: str, slurm: LocalSlurmCluster) -> list[dict]:
     return found
 
 
-def test_quick_config_on_slurm_matches_local_run(cluster, tmp_path, capsys):
-    """The quick config through ``--executor slurm`` with profiles/slurm (account and partition on
+def test_tiny_config_on_slurm_matches_local_run(cluster, tmp_path, capsys):
+    """The tiny config through ``--executor slurm`` with profiles/slurm (account and partition on
     the command line) writes exactly the files of a local ``--cores 2`` run, byte for byte; every
     non-local job went through SLURM with the profile's memory and runtime, every local rule ran on
     the host."""
     env = run_env(cluster)
-    local, remote = quick_workdir(tmp_path / "local"), quick_workdir(tmp_path / "slurm")
-    proc, t_local = snakemake(["--cores", "2", "--configfile=config/quick.yaml"], local, env)
+    local, remote = tiny_workdir(tmp_path / "local"), tiny_workdir(tmp_path / "slurm")
+    proc, t_local = snakemake(["--cores", "2", *CONFIG], local, env)
     assert proc.returncode == 0, failure("the local run", proc, cluster, local)
-    proc, t_slurm = snakemake(["--workflow-profile", str(PROFILE), "--configfile=config/quick.yaml",
+    proc, t_slurm = snakemake(["--workflow-profile", str(PROFILE), *CONFIG,
                                "--default-resources", "slurm_account=eccpta-cli", f"slurm_partition={PARTITION}",
                                *NO_ACCOUNTING], remote, env)
     assert proc.returncode == 0, failure("the SLURM run", proc, cluster, remote)
     with capsys.disabled():
-        print(f"\nquick config: local --cores 2 {t_local:.0f} s, SLURM {t_slurm:.0f} s")
+        print(f"\ntiny config: local --cores 2 {t_local:.0f} s, SLURM {t_slurm:.0f} s")
 
     # every non-local job was a SLURM job with the requested account and partition and the
     # profile's resources; the local rules ran on the host
     submitted = submitted_jobs(proc.stderr, cluster)
-    ran_locally = set(re.findall(r"^localrule (\w+):", proc.stderr, re.M))
+    ran_locally = set(re.findall(r"^localrule (\w+):", proc.stderr, re.MULTILINE))
     assert submitted and ran_locally, proc.stderr[-3000:]
     assert ran_locally <= local_rules(), f"rules run on the host but not in localrules: {ran_locally - local_rules()}"
     for job in submitted:
@@ -176,20 +157,15 @@ def test_quick_config_on_slurm_matches_local_run(cluster, tmp_path, capsys):
         assert job["mem"] == f"{profile_request(job['rule'], 'mem_mb')}M", job
         assert minutes(job["limit"]) == profile_request(job["rule"], "runtime"), job
 
-    # the same files, byte for byte (HDF5 files: but for their timing attributes), every HDF5 file readable
+    # the same files, byte for byte; every HDF5 file opens and matches its checksums
     local_files, remote_files = result_files(local), result_files(remote)
     assert local_files and sorted(local_files) == sorted(remote_files)
     differ = [rel for rel in local_files if local_files[rel].read_bytes() != remote_files[rel].read_bytes()]
-    unexplained = [rel for rel in differ if not (rel.endswith(".h5") and
-                                                 differs_in_timing_only(local_files[rel], remote_files[rel]))]
-    assert not unexplained, f"files that differ between the local and the SLURM run: {unexplained}"
+    assert not differ, f"files that differ between the local and the SLURM run: {differ}"
     h5 = [path for rel, path in remote_files.items() if rel.endswith(".h5")]
-    assert h5
-    for path in h5:
-        h5_content(path)  # opens the file and reads every dataset
+    assert h5 and all(verify_file(path) > 0 for path in h5)
     with capsys.disabled():
-        print(f"{len(local_files)} result files identical ({len(h5)} HDF5 files readable); "
-              f"HDF5 files differing only in {sorted(TIMING_ATTRS)}: {differ}")
+        print(f"{len(local_files)} result files identical ({len(h5)} HDF5 files verified)")
 
 
 @pytest.mark.parametrize("route", ["sbatch_variables", "site_profile"])
@@ -209,9 +185,9 @@ def test_account_and_partition_from_the_environment(cluster, tmp_path, route):
             "slurm_account": "$ECCPTA_TEST_ACCOUNT", "slurm_partition": "$ECCPTA_TEST_PARTITION"}}))
         env.update(SNAKEMAKE_PROFILE=str(site), ECCPTA_TEST_ACCOUNT="eccpta-site", ECCPTA_TEST_PARTITION=PARTITION)
         expected = ("eccpta-site", PARTITION)
-    workdir = quick_workdir(tmp_path / "run")
-    proc, _ = snakemake(["--workflow-profile", str(PROFILE), "results/arrays/ska_pool.h5",
-                         "--configfile=config/quick.yaml", *NO_ACCOUNTING], workdir, env)
+    workdir = tiny_workdir(tmp_path / "run")
+    proc, _ = snakemake(["--workflow-profile", str(PROFILE), f"{RESULTS}/arrays/ska_pool.h5", *CONFIG,
+                         *NO_ACCOUNTING], workdir, env)
     assert proc.returncode == 0, failure(f"the SLURM run ({route})", proc, cluster, workdir)
     [job] = submitted_jobs(proc.stderr, cluster)
     assert (job["rule"], job["state"], job["account"], job["partition"]) == ("arrays_ska_pool", "COMPLETED", *expected)

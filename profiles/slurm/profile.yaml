@@ -58,3 +58,6 @@ set-resources:
   resolve_convention_study:      # peak 495 MB (time -v); longest 60 s
     mem_mb: "2000 * attempt"
     runtime: "5 * attempt"
+  figures_candidate_drift:       # peak PEAK_DRIFT; longest LONGEST_DRIFT
+    mem_mb: "3000 * attempt"
+    runtime: "30 * attempt"
