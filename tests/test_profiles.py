@@ -7,7 +7,7 @@ from pathlib import Path
 import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
-PROFILE = ROOT / "profiles" / "slurm" / "profile.yaml"
+PROFILE = ROOT / "profiles" / "slurm" / "config.yaml"
 
 
 def rule_names() -> set[str]:

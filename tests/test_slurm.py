@@ -181,7 +181,7 @@ def test_account_and_partition_from_the_environment(cluster, tmp_path, route):
     else:
         site = tmp_path / "site-profile"
         site.mkdir()
-        (site / "profile.yaml").write_text(yaml.safe_dump({"default-resources": {
+        (site / "config.yaml").write_text(yaml.safe_dump({"default-resources": {
             "slurm_account": "$ECCPTA_TEST_ACCOUNT", "slurm_partition": "$ECCPTA_TEST_PARTITION"}}))
         env.update(SNAKEMAKE_PROFILE=str(site), ECCPTA_TEST_ACCOUNT="eccpta-site", ECCPTA_TEST_PARTITION=PARTITION)
         expected = ("eccpta-site", PARTITION)
