@@ -14,9 +14,9 @@ printshellcmds: true
 show-failed-logs: true     # print the log of a failed job
 
 # Per-rule requests at attempt 1 (x attempt on the retry): mem_mb [MB] and runtime [min].
-# Aggregation and figure rules are `localrules` (Snakefile) and need none. Measured on two full
-# runs of the study (config/config.yaml) on a 2-core machine running two jobs at a time and busy
-# with other work:
+# Aggregation and figure rules are `localrules` (Snakefile) and need none. Measured on two runs
+# of the full study (config/config.yaml; one stopped near its end, one 92% done at the time) on a
+# 2-core machine running two jobs at a time and busy with other work, so runtimes are pessimistic:
 #   runtime = 3 x the rule's longest job (Snakemake's job metadata: endtime - starttime), rounded
 #     up to whole minutes, at least 5 min (a SLURM job also spends seconds starting Snakemake).
 #   mem_mb = 2 x (the peak resident memory of the rule's script + 450 MB for the two Snakemake
@@ -43,18 +43,18 @@ set-resources:
   population_density:            # peak 524 MB (sampled, 9 jobs); longest 44 s
     mem_mb: "2000 * attempt"
     runtime: "5 * attempt"
-  population_draws:              # peak 1168 MB (sampled, 270 jobs; time -v of the largest draws file: 975 MB); longest 67 s
+  population_draws:              # peak 1279 MB (sampled, 270 jobs; time -v of the largest draws file: 975 MB); longest 67 s
     mem_mb: "3500 * attempt"
     runtime: "5 * attempt"
-  resolve_chunk:                 # peak 595 MB (sampled, both presets); longest 505 s
+  resolve_chunk:                 # peak 789 MB (sampled, 51 of the 54 jobs); longest 603 s
     mem_mb: "2500 * attempt"
-    runtime: "26 * attempt"
-  fisher_chunk:                  # peak 552 MB (sampled; time -v of the job with the most sources: 513 MB); longest 453 s
+    runtime: "31 * attempt"
+  fisher_chunk:                  # peak 723 MB (sampled, 45 of the 54 jobs; time -v of the job with the most sources: 513 MB); longest 453 s
     mem_mb: "2500 * attempt"
     runtime: "23 * attempt"
-  resolve_threshold_study:       # peak 1613 MB in the quick config (SLURM test; not yet measured on the full study); longest 428 s
-    mem_mb: "4500 * attempt"
-    runtime: "22 * attempt"
+  resolve_threshold_study:       # peak 3008 MB (sampled); longest 1090 s
+    mem_mb: "7000 * attempt"
+    runtime: "55 * attempt"
   resolve_convention_study:      # peak 495 MB (time -v); longest 60 s
     mem_mb: "2000 * attempt"
     runtime: "5 * attempt"
