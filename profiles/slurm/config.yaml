@@ -58,6 +58,6 @@ set-resources:
   resolve_convention_study:      # peak 495 MB (time -v); longest 60 s
     mem_mb: "2000 * attempt"
     runtime: "5 * attempt"
-  figures_candidate_drift:       # peak PEAK_DRIFT; longest LONGEST_DRIFT
-    mem_mb: "3000 * attempt"
-    runtime: "30 * attempt"
+  figures_candidate_drift:       # peak <= 1775 MB (time -v of the run that made it and the other figures); longest 35 s
+    mem_mb: "4500 * attempt"
+    runtime: "5 * attempt"
