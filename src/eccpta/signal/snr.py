@@ -13,9 +13,9 @@ from __future__ import annotations
 import numpy as np
 
 from ..validation import check_source, check_sources
+from .amplitude import hc2_from_power
 from .background import PSD_MODES, harmonic_bin, n_bins
 from .geometry import antenna_patterns, unit_vector
-from .amplitude import hc2_from_power
 from .harmonics import bessel_table, bessel_terms, n_max, power_from_terms
 from .waveform import polarisation_coefficients
 
@@ -133,7 +133,8 @@ class HarmonicTerms:
             A, B, J = (v[keep] for v in _all_bessel_terms(src["e"], n, source))
         pick = {k: v[self.source] for k, v in src.items()}
         #: h_c,n^2 of every pair (dimensionless; docs/equations.md §5a)
-        self.hc2 = hc2_from_power(pick["zeta"], pick["fk"], pick["inc"], self.n, power_from_terms(self.n, pick["e"], A, B, J), span)
+        self.hc2 = hc2_from_power(pick["zeta"], pick["fk"], pick["inc"], self.n,
+                                  power_from_terms(self.n, pick["e"], A, B, J), span)
         pp, px, qp, qx = polarisation_coefficients(pick["zeta"], pick["fk"], pick["e"], pick["inc"],
                                                    pick["gamma"], self.n, A, B, J)
         i_plus, i_cross, i_both = harmonic_integrals(
@@ -173,8 +174,9 @@ class HarmonicTerms:
         Two bounds: I_n <= lambda_max |F|^2 with lambda_max the larger eigenvalue of the
         quadratic form ``basis`` and |F|^2 = F+^2 + Fx^2 = (1 + n.p)^2 / 4; and a pulsar's noise
         >= its white level, taken as the lowest in its class (``n_classes`` classes of equal
-        size in white level, or one per level if there are at most ``n_classes``). ``sh`` (shape (n_pairs,)) is a lower bound on S_h at each pair
-        [s^2/Hz]; None: no background. The bound is raised by 1e-9 (relative) against rounding.
+        size in white level, or one per level if there are at most ``n_classes``). ``sh`` (shape
+        (n_pairs,)) is a lower bound on S_h at each pair [s^2/Hz]; None: no background. The bound
+        is raised by 1e-9 (relative) against rounding.
         """
         if sh is None:
             sh = np.zeros(self.n.size)
