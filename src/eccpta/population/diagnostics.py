@@ -27,8 +27,8 @@ import numpy as np
 
 from ..constants import MSUN, G
 from ..constants import C as C_LIGHT
-from ..signal.harmonics import F_e, G_e
 from ..validation import require_eccentricity, require_finite, require_positive
+from .evolution import peters_rates
 
 __all__ = [
     "PRECESSION_FORMS",
@@ -65,9 +65,7 @@ def observed_gw_rates(mc, z, fk, e):
     broadcast shape of the arguments."""
     _check(mc, z, fk, e)
     gmc_z = G * np.asarray(mc, dtype=float) * MSUN * (1 + np.asarray(z, dtype=float))
-    fk, e = np.asarray(fk, dtype=float), np.asarray(e, dtype=float)
-    x = (2 * np.pi * fk) ** (8 / 3) * gmc_z ** (5 / 3) / C_LIGHT**5
-    return 96 / 5 * x * fk * F_e(e), -x / 15 * G_e(e)
+    return peters_rates(gmc_z ** (5 / 3) / C_LIGHT**5, np.asarray(fk, dtype=float), np.asarray(e, dtype=float))
 
 
 def frequency_drift(mc, z, fk, e, span):

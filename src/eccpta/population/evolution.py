@@ -142,6 +142,17 @@ def eccentricity_rate(a_over_ah, q, e):
     return _k_interpolate(iq, wq, a, e)
 
 
+def peters_rates(gw_norm, f, e):
+    """GW-emission df/dt [Hz/s] and de/dt [1/s] (Peters 1964; docs/equations.md §8) at Keplerian
+    frequency f [Hz] and eccentricity e, for ``gw_norm`` = (G Mc)^(5/3) / c^5 [s^(5/3)]; in the
+    observer frame with Mc -> Mc (1 + z) and f the observed f_k (I27). Broadcast shape."""
+    e2 = e**2
+    F = (1 + 73 / 24 * e2 + 37 / 96 * e2**2) / (1 - e2) ** 3.5
+    Ge = (304 * e + 121 * e * e2) / (1 - e2) ** 2.5
+    x = (2 * np.pi * f) ** (8 / 3) * gw_norm
+    return 96 / 5 * x * f * F, -x / 15 * Ge
+
+
 class BinaryRates:
     """Rest-frame df/dt [Hz/s] and de/dt [1/s] of binaries with fixed mass, ratio and environment.
 
@@ -176,11 +187,7 @@ class BinaryRates:
 
     def gw(self, f, e):
         """GW-emission (df/dt, de/dt) (Peters 1964, with F(e) and G(e))."""
-        e2 = e**2
-        F = (1 + 73 / 24 * e2 + 37 / 96 * e2**2) / (1 - e2) ** 3.5
-        Ge = (304 * e + 121 * e * e2) / (1 - e2) ** 2.5
-        x = (2 * np.pi * f) ** (8 / 3) * self.gw_norm
-        return 96 / 5 * x * f * F, -x / 15 * Ge
+        return peters_rates(self.gw_norm, f, e)
 
     def total(self, f, e):
         """Stellar plus GW (df/dt, de/dt)."""

@@ -162,7 +162,7 @@ def _e0_cause(decomposition, preset, array):
             "(e0_decomposition.csv): " + "; ".join(out))
 
 
-def _cause(claim, verdict, ours, context):
+def _cause(claim, verdict, context):
     """Cause of a difference, from the experiments in ``context``; '' where none applies."""
     notes = []
     if claim.quantity == "n_res":
@@ -206,7 +206,7 @@ def comparison_table(headline, context, presets=("paper", "corrected")):
         rows.append({"key": claim.key, "claim": claim.text, "where": claim.where, "paper": paper,
                      **{f"ours_{p}": _fmt(ours[p]) for p in presets},
                      "difference": (f"{float(main['value']) - claim.value:+.3g}" if main is not None else "–"),
-                     "verdict": verdict, "cause": _cause(claim, verdict, main, context)})
+                     "verdict": verdict, "cause": _cause(claim, verdict, context)})
     return pd.DataFrame(rows)
 
 
