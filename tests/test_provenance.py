@@ -59,6 +59,19 @@ def test_atomic_output_keeps_the_old_file_on_failure(tmp_path):
     assert sorted(p.name for p in target.parent.iterdir()) == ["out.txt"]  # no temporary left
 
 
+def test_atomic_output_replaces_the_partial_file_of_a_killed_writer(tmp_path):
+    """A writer killed outright leaves its partial file; the next write of the same output
+    overwrites and renames it, leaving only the output."""
+    target = tmp_path / "out.h5"
+    stale = tmp_path / ".out.h5.partial"
+    stale.write_text("half-written by a killed job, longer than the new content")
+    with atomic_output(target) as tmp:
+        assert tmp == stale and not tmp.exists()
+        tmp.write_text("new")
+    assert target.read_text() == "new"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["out.h5"]
+
+
 def test_outputs_respect_the_umask(tmp_path):
     import os
 

@@ -1,5 +1,5 @@
 """The Snakemake workflow: the DAG of the paper config, config validation before any job, and
-an end-to-end run of the quick config in a scratch directory."""
+an end-to-end run of the tiny config (config/quick.yaml + config/tiny.yaml) in a scratch directory."""
 
 import json
 import os

@@ -13,7 +13,6 @@ import hashlib
 import json
 import os
 import subprocess
-import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -66,20 +65,21 @@ def _umask() -> int:
 
 @contextlib.contextmanager
 def atomic_output(path):
-    """Yield a temporary path next to ``path``; rename it to ``path`` only on success. The file
-    gets the permissions of a newly created file (0666 less the umask), so collaborators on a
-    shared file system can read it (mkstemp alone would leave 0600)."""
+    """Yield the temporary path ``.<name>.partial`` next to ``path``; rename it to ``path`` only
+    on success. The name is fixed, so a job killed outright (SIGKILL, node failure) leaves at
+    most one partial file per output, and the rerun that remakes the output overwrites and
+    renames it: no litter survives a resumed run. One writer per output (Snakemake's rule) is
+    assumed. The file gets the permissions of a newly created file (0666 less the umask)."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    os.close(fd)
+    tmp = path.with_name(f".{path.name}.partial")
+    tmp.unlink(missing_ok=True)
     try:
-        yield Path(tmp)
+        yield tmp
         os.chmod(tmp, 0o666 & ~_umask())
         os.replace(tmp, path)
     finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
+        tmp.unlink(missing_ok=True)
 
 
 def write_json(path, obj):
