@@ -13,7 +13,8 @@ from eccpta.signal.waveform import residuals
 from eccpta.snr import snr
 
 SPAN, CAD = 10 * YR, 14 * DAY
-KEYS = {"d_zeta_rel", "d_fk_rel", "d_e", "d_inc", "d_psi", "d_l0", "d_gamma", "sky_area_deg2", "snr", "cond", "flags"}
+KEYS = {"d_zeta_rel", "d_fk_rel", "d_e", "d_inc", "d_psi", "d_l0", "d_gamma", "sky_area_deg2", "snr", "cond", "flags",
+        "d_zeta_rel_inc_known", "d_l0_gamma_known"}
 
 
 @pytest.fixture
@@ -141,6 +142,24 @@ def test_errors_scale_with_snr(loud, pta):
         assert b[key] == pytest.approx(a[key] / 2, rel=1e-9)
     assert b["sky_area_deg2"] == pytest.approx(a["sky_area_deg2"] / 4, rel=1e-9)
     assert 1 < a["cond"] < 1e6
+
+
+def test_conditional_errors(loud, pta):
+    """Holding parameters known never raises an error; with all eight others known the error of
+    zeta is zeta / SNR (1 / sqrt(Gamma_zz)); the reported conditional errors are those of
+    :func:`covariance` with ``known``; for a circular source gamma is already fixed."""
+    src = dict(loud, e=0.1, inc=0.4)
+    res = fisher_errors(src, pta)
+    assert 0 < res["d_zeta_rel_inc_known"] < res["d_zeta_rel"]
+    assert 0 < res["d_l0_gamma_known"] < res["d_l0"]
+    gamma, _ = fisher_matrix(src, pta)
+    cov, _, _ = covariance(gamma, src, known=[p for p in PARAMETERS if p != "zeta"])
+    assert np.sqrt(cov[0, 0]) / src["zeta"] == pytest.approx(1 / res["snr"], rel=1e-9)
+    assert np.isnan(cov[1:, 1:]).all()
+    cov, _, _ = covariance(gamma, src, known=["gamma"])
+    assert res["d_l0_gamma_known"] == pytest.approx(np.sqrt(cov[5, 5]), rel=1e-12)
+    circular = fisher_errors(dict(src, e=0.0), pta)
+    assert circular["d_l0_gamma_known"] == pytest.approx(circular["d_l0"], rel=1e-12)
 
 
 def test_circular_and_face_on_sources_are_flagged_with_finite_errors(loud, pta):

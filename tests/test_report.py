@@ -58,7 +58,9 @@ def _fisher(n=400, seed=2):
     return pd.DataFrame({"array": "ska", "snr": rng.uniform(5, 30, n), "e": rng.uniform(0, 0.9, n),
                          "d_fk_rel": rng.uniform(1e-3, 5e-3, n), "sky_area_deg2": rng.uniform(10, 300, n),
                          "d_zeta_rel": rng.uniform(0.1, 0.4, n), "d_l0": np.deg2rad(rng.uniform(0.5, 20, n)),
-                         "d_e": rng.uniform(0.01, 0.05, n), "flags": ""})
+                         "d_e": rng.uniform(0.01, 0.05, n), "flags": "",
+                         "d_zeta_rel_inc_known": rng.uniform(0.02, 0.1, n),
+                         "d_l0_gamma_known": np.deg2rad(rng.uniform(5, 15, n))})
 
 
 def test_comparison_verdicts_follow_the_numbers():
@@ -105,3 +107,23 @@ def test_a_fraction_of_few_objects_agrees_within_its_binomial_error():
     headline = headline_table(_presets(), {"paper": _sources()}, {}, T, subsample_draws=[0], drift={"paper": drift})
     verdict = comparison_table(headline, {"headline_preset": "paper"}).set_index("key").loc["D_f_ska_resolved", "verdict"]
     assert verdict.startswith("agrees within statistics")  # 1 of 200 against 0.1%: 2 sigma = 0.0045
+
+
+def test_conditional_fisher_errors_and_white_noise_f2_enter_the_causes():
+    """The conditional Fisher medians (γ known, inclination known) are set beside the paper's Δl_0
+    and Δζ/ζ, and the SKA's median f_2 beside the same populations' white-noise-only one."""
+    src = _sources()
+    white = src[src["array"] == "ska"].assign(array="ska_white", f2=0.1)
+    headline = headline_table(_presets(), {"paper": pd.concat([src, white])}, {"paper": _fisher()}, T,
+                              subsample_draws=[0])
+    known = headline[headline["quantity"] == "fisher_d_l0_gamma_known_deg"].set_index("selection")["value"]
+    assert 5 < known["SNR 10-15, e < 0.2"] < 15
+    table = comparison_table(headline, {"headline_preset": "paper"}).set_index("key")
+    assert "with γ known (fisher_d_l0_gamma_known_deg): median" in table.loc["l0_low_e", "cause"]
+    assert "within the paper's tolerance of its 10 deg" in table.loc["l0_low_e", "cause"]
+    for key in ("zeta_15", "zeta_15_low_e", "zeta_15_high_e"):
+        assert "with the inclination known (fisher_d_zeta_rel_inc_known)" in table.loc[key, "cause"]
+    ska = np.log10(np.median(src.loc[src["array"] == "ska", "f2"]))
+    cause = table.loc["f2_ska", "cause"]
+    assert f"white noise only (same populations) gives median log10 f_2 {np.log10(0.1):.3g}" in cause
+    assert f"against {ska:.3g} with red noise" in cause

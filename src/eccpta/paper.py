@@ -32,11 +32,14 @@ FRAC_DRIFT_ABOVE_1 = {
     ("ska_resolved", "D_gamma_paper"): 0.001,
 }
 #: Fisher medians of the SKA sources (Sect. 5.3, conclusions): Delta f_k/f_k < 1% always;
-#: Delta zeta/zeta 0.2-0.3 at SNR > 15; Delta Omega ~200 deg^2 at 5 < SNR < 10 and ~20 deg^2 at
-#: SNR > 15; Delta l_0 ~10 deg (e < 0.2) and ~1 deg (e > 0.6) at 10 < SNR < 15
+#: Delta zeta/zeta 0.2-0.3 at SNR > 15, ~30% for e < 0.1 and ~20% for "high eccentric cases" (read
+#: as e > 0.6, the paper's high-e bin of Delta l_0); Delta Omega ~200 deg^2 at 5 < SNR < 10 and
+#: ~20 deg^2 at SNR > 15; Delta l_0 ~10 deg (e < 0.2) and ~1 deg (e > 0.6) at 10 < SNR < 15
 FISHER_SKA = {
     "d_fk_rel_max": 0.01,
     "d_zeta_rel_snr15": 0.25,
+    "d_zeta_rel_snr15_low_e": 0.30,
+    "d_zeta_rel_snr15_high_e": 0.20,
     "sky_area_deg2_snr5_10": 200.0,
     "sky_area_deg2_snr15": 20.0,
     "d_l0_deg_low_e": 10.0,

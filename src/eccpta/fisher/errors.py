@@ -14,6 +14,10 @@ cond(Gamma~) is recorded. Two degeneracies are exact and are treated by reparame
 They apply when e < 1e-3 or sin(inc) < 1e-3, or when cond(Gamma~) > 1e10 and the pair's
 correlation is > 1 - 1e-6. A dropped parameter's error is NaN and named in ``flags``; every other
 variance is finite and positive (a matrix that is still not positive definite raises).
+
+Conditional errors hold parameters known (their rows and columns dropped before inversion): the
+error of zeta when the inclination is known (e.g. from an electromagnetic counterpart) and of l0
+when gamma is known. They never exceed the marginal errors (:data:`CONDITIONAL`).
 """
 
 from __future__ import annotations
@@ -22,12 +26,14 @@ import numpy as np
 
 from .matrix import PARAMETERS, fisher_matrix
 
-__all__ = ["COND_LIMIT", "covariance", "sky_area_deg2", "fisher_errors"]
+__all__ = ["COND_LIMIT", "CONDITIONAL", "covariance", "sky_area_deg2", "fisher_errors"]
 
 #: condition number of the normalised matrix above which degeneracies are looked for
 COND_LIMIT = 1e10
 _SMALL = 1e-3
 _I = {name: k for k, name in enumerate(PARAMETERS)}
+#: conditional errors reported by :func:`fisher_errors`: name -> (parameter, parameters held known)
+CONDITIONAL = {"d_zeta_rel_inc_known": ("zeta", ("inc",)), "d_l0_gamma_known": ("l0", ("gamma",))}
 
 
 def _normalised(gamma):
@@ -35,7 +41,7 @@ def _normalised(gamma):
     return gamma / np.outer(d, d), d
 
 
-def covariance(gamma, source):
+def covariance(gamma, source, known=()):
     """Covariance of the measurable parameters, the condition number and the flags.
 
     Parameters
@@ -44,6 +50,8 @@ def covariance(gamma, source):
         :func:`eccpta.fisher.fisher_matrix` (order :data:`PARAMETERS`).
     source : mapping
         The source (its e and inc decide the degenerate cases).
+    known : sequence of str
+        Parameters (:data:`PARAMETERS` names) held fixed: the covariance is conditional on them.
 
     Returns
     -------
@@ -78,6 +86,8 @@ def covariance(gamma, source):
         keep[_I["psi"]] = False
     if circular or face_on:
         keep[_I["gamma"]] = False
+    for name in known:
+        keep[_I[name]] = False
     sub, d = _normalised(gamma[np.ix_(keep, keep)])
     inv = np.linalg.inv(sub)
     var = np.diag(inv)
@@ -110,11 +120,16 @@ def fisher_errors(source, pta, background=None, **conventions):
     dict
         ``d_zeta_rel`` (d zeta / zeta), ``d_fk_rel`` (d f_k / f_k), ``d_e``, ``d_inc``, ``d_psi``,
         ``d_l0``, ``d_gamma`` [rad], ``sky_area_deg2``, ``snr`` (= sqrt(Gamma_zeta,zeta) zeta),
-        ``cond`` and ``flags`` (str, ";"-joined; empty when nothing was fixed).
+        ``cond``, ``flags`` (str, ";"-joined; empty when nothing was fixed) and the conditional
+        errors :data:`CONDITIONAL` (``d_zeta_rel_inc_known`` relative, ``d_l0_gamma_known`` [rad]).
     """
     gamma, _ = fisher_matrix(source, pta, background, **conventions)
     cov, cond, flags = covariance(gamma, source)
     sig = np.sqrt(np.diag(cov))
+    conditional = {}
+    for key, (name, known) in CONDITIONAL.items():
+        value = np.sqrt(covariance(gamma, source, known)[0][_I[name], _I[name]])
+        conditional[key] = value / source["zeta"] if name == "zeta" else value
     out = {
         "d_zeta_rel": sig[_I["zeta"]] / source["zeta"],
         "d_fk_rel": sig[_I["fk"]] / source["fk"],
@@ -123,5 +138,6 @@ def fisher_errors(source, pta, background=None, **conventions):
         "snr": float(np.sqrt(gamma[0, 0]) * source["zeta"]),
         "cond": cond,
         "flags": ";".join(flags),
+        **conditional,
     }
     return {k: float(v) if k != "flags" else v for k, v in out.items()}

@@ -17,13 +17,13 @@ from ..population.distribution import population_seed
 from ..population.store import COLUMNS, DrawsFile
 from ..resolve.study import ARRAY_BACKGROUND, resolve_in_array
 from ..settings import draw_settings, resolve_settings, signal_settings, snr_conventions
-from .errors import fisher_errors
+from .errors import CONDITIONAL, fisher_errors
 
 __all__ = ["ERROR_COLUMNS", "fisher_chunk"]
 
 #: columns of :func:`eccpta.fisher.fisher_errors` in the output table (the SNR is ``snr``)
 ERROR_COLUMNS = ("d_zeta_rel", "d_fk_rel", "d_e", "d_inc", "d_psi", "d_l0", "d_gamma", "sky_area_deg2", "cond",
-                 "flags")
+                 "flags", *CONDITIONAL)
 
 
 def fisher_chunk(draws_h5, config, *, conventions=None, draws=None, arrays=("ska", "mpta"), pool=None):

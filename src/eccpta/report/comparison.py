@@ -75,6 +75,11 @@ PAPER_CLAIMS = (
           _F["d_fk_rel_max"], "upper"),
     Claim("zeta_15", "Δζ/ζ 0.2-0.3 at SNR > 15 (SKA)", "Sect. 5.3", "fisher_d_zeta_rel", "ska", NAN, "SNR > 15",
           _F["d_zeta_rel_snr15"], "approx", tolerance=0.05),
+    Claim("zeta_15_low_e", "Δζ/ζ ~30% at SNR > 15 for e < 0.1 (SKA)", "Sect. 5.3", "fisher_d_zeta_rel", "ska", NAN,
+          "SNR > 15, e < 0.1", _F["d_zeta_rel_snr15_low_e"], "approx", tolerance=0.05),
+    Claim("zeta_15_high_e", "Δζ/ζ ~20% at SNR > 15 for high e (SKA; read as e > 0.6)", "Sect. 5.3",
+          "fisher_d_zeta_rel", "ska", NAN, "SNR > 15, e > 0.6", _F["d_zeta_rel_snr15_high_e"], "approx",
+          tolerance=0.05),
     Claim("sky_5_10", "ΔΩ ~200 deg^2 at 5 < SNR < 10 (SKA)", "Sect. 5.3; Conclusions", "fisher_sky_area_deg2", "ska",
           NAN, "SNR 5-10", _F["sky_area_deg2_snr5_10"], "approx", tolerance=60),
     Claim("sky_15", "ΔΩ ~20 deg^2 at SNR > 15 (SKA)", "Sect. 5.3; Conclusions", "fisher_sky_area_deg2", "ska", NAN,
@@ -162,9 +167,43 @@ def _e0_cause(decomposition, preset, array):
             "(e0_decomposition.csv): " + "; ".join(out))
 
 
+def _conditional_cause(claim, headline, preset, quantity, label, unit=""):
+    """The headline's conditional Fisher median for the claim's array and selection, set beside the
+    paper's value."""
+    r = headline[(headline["quantity"] == quantity) & (headline["conventions"] == preset)
+                 & (headline["array"] == claim.array) & (headline["selection"] == claim.selection)]
+    if r.empty:
+        return ""
+    v = float(r["value"].iloc[0])
+    verdict = ("within the paper's tolerance of its" if abs(v - claim.value) <= claim.tolerance
+               else "so this correlation alone does not account for the difference from the paper's")
+    return f"{label} ({quantity}): median {v:.3g}{unit}, {verdict} {claim.value:g}{unit}"
+
+
+def _white_cause(claim, headline, preset):
+    """Median log10 f_2 of the same populations resolved by the SKA with white noise only, and of the
+    MPTA (the paper's Sect. 5.2 calls the SKA's f_2 systematically higher than the MPTA's)."""
+    def median(array):
+        r = headline[(headline["quantity"] == claim.quantity) & (headline["conventions"] == preset)
+                     & (headline["array"] == array) & headline["e0"].isna() & (headline["populations"] == "all")]
+        return float(r["value"].iloc[0]) if len(r) else np.nan
+
+    ska, white, mpta = median("ska"), median("ska_white"), median("mpta")
+    if not np.all(np.isfinite([ska, white, mpta])):
+        return ""
+    accounts = ("" if abs(white - claim.value) <= claim.tolerance
+                else ", so the red noise does not account for the difference")
+    order = ("above the MPTA's {:.3g}, as Sect. 5.2 states ('systematically higher for SKA'); the conclusions' "
+             "~10^-8.5 for the SKA, below their ~10^-8 for the MPTA, contradicts Sect. 5.2" if ska > mpta else
+             "below the MPTA's {:.3g}, as the conclusions' numbers have it (Sect. 5.2 says the opposite)").format(mpta)
+    return (f"red noise: the SKA with white noise only (same populations) gives median log10 f_2 {white:.3g} "
+            f"against {ska:.3g} with red noise{accounts}; ours is {order}")
+
+
 def _cause(claim, verdict, context):
     """Cause of a difference, from the experiments in ``context``; '' where none applies."""
     notes = []
+    headline, preset = context.get("headline"), context["headline_preset"]
     if claim.quantity == "n_res":
         if "conventions" in context:
             notes.append(_convention_cause(context["conventions"], claim.array))
@@ -177,6 +216,14 @@ def _cause(claim, verdict, context):
             flagged = g["flags"].fillna("").str.contains("degenerate").mean()
             notes.append(f"e → 0 degeneracy: {flagged:.0%} of these {len(g)} sources are flagged (only l_0 + γ is "
                          "measured; docs/fisher.md), so Δl_0 is the error on l_0 + γ")
+    if headline is not None and claim.key == "l0_low_e":
+        notes.append(_conditional_cause(claim, headline, preset, "fisher_d_l0_gamma_known_deg",
+                                        "l_0-γ correlation: with γ known", " deg"))
+    if headline is not None and claim.key.startswith("zeta_15"):
+        notes.append(_conditional_cause(claim, headline, preset, "fisher_d_zeta_rel_inc_known",
+                                        "ζ-ι correlation: with the inclination known"))
+    if headline is not None and claim.key == "f2_ska":
+        notes.append(_white_cause(claim, headline, preset))
     if verdict == "differs" and not notes:
         notes.append("not isolated by an experiment of the pipeline")
     return "; ".join(n for n in notes if n)
@@ -196,6 +243,7 @@ def comparison_table(headline, context, presets=("paper", "corrected")):
         Fisher errors).
     presets : sequence of str
     """
+    context = {**context, "headline": headline}
     rows = []
     for claim in PAPER_CLAIMS:
         ours = {p: _ours(headline, claim, p) for p in presets}

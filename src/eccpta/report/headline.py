@@ -89,14 +89,17 @@ def source_rows(sources, preset, pops, spans):
 
 def fisher_rows(fisher, preset, pops):
     """Medians (16/84%) of the Fisher errors the paper quotes, per array and SNR bin: Δf_k/f_k,
-    ΔΩ [deg^2], Δζ/ζ; Δl_0 [deg] for e < 0.2 and e > 0.6, and Δe for e > 0.6.
+    ΔΩ [deg^2], Δζ/ζ (all e, e < 0.1, e > 0.6); Δl_0 [deg] for e < 0.2 and e > 0.6, and Δe for
+    e > 0.6; and the conditional errors Δζ/ζ with the inclination known (the same e bins) and
+    Δl_0 [deg] with γ known (e < 0.2).
 
     Parameters
     ----------
     fisher : pandas.DataFrame
         Per-source Fisher errors (``fisher_chunk~*.csv``: array, snr, e, d_fk_rel, sky_area_deg2,
-        d_zeta_rel, d_l0 [rad], d_e).
+        d_zeta_rel, d_l0 [rad], d_e, d_zeta_rel_inc_known, d_l0_gamma_known [rad]).
     """
+    deg = 180 / np.pi
     rows = []
     for array, by_array in fisher.groupby("array", sort=True):
         edges = _FISHER_SNR.get(array, (5.0, 10.0, 15.0, np.inf))
@@ -105,9 +108,11 @@ def fisher_rows(fisher, preset, pops):
             snr = f"SNR {lo:g}-{hi:g}" if np.isfinite(hi) else f"SNR > {lo:g}"
             for quantity, column, scale, sel in (
                 ("fisher_d_fk_rel", "d_fk_rel", 1.0, None), ("fisher_sky_area_deg2", "sky_area_deg2", 1.0, None),
-                ("fisher_d_zeta_rel", "d_zeta_rel", 1.0, None),
-                ("fisher_d_l0_deg", "d_l0", 180 / np.pi, ("e < 0.2", g["e"] < 0.2)),
-                ("fisher_d_l0_deg", "d_l0", 180 / np.pi, ("e > 0.6", g["e"] > 0.6)),
+                *((f"fisher_{column}", column, 1.0, sel) for column in ("d_zeta_rel", "d_zeta_rel_inc_known")
+                  for sel in (None, ("e < 0.1", g["e"] < 0.1), ("e > 0.6", g["e"] > 0.6))),
+                ("fisher_d_l0_deg", "d_l0", deg, ("e < 0.2", g["e"] < 0.2)),
+                ("fisher_d_l0_deg", "d_l0", deg, ("e > 0.6", g["e"] > 0.6)),
+                ("fisher_d_l0_gamma_known_deg", "d_l0_gamma_known", deg, ("e < 0.2", g["e"] < 0.2)),
                 ("fisher_d_e", "d_e", 1.0, ("e > 0.6", g["e"] > 0.6)),
             ):
                 part, selection = (g, snr) if sel is None else (g[sel[1]], f"{snr}, {sel[0]}")
