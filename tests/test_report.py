@@ -120,7 +120,8 @@ def test_conditional_fisher_errors_and_white_noise_f2_enter_the_causes():
     assert 5 < known["SNR 10-15, e < 0.2"] < 15
     table = comparison_table(headline, {"headline_preset": "paper"}).set_index("key")
     assert "with γ known (fisher_d_l0_gamma_known_deg): median" in table.loc["l0_low_e", "cause"]
-    assert "within the paper's tolerance of its 10 deg" in table.loc["l0_low_e", "cause"]
+    assert "within the paper's tolerance of its 10 deg: the paper's number is that error" in table.loc["l0_low_e", "cause"]
+    assert "the difference is not isolated" in table.loc["zeta_15", "cause"]  # 0.06 with ι known, not ~0.25
     for key in ("zeta_15", "zeta_15_low_e", "zeta_15_high_e"):
         assert "with the inclination known (fisher_d_zeta_rel_inc_known)" in table.loc[key, "cause"]
     ska = np.log10(np.median(src.loc[src["array"] == "ska", "f2"]))

@@ -175,9 +175,11 @@ def _conditional_cause(claim, headline, preset, quantity, label, unit=""):
     if r.empty:
         return ""
     v = float(r["value"].iloc[0])
-    verdict = ("within the paper's tolerance of its" if abs(v - claim.value) <= claim.tolerance
-               else "so this correlation alone does not account for the difference from the paper's")
-    return f"{label} ({quantity}): median {v:.3g}{unit}, {verdict} {claim.value:g}{unit}"
+    if abs(v - claim.value) <= claim.tolerance:
+        verdict = f"within the paper's tolerance of its {claim.value:g}{unit}: the paper's number is that error"
+    else:
+        verdict = f"not the paper's {claim.value:g}{unit} either; the difference is not isolated"
+    return f"{label} ({quantity}): median {v:.3g}{unit}, {verdict}"
 
 
 def _white_cause(claim, headline, preset):
@@ -215,7 +217,7 @@ def _cause(claim, verdict, context):
         if len(g):
             flagged = g["flags"].fillna("").str.contains("degenerate").mean()
             notes.append(f"e → 0 degeneracy: {flagged:.0%} of these {len(g)} sources are flagged (only l_0 + γ is "
-                         "measured; docs/fisher.md), so Δl_0 is the error on l_0 + γ")
+                         "measured; docs/fisher.md; their Δl_0 is the error on l_0 + γ)")
     if headline is not None and claim.key == "l0_low_e":
         notes.append(_conditional_cause(claim, headline, preset, "fisher_d_l0_gamma_known_deg",
                                         "l_0-γ correlation: with γ known", " deg"))
