@@ -1,7 +1,8 @@
 """Diagnostic: where are the resolved sources whose frequency drifts by more than a bin (D_f > 1)?
 
 Usage:  python diagnostics/drift_tail.py [results_dir] [preset] [config.yaml]
-(defaults results, paper, config/config.yaml).
+(defaults results, paper, config/config.yaml; the config must hold arrays.ska.span_yr, so pass
+config/config.yaml for the quick config's results too, which inherit its span).
 
 For the SKA (red + white noise) and the SKA with white noise only, over every resolved source of
 the preset (results_dir/resolve/<preset>/chunk~*.h5): the number of sources, the median log10 D_f
