@@ -8,7 +8,7 @@ bin) and the Fisher degeneracy flags. A difference no experiment isolates is rep
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import pandas as pd
@@ -170,11 +170,10 @@ def _e0_cause(decomposition, preset, array):
 def _conditional_cause(claim, headline, preset, quantity, label, unit=""):
     """The headline's conditional Fisher median for the claim's array and selection, set beside the
     paper's value."""
-    r = headline[(headline["quantity"] == quantity) & (headline["conventions"] == preset)
-                 & (headline["array"] == claim.array) & (headline["selection"] == claim.selection)]
-    if r.empty:
+    row = _ours(headline, replace(claim, quantity=quantity), preset)
+    if row is None:
         return ""
-    v = float(r["value"].iloc[0])
+    v = float(row["value"])
     if abs(v - claim.value) <= claim.tolerance:
         verdict = f"within the paper's tolerance of its {claim.value:g}{unit}: the paper's number is that error"
     else:
@@ -186,18 +185,19 @@ def _white_cause(claim, headline, preset):
     """Median log10 f_2 of the same populations resolved by the SKA with white noise only, and of the
     MPTA (the paper's Sect. 5.2 calls the SKA's f_2 systematically higher than the MPTA's)."""
     def median(array):
-        r = headline[(headline["quantity"] == claim.quantity) & (headline["conventions"] == preset)
-                     & (headline["array"] == array) & headline["e0"].isna() & (headline["populations"] == "all")]
-        return float(r["value"].iloc[0]) if len(r) else np.nan
+        row = _ours(headline, replace(claim, array=array), preset)
+        return np.nan if row is None else float(row["value"])
 
     ska, white, mpta = median("ska"), median("ska_white"), median("mpta")
     if not np.all(np.isfinite([ska, white, mpta])):
         return ""
     accounts = ("" if abs(white - claim.value) <= claim.tolerance
                 else ", so the red noise does not account for the difference")
-    order = ("above the MPTA's {:.3g}, as Sect. 5.2 states ('systematically higher for SKA'); the conclusions' "
-             "~10^-8.5 for the SKA, below their ~10^-8 for the MPTA, contradicts Sect. 5.2" if ska > mpta else
-             "below the MPTA's {:.3g}, as the conclusions' numbers have it (Sect. 5.2 says the opposite)").format(mpta)
+    printed = {a: f"~10^{np.log10(m['f2']):g}" for a, m in paper.SOURCE_MEDIANS.items()}
+    order = (f"above the MPTA's {mpta:.3g}, as Sect. 5.2 states ('systematically higher for SKA'); the conclusions' "
+             f"{printed['ska']} for the SKA, below their {printed['mpta']} for the MPTA, contradicts Sect. 5.2"
+             if ska > mpta else
+             f"below the MPTA's {mpta:.3g}, as the conclusions' numbers have it (Sect. 5.2 says the opposite)")
     return (f"red noise: the SKA with white noise only (same populations) gives median log10 f_2 {white:.3g} "
             f"against {ska:.3g} with red noise{accounts}; ours is {order}")
 
