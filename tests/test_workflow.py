@@ -153,6 +153,19 @@ def test_tiny_config_end_to_end(tiny_run):
     assert not [rule for rule in counts if rule.startswith("population")], counts
 
 
+def test_report_html_holds_every_figure_and_the_comparison(tiny_run, tmp_path):
+    """`snakemake --report report.html` (README) on a finished run: one self-contained page with
+    every figure of the run and the comparison with the paper."""
+    html = tmp_path / "report.html"
+    run(["--cores", "2", *TINY, "--report", str(html)], cwd=tiny_run)
+    text = html.read_text()
+    figures = sorted((tiny_run / "results" / "tiny" / "figures").rglob("*.png"))
+    assert len(figures) >= 16
+    missing = [p.stem for p in figures if p.stem not in text]
+    assert not missing, missing
+    assert "comparison.md" in text and "Fig. 4. Top: number of resolved binaries" in text
+
+
 def test_corrupted_or_truncated_draws_file_stops_the_job_naming_it(tiny_run, tmp_path):
     """Rows swapped in a draws file (same size, valid values) or a truncated file: the job that
     reads it fails, and the message names the file."""
