@@ -12,7 +12,7 @@ retries: 1                 # resubmit a failed job once, with twice the memory a
 rerun-incomplete: true     # a job interrupted mid-way is rerun, never trusted
 printshellcmds: true
 show-failed-logs: true     # print the log of a failed job
-max-jobs-per-timespan: 50/10s   # one scheduling pass per 10 s, not per second (profiles/default)
+max-jobs-per-timespan: 50/10s   # Snakemake's scheduler CPU against its exit wait: profiles/default says why
 
 # Per-rule requests at attempt 1 (x attempt on the retry): mem_mb [MB] and runtime [min].
 # Aggregation and figure rules are `localrules` (Snakefile) and need none. Measured on two runs
