@@ -153,15 +153,26 @@ class PTA:
         -------
         ndarray, shape (n_psr, n_f)
         """
+        return self.white_psd[:, None] + self.red_psd(f)
+
+    def red_psd(self, f):
+        """Per-pulsar red plus DM noise PSD [s^2/Hz] at frequencies f > 0 [Hz], shape (n_psr, n_f)."""
         f = np.atleast_1d(np.asarray(f, dtype=float))
         if np.any(~(f > 0)):
-            raise ValueError("noise_psd needs frequencies f > 0")
-        psd = np.broadcast_to(self.white_psd[:, None], (self.n_psr, f.size)).copy()
+            raise ValueError("noise PSDs need frequencies f > 0")
+        psd = np.zeros((self.n_psr, f.size))
         if np.any(self.has_red_noise):
             psd += powerlaw_psd(f, self.red_log10_A, self.red_gamma)
         if np.any(np.isfinite(self.dm_log10_A)):
             psd += powerlaw_psd(f, self.dm_log10_A, self.dm_gamma)
         return psd
+
+    def noise_groups(self):
+        """Pulsars with identical noise: the index of one member of each group, shape (n_groups,),
+        and the group of every pulsar, shape (n_psr,)."""
+        key = np.stack([self.sigma_w, self.red_log10_A, self.red_gamma, self.dm_log10_A, self.dm_gamma], axis=1)
+        _, first, inverse = np.unique(np.nan_to_num(key, nan=-1e300), axis=0, return_index=True, return_inverse=True)
+        return first, inverse.reshape(-1)
 
     def subset(self, index):
         """A new PTA of the pulsars selected by ``index`` (mask or integer array)."""

@@ -17,6 +17,8 @@ from .amplitude import hc2_from_power
 from .background import PSD_MODES, harmonic_bin, n_bins
 from .geometry import antenna_patterns, unit_vector
 from .harmonics import bessel_table, bessel_terms, n_max, power_from_terms
+from .timing import check_timing_model
+from .timing_snr import TimingBatch
 from .waveform import polarisation_coefficients
 
 
@@ -69,13 +71,6 @@ def harmonic_selection(bins, n_bins, *, below_band=False, above_nyquist=False):
     if above_nyquist:
         mask |= bins > n_bins
     return mask
-
-
-def _noise_groups(pta):
-    """Group pulsars with identical noise: (representative index, member mask) per group."""
-    key = np.stack([pta.sigma_w, pta.red_log10_A, pta.red_gamma, pta.dm_log10_A, pta.dm_gamma], axis=1)
-    _, first, inverse = np.unique(np.nan_to_num(key, nan=-1e300), axis=0, return_index=True, return_inverse=True)
-    return first, inverse.reshape(-1)
 
 
 _BESSEL_MEMO = {}
@@ -232,7 +227,7 @@ class SourceBatch(HarmonicTerms):
         src = self.sources
         fplus, fcross = antenna_patterns(src["ra"], src["dec"], src["psi"], pta.unit_vectors)
         fplus, fcross = np.atleast_2d(fplus), np.atleast_2d(fcross)  # (m, n_psr)
-        rep, group = _noise_groups(pta)
+        rep, group = pta.noise_groups()
         n_groups = rep.size
         products = np.stack([fplus**2, fplus * fcross, fcross**2])  # (3, m, n_psr)
         sums = np.zeros((3, self.size, n_groups))
@@ -269,7 +264,16 @@ class SourceBatch(HarmonicTerms):
         return np.bincount(self.source, weights=self.snr2_pairs(sh), minlength=self.size)
 
 
-def snr2_per_harmonic(source, pta, background=None, *, background_psd="bin_centre", **conventions):
+def exact_background_psd(background, pta, mode="bin_centre"):
+    """S_h of bins 1..N of ``background`` for the exact inner products (docs/equations.md §10),
+    shape (N,) [s^2/Hz]; it must belong to ``pta``'s span and cadence."""
+    if not np.isclose(background.span, pta.span) or not np.isclose(background.cadence, pta.cadence):
+        raise ValueError(f"background (span {background.span} s, cadence {background.cadence} s) does not belong "
+                         f"to this PTA (span {pta.span} s, cadence {pta.cadence} s)")
+    return background.bin_psd(mode)[1 : pta.n_bins + 1]
+
+
+def snr2_per_harmonic(source, pta, background=None, *, background_psd="bin_centre", timing_model=None, **conventions):
     """Per-harmonic SNR^2 summed over the pulsars of ``pta``.
 
     Parameters
@@ -283,6 +287,9 @@ def snr2_per_harmonic(source, pta, background=None, *, background_psd="bin_centr
         (:meth:`~eccpta.signal.background.Background.without`).
     background_psd : {"bin_centre", "variance_preserving"}
         How a bin's S_h is formed (:meth:`~eccpta.signal.background.Background.bin_psd`).
+    timing_model : None
+        Only the harmonic sum has a per-harmonic split: with a timing model (:func:`snr`) the
+        harmonics are not orthogonal over the span, so this raises ValueError.
     **conventions
         ``subtract_t0``, ``harmonics_below_band``, ``harmonics_above_nyquist``, ``nmax_factor``
         (see :class:`SourceBatch`).
@@ -294,6 +301,9 @@ def snr2_per_harmonic(source, pta, background=None, *, background_psd="bin_centr
     snr2 : ndarray, shape (n_sel,)
         Their SNR^2.
     """
+    if timing_model is not None:
+        raise ValueError(f"timing_model={timing_model!r}: with a timing model the harmonics are not orthogonal over "
+                         "the span and the SNR^2 has no per-harmonic split; use snr()")
     if background_psd not in PSD_MODES:
         raise ValueError(f"background_psd must be one of {PSD_MODES}, got {background_psd!r}")
     batch = SourceBatch({k: [v] for k, v in check_source(source).items()}, pta, **conventions)
@@ -303,11 +313,28 @@ def snr2_per_harmonic(source, pta, background=None, *, background_psd="bin_centr
     return batch.n, batch.snr2_pairs(background.psd(batch.f, background_psd))
 
 
-def snr(source, pta, background=None, **conventions):
-    """Total SNR of ``source`` in ``pta`` (quadrature sum over pulsars and harmonics).
+def snr(source, pta, background=None, *, background_psd="bin_centre", timing_model=None, **conventions):
+    """Total SNR of ``source`` in ``pta``.
 
-    ``background=None`` means no GW background in the noise. Keyword conventions are those
-    of :func:`snr2_per_harmonic`.
+    Parameters
+    ----------
+    source, pta, background, background_psd, **conventions
+        As for :func:`snr2_per_harmonic`; ``background=None`` means no GW background in the noise.
+    timing_model : str, optional
+        None (default): the harmonic closed form, the quadrature sum over pulsars and harmonics
+        (docs/equations.md §6). A key of :data:`eccpta.signal.timing.TIMING_MODELS` (``"quadratic"``,
+        ``"astrometric"``, ...): the exact finite-span SNR on the TOAs with that timing model
+        marginalised in every pulsar (docs/equations.md §10); every harmonic below the last bin
+        counts (``harmonics_below_band`` does not apply) and s(t0) drops out.
     """
-    _, snr2 = snr2_per_harmonic(source, pta, background, **conventions)
-    return float(np.sqrt(snr2.sum()))
+    if timing_model is None:
+        _, snr2 = snr2_per_harmonic(source, pta, background, background_psd=background_psd, **conventions)
+        return float(np.sqrt(snr2.sum()))
+    check_timing_model(timing_model)
+    if background_psd not in PSD_MODES:
+        raise ValueError(f"background_psd must be one of {PSD_MODES}, got {background_psd!r}")
+    conventions.pop("harmonics_below_band", None)
+    batch = TimingBatch({k: [v] for k, v in check_source(source).items()}, pta, timing_model=timing_model,
+                        **conventions)
+    sh = None if background is None else exact_background_psd(background, pta, background_psd)
+    return float(np.sqrt(max(batch.snr2(sh)[0], 0.0)))
