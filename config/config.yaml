@@ -10,15 +10,21 @@ seed: 20240917
 
 # Conventions of the signal, strain and SNR (README "Conventions"; docs/equations.md).
 signal:
-  # Preset of the two open switches: paper = the paper's printed procedure, s(t) - s(t0) and
-  # harmonics below 1/T counted (what reproduces its numbers); corrected = the physics of
-  # docs/equations.md (no offset: a timing fit absorbs it; only harmonics inside a background bin).
-  # Every population is resolved with this preset; resolve.subsample adds the other one.
+  # Preset of the open switches: paper = the paper's printed procedure, s(t) - s(t0) and
+  # harmonics below 1/T counted (what reproduces its numbers); corrected = the harmonic sum without
+  # the offset and only harmonics inside a background bin; timing = what a timing analysis
+  # measures: the exact SNR on the TOAs with each pulsar's timing model marginalised
+  # (docs/equations.md §10). Every population is resolved with this preset; resolve.subsample
+  # adds the others on the subsample.
   conventions: paper
   # Subtract s(t0) from the residuals (docs/equations.md §2b); null = as the preset.
   subtract_t0: null
   # Count harmonics below 1/T, with noise from background bin 0 (§6); null = as the preset.
   harmonics_below_band: null
+  # Timing model marginalised in every pulsar: null = the preset's (astrometric for timing, none
+  # for paper and corrected); no_fit, offset, quadratic (offset, F0, F1) or astrometric
+  # (quadratic + position, proper motion, parallax).
+  timing_model: null
   # Count harmonics above the Nyquist frequency 1/(2 dt) against pulsar noise only.
   harmonics_above_nyquist: false
   # n_max = ceil(nmax_factor * n_peak(e)); 4 keeps >= 99.8% of the emitted power.
@@ -173,6 +179,6 @@ resolve:
   # matrices), resolved also with these presets besides signal.conventions (results/resolve/<preset>/).
   subsample:
     draws: [0]
-    conventions: [corrected]
+    conventions: [timing]
   # Draws the headline preset resolves: null = every population (the study), or a list of draws.
   draws: null

@@ -20,18 +20,23 @@ from eccpta.signal.waveform import residuals
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def test_presets_bundle_the_two_switches():
+def test_presets_bundle_the_switches():
     paper = signal_settings({"signal": {"conventions": "paper"}})
     corrected = signal_settings({"signal": {"conventions": "corrected"}})
-    assert snr_conventions(paper) == {"subtract_t0": True, "harmonics_below_band": True, "harmonics_above_nyquist": False}
+    timing = signal_settings({"signal": {"conventions": "timing"}})
+    assert snr_conventions(paper) == {"subtract_t0": True, "harmonics_below_band": True, "harmonics_above_nyquist": False,
+                                      "timing_model": None}
     assert snr_conventions(corrected) == {"subtract_t0": False, "harmonics_below_band": False,
-                                          "harmonics_above_nyquist": False}
+                                          "harmonics_above_nyquist": False, "timing_model": None}
+    assert snr_conventions(timing) == {"subtract_t0": False, "harmonics_below_band": True,
+                                       "harmonics_above_nyquist": False, "timing_model": "astrometric"}
     assert signal_settings()["conventions"] == "corrected" == SIGNAL_DEFAULTS["conventions"]
     # an explicit switch overrides the preset; the argument overrides the config's preset
     mixed = signal_settings({"signal": {"conventions": "paper", "harmonics_below_band": False}})
     assert (mixed["subtract_t0"], mixed["harmonics_below_band"]) == (True, False)
+    assert signal_settings({"signal": {"conventions": "timing", "timing_model": "quadratic"}})["timing_model"] == "quadratic"
     assert snr_conventions(signal_settings({"signal": {"conventions": "paper"}}, "corrected")) == snr_conventions(corrected)
-    assert set(CONVENTION_PRESETS) == {"paper", "corrected"}
+    assert set(CONVENTION_PRESETS) == {"paper", "corrected", "timing"}
 
 
 def test_study_config_uses_the_paper_preset_and_schema_defaults_agree():
@@ -40,12 +45,13 @@ def test_study_config_uses_the_paper_preset_and_schema_defaults_agree():
     assert signal_settings(config)["subtract_t0"] and signal_settings(config)["harmonics_below_band"]
     schema = yaml.safe_load((ROOT / "workflow/schemas/signal.schema.yaml").read_text())
     assert {k: v["default"] for k, v in schema["properties"].items()} == SIGNAL_DEFAULTS
-    assert resolve_settings(config)["subsample"] == {"draws": [0], "conventions": ["corrected"]}
+    assert resolve_settings(config)["subsample"] == {"draws": [0], "conventions": ["timing"]}
 
 
 @pytest.mark.parametrize("signal, key", [
     ({"conventions": "literal"}, "signal.conventions"),
     ({"subtract_t0": "yes"}, "signal.subtract_t0"),
+    ({"timing_model": "cubic"}, "signal.timing_model"),
     ({"nmax_factor": 0}, "signal.nmax_factor"),
     ({"background_psd": "centre"}, "signal.background_psd"),
     ({"typo_key": 1}, "typo_key"),

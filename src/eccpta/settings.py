@@ -15,6 +15,7 @@ from .constants import DAY, YR
 from .cosmology import make_cosmology
 from .signal.amplitude import THRESHOLD_DEFINITIONS
 from .signal.background import PSD_MODES
+from .signal.timing import TIMING_MODELS
 from .validation import merge_defaults, require_positive
 
 __all__ = [
@@ -22,6 +23,7 @@ __all__ = [
     "CONVENTION_PRESETS",
     "SIGNAL_DEFAULTS",
     "SNR_CONVENTIONS",
+    "STUDY_CONVENTIONS",
     "POPULATION_MODELS_DEFAULTS",
     "POPULATIONS_DEFAULTS",
     "RESOLVE_DEFAULTS",
@@ -39,19 +41,23 @@ SEED = 20240917
 #: default directory of every output of a run (config key ``results_dir``)
 RESULTS_DIR = "results"
 
-#: the convention presets: the two switches that separate the paper's printed procedure from the
-#: physics of docs/equations.md (§2b, §6). ``paper``: the residual minus s(t0), harmonics below 1/T
+#: the convention presets: the switches that separate the paper's printed procedure from the
+#: physics of docs/equations.md (§2b, §6, §10). ``paper``: the residual minus s(t0), harmonics below 1/T
 #: counted (noise from background bin 0) -- the procedure that reproduces the paper's numbers;
-#: ``corrected``: no offset, only the harmonics in a background bin (the low-level defaults).
+#: ``corrected``: no offset, only the harmonics in a background bin (the low-level defaults);
+#: ``timing``: what a timing analysis measures, the exact SNR over the span on the TOAs with each
+#: pulsar's timing model marginalised (every harmonic below the last bin counts; s(t0) drops out).
 CONVENTION_PRESETS = {
-    "paper": {"subtract_t0": True, "harmonics_below_band": True},
-    "corrected": {"subtract_t0": False, "harmonics_below_band": False},
+    "paper": {"subtract_t0": True, "harmonics_below_band": True, "timing_model": None},
+    "corrected": {"subtract_t0": False, "harmonics_below_band": False, "timing_model": None},
+    "timing": {"subtract_t0": False, "harmonics_below_band": True, "timing_model": "astrometric"},
 }
 #: defaults of the ``signal`` section (``None``: the value of the preset ``conventions``)
 SIGNAL_DEFAULTS = {
     "conventions": "corrected",
     "subtract_t0": None,
     "harmonics_below_band": None,
+    "timing_model": None,
     "harmonics_above_nyquist": False,
     "nmax_factor": 4,
     "threshold_definition": "zeta_pi_fk",
@@ -59,6 +65,8 @@ SIGNAL_DEFAULTS = {
 }
 #: the ``signal`` keys that :func:`eccpta.snr.snr` takes as convention keywords
 SNR_CONVENTIONS = ("subtract_t0", "harmonics_below_band", "harmonics_above_nyquist")
+#: the convention keywords of a study's SNRs and Fisher errors: :data:`SNR_CONVENTIONS` and the timing model
+STUDY_CONVENTIONS = (*SNR_CONVENTIONS, "timing_model")
 
 #: defaults of the ``population_models`` section
 POPULATION_MODELS_DEFAULTS = {
@@ -144,9 +152,10 @@ def signal_settings(config=None, conventions=None) -> dict:
     ----------
     config : dict, optional
         A full config.
-    conventions : {"paper", "corrected"}, optional
-        Preset to use instead of ``signal.conventions``. The preset sets ``subtract_t0`` and
-        ``harmonics_below_band``; a switch given explicitly (not null) in the config overrides it.
+    conventions : {"paper", "corrected", "timing"}, optional
+        Preset to use instead of ``signal.conventions``. The preset sets ``subtract_t0``,
+        ``harmonics_below_band`` and ``timing_model``; a value given explicitly (not null) in the
+        config overrides it.
 
     Returns
     -------
@@ -164,6 +173,9 @@ def signal_settings(config=None, conventions=None) -> dict:
     for key in SNR_CONVENTIONS:
         if not isinstance(sig[key], bool):
             raise ValueError(f"signal.{key} must be true, false or null (= the preset), got {sig[key]!r}")
+    if sig["timing_model"] is not None and sig["timing_model"] not in TIMING_MODELS:
+        raise ValueError(f"signal.timing_model must be null (= the preset) or one of {list(TIMING_MODELS)}, "
+                         f"got {sig['timing_model']!r}")
     if sig["threshold_definition"] not in THRESHOLD_DEFINITIONS:
         raise ValueError(f"signal.threshold_definition must be one of {sorted(THRESHOLD_DEFINITIONS)}, "
                          f"got {sig['threshold_definition']!r}")
@@ -175,8 +187,9 @@ def signal_settings(config=None, conventions=None) -> dict:
 
 
 def snr_conventions(signal: dict) -> dict:
-    """The convention keywords of :func:`eccpta.snr.snr` in a :func:`signal_settings` dict."""
-    return {k: signal[k] for k in SNR_CONVENTIONS}
+    """The convention keywords of :func:`eccpta.snr.snr` (and of the resolve and the Fisher errors)
+    in a :func:`signal_settings` dict: :data:`STUDY_CONVENTIONS`."""
+    return {k: signal[k] for k in STUDY_CONVENTIONS}
 
 
 def array_timing(config=None) -> dict:

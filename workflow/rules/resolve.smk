@@ -23,7 +23,7 @@ _PRESETS = [_HEADLINE] + [c for c in config["resolve"]["subsample"]["conventions
 
 
 wildcard_constraints:
-    conventions="paper|corrected",
+    conventions="paper|corrected|timing",
 
 
 rule resolve_chunk:

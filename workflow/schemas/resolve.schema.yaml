@@ -62,7 +62,7 @@ properties:
         description: Draw numbers of the subsample (draw 0 of 10 = the paper's 10%).
       conventions:
         type: array
-        items: {enum: [paper, corrected]}
+        items: {enum: [paper, corrected, timing]}
         default: [corrected]
         description: Presets resolved on the subsample in addition to signal.conventions.
     default: {draws: [0], conventions: [corrected]}

@@ -4,12 +4,14 @@ type: object
 additionalProperties: false
 properties:
   conventions:
-    enum: [paper, corrected]
+    enum: [paper, corrected, timing]
     default: corrected
     description: >
-      Preset of the two open switches below: paper = the paper's printed procedure (s(t) - s(t0),
+      Preset of the open switches below: paper = the paper's printed procedure (s(t) - s(t0),
       harmonics below 1/T counted; it reproduces the paper's numbers); corrected = the physics of
-      docs/equations.md (no offset, only harmonics in a background bin).
+      docs/equations.md (no offset, only harmonics in a background bin); timing = what a timing
+      analysis measures (the exact SNR on the TOAs with each pulsar's timing model marginalised,
+      timing_model astrometric).
   subtract_t0:
     type: [boolean, "null"]
     default: null
@@ -18,6 +20,15 @@ properties:
     type: [boolean, "null"]
     default: null
     description: Count harmonics with n f_k < 1/T, noise from background bin 0 = [0, 1/T) (null = the preset).
+  timing_model:
+    enum: [null, no_fit, offset, quadratic, astrometric]
+    default: null
+    description: >
+      null = the preset (none for paper and corrected: the harmonic closed-form SNR; astrometric
+      for timing). Otherwise the exact finite-span SNR and Fisher matrix with this timing model
+      marginalised in every pulsar (docs/equations.md §10): no_fit (nothing fitted), offset,
+      quadratic (offset, spin frequency, spin-down), astrometric (quadratic + position, proper
+      motion, parallax).
   harmonics_above_nyquist:
     type: boolean
     default: false

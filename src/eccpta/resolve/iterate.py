@@ -26,6 +26,8 @@ from ..settings import SNR_CONVENTIONS
 from ..signal.amplitude import hc2_harmonic
 from ..signal.background import PSD_MODES, Background, harmonic_contributions
 from ..signal.snr import HarmonicTerms, SourceBatch
+from ..signal.timing import check_timing_model
+from ..signal.timing_snr import TimingBatch
 from ..validation import SOURCE_KEYS, require_positive
 
 
@@ -40,7 +42,8 @@ class Resolution:
     snr : ndarray
         Their final SNRs.
     harmonics, snr2 : list of ndarray
-        Per resolved source, the harmonics that count and their SNR^2.
+        Per resolved source, the harmonics that count and their SNR^2 (with a timing model: the
+        harmonics in the signal and NaN, since the SNR^2 has no per-harmonic split).
     n_candidates, n_iterations : int
         Candidates examined and passes of the fast form.
     background : Background
@@ -111,8 +114,67 @@ def _pair_levels(batch, hc2, sh_vp, mode, own=None):
     return np.where(inside, level, 0.0)
 
 
+def _bin_levels(hc2, sh_vp, mode, span, own=None):
+    """S_h of bins 1..N of the background (hc2, sh_vp): shape (N,), or (m, N) with each source's own
+    contribution ``own = (own_hc2, own_sh)`` (shape (m, N + 1) each) removed."""
+    if mode == "bin_centre":
+        level = hc2[1:] - own[0][:, 1:] if own is not None else hc2[1:]
+        return np.clip(level, 0.0, None) / (12 * np.pi**2 * ((np.arange(1, hc2.size) + 0.5) / span) ** 3)
+    level = sh_vp[1:] - own[1][:, 1:] if own is not None else sh_vp[1:]
+    return np.clip(level, 0.0, None)
+
+
+class _HarmonicSNR:
+    """SNR^2 of candidates against a background from the harmonic closed form (:class:`SourceBatch`)."""
+
+    def __init__(self, batch, mode):
+        self.batch, self.mode = batch, mode
+
+    def subset(self, keep):
+        return _HarmonicSNR(self.batch.subset(keep), self.mode)
+
+    def snr2(self, hc2, sh_vp, own=None):
+        """SNR^2 of every candidate, shape (m,) (``own``: remove each one's own contribution)."""
+        return self.batch.snr2(_pair_levels(self.batch, hc2, sh_vp, self.mode, own))
+
+    def final(self, hc2, sh_vp, rows):
+        """Total SNR, harmonics and per-harmonic SNR^2 of the candidates ``rows`` (int array)."""
+        pairs = self.batch.snr2_pairs(_pair_levels(self.batch, hc2, sh_vp, self.mode))
+        total = np.bincount(self.batch.source, weights=pairs, minlength=self.batch.size)
+        return (np.sqrt(total[rows]), [self.batch.n[self.batch.source == j] for j in rows],
+                [pairs[self.batch.source == j] for j in rows])
+
+
+class _TimingSNR:
+    """SNR^2 of candidates against a background, exact with a timing model (:class:`TimingBatch`)."""
+
+    def __init__(self, batch, mode):
+        self.batch, self.mode = batch, mode
+
+    def subset(self, keep):
+        return _TimingSNR(self.batch.subset(keep), self.mode)
+
+    def snr2(self, hc2, sh_vp, own=None):
+        return self.batch.snr2(_bin_levels(hc2, sh_vp, self.mode, self.batch.grid.span, own))
+
+    def final(self, hc2, sh_vp, rows):
+        total = np.clip(self.snr2(hc2, sh_vp)[rows], 0.0, None)
+        harmonics = [np.arange(1, self.batch.n_top[j] + 1) for j in rows]
+        return np.sqrt(total), harmonics, [np.full(h.size, np.nan) for h in harmonics]
+
+
+#: the cheap harmonic bound on the candidates' SNR^2 (sub-band harmonics against white noise only)
+#: times this factor prunes the candidates of a timing-model resolve before the exact SNRs; the
+#: largest ratio of the exact SNR^2 to the bound measured over 12,000 random sources (both study
+#: arrays, two background levels, models with a quadratic spin-down) is 7.6 (docs/resolve.md)
+TIMING_BOUND_MARGIN = 16.0
+#: timing models without a spin-down fit: the harmonic bound does not hold (a sub-band harmonic's
+#: slow trend stands against white noise only), so every candidate gets the exact SNR
+_UNBOUNDED_MODELS = ("no_fit", "offset")
+
+
 def resolve_sources(binaries, background, pta, *, snr_threshold, h_threshold, background_psd="bin_centre",
-                    nmax_factor=4.0, **conventions):
+                    nmax_factor=4.0, timing_model=None, **conventions):
     """Resolve the binaries of one population in one PTA (fast form, see the module docstring).
 
     Parameters
@@ -129,6 +191,9 @@ def resolve_sources(binaries, background, pta, *, snr_threshold, h_threshold, ba
         Only binaries with h > h_threshold are candidates.
     background_psd : {"bin_centre", "variance_preserving"}
     nmax_factor : float
+    timing_model : str, optional
+        None: the harmonic closed-form SNR; a key of :data:`eccpta.signal.timing.TIMING_MODELS`: the
+        exact SNR with that timing model marginalised (:func:`eccpta.snr.snr`).
     **conventions
         ``subtract_t0``, ``harmonics_below_band``, ``harmonics_above_nyquist`` (config ``signal``).
 
@@ -138,25 +203,29 @@ def resolve_sources(binaries, background, pta, *, snr_threshold, h_threshold, ba
 
     Notes
     -----
-    Removing background only raises an SNR, so three bounds drop candidates that can never be
-    resolved before the iterations: an upper bound on the SNR against the background without
-    any candidate that costs no sum over noise groups (:meth:`HarmonicTerms.snr2_bound`), then the
-    exact SNR without any background, then the SNR against the background minus every remaining
+    Removing background only raises an SNR, so bounds drop candidates that can never be resolved
+    before the iterations: an upper bound on the SNR against the background without any candidate
+    that costs no sum over noise groups (:meth:`HarmonicTerms.snr2_bound`; with a timing model it is
+    the bound of the harmonic sum with the sub-band harmonics against white noise, times
+    :data:`TIMING_BOUND_MARGIN`), then the SNR without any background (with a timing model: the exact
+    SNR against that lowest background), then the SNR against the background minus every remaining
     candidate (:func:`floor_snr2`). The first leaves about 1% of the candidates of a heavy
     population (SKA: 99-154 of 12,000; MPTA: 20-42), so the noise-group sums, the costly part,
     are formed for few sources.
     """
     return resolve_sweep(binaries, background, pta, snr_threshold=snr_threshold, h_thresholds=[h_threshold],
-                         background_psd=background_psd, nmax_factor=nmax_factor, **conventions)[0]
+                         background_psd=background_psd, nmax_factor=nmax_factor, timing_model=timing_model,
+                         **conventions)[0]
 
 
 def resolve_sweep(binaries, background, pta, *, snr_threshold, h_thresholds, background_psd="bin_centre",
-                  nmax_factor=4.0, **conventions):
+                  nmax_factor=4.0, timing_model=None, bound_margin=TIMING_BOUND_MARGIN, **conventions):
     """:func:`resolve_sources` for several candidate thresholds at once (the h_th study).
 
     The SNR terms of the candidates above the lowest threshold are computed once; each threshold
     then resolves its own candidate subset, so the results equal separate
-    :func:`resolve_sources` calls (tested).
+    :func:`resolve_sources` calls (tested). ``bound_margin`` (timing models only; inf: no pruning
+    by the harmonic bound) is the factor of the first bound.
 
     Returns
     -------
@@ -167,6 +236,7 @@ def resolve_sweep(binaries, background, pta, *, snr_threshold, h_thresholds, bac
     require_positive(snr_threshold=snr_threshold, h_threshold=h_thresholds)
     if background_psd not in PSD_MODES:
         raise ValueError(f"background_psd must be one of {PSD_MODES}, got {background_psd!r}")
+    check_timing_model(timing_model)
     unknown = set(conventions) - set(SNR_CONVENTIONS)
     if unknown:
         raise ValueError(f"unknown SNR conventions {sorted(unknown)}; expected {list(SNR_CONVENTIONS)}")
@@ -177,48 +247,67 @@ def resolve_sweep(binaries, background, pta, *, snr_threshold, h_thresholds, bac
     order = np.flatnonzero(h > h_thresholds.min())
     order = order[np.argsort(-rank_strain(binaries.iloc[order]), kind="stable")]
     candidates = h[order]
-    # cheap bound first: against the background without any candidate (the lowest it can get)
-    terms = _candidate_terms(binaries.iloc[order], pta, nmax_factor, conventions)
+    threshold2 = snr_threshold**2
+    if timing_model is None:
+        terms = _candidate_terms(binaries.iloc[order], pta, nmax_factor, conventions)
+    else:  # the bound's harmonic set: every harmonic below the last bin
+        terms = _candidate_terms(binaries.iloc[order], pta, nmax_factor, {**conventions, "harmonics_below_band": True})
     terms.check_background(background)
     floor = _floor_background(terms, background)
-    possible = terms.snr2_bound(pta, _pair_levels(terms, *floor, background_psd)) > snr_threshold**2
-    order, batch = order[possible], SourceBatch.from_terms(terms.subset(possible), pta)
-    viable = batch.snr2() > snr_threshold**2
-    order, batch = order[viable], batch.subset(viable)
+    levels = _pair_levels(terms, *floor, background_psd)
+    if timing_model is None:
+        possible = terms.snr2_bound(pta, levels) > threshold2
+        order, snrs = order[possible], _HarmonicSNR(SourceBatch.from_terms(terms.subset(possible), pta), background_psd)
+        viable = snrs.batch.snr2() > threshold2
+    else:
+        possible = np.ones(order.size, dtype=bool)
+        if timing_model not in _UNBOUNDED_MODELS and np.isfinite(bound_margin):
+            possible = bound_margin * terms.snr2_bound(pta, np.where(terms.bins == 0, 0.0, levels)) > threshold2
+        order = order[possible]
+        snrs = _TimingSNR(TimingBatch(binaries.iloc[order], pta, timing_model=timing_model, nmax_factor=nmax_factor,
+                                      harmonics_above_nyquist=conventions.get("harmonics_above_nyquist", False),
+                                      subtract_t0=conventions.get("subtract_t0", False)), background_psd)
+        viable = snrs.snr2(*floor) > threshold2
+    order, snrs = order[viable], snrs.subset(viable)
     own = _own_contributions(binaries.iloc[order], background, nmax_factor)
     out = []
     for h_th in h_thresholds:
         keep = h[order] > h_th
-        keep &= floor_snr2(batch, own, keep, background, background_psd) > snr_threshold**2
-        res = _iterate(order[keep], batch.subset(keep), (own[0][keep], own[1][keep]), background,
-                       snr_threshold, background_psd)
+        keep &= floor_snr2(snrs.batch, own, keep, background, background_psd) > threshold2
+        res = _iterate(order[keep], snrs.subset(keep), (own[0][keep], own[1][keep]), background, snr_threshold)
         out.append(replace(res, n_candidates=int((candidates > h_th).sum())))
     return out
 
 
 def floor_snr2(batch, own, members, background, background_psd):
-    """SNR^2 of every source of ``batch`` against the lowest background it can face while the
-    sources ``members`` (boolean mask, shape (m,)) are resolved: ``background`` minus the
-    contributions ``own = (own_hc2, own_sh)`` (shape (m, N + 1) each) of all members.
+    """SNR^2 of every source of ``batch`` (:class:`SourceBatch` or :class:`TimingBatch`) against the
+    lowest background it can face while the sources ``members`` (boolean mask, shape (m,)) are
+    resolved: ``background`` minus the contributions ``own = (own_hc2, own_sh)`` (shape (m, N + 1)
+    each) of all members.
 
     Every state of the iterations has subtracted a subset of the members and the source itself,
     and an SNR only grows as background is removed, so no member whose floor SNR is below the
     threshold can ever be resolved (tested); shape (m,)."""
     floor = [np.clip(level - part[members].sum(axis=0), 0.0, None)
              for level, part in zip((background.hc2, background.sh_vp), own)]
-    return batch.snr2(_pair_levels(batch, *floor, background_psd))
+    return _evaluator(batch, background_psd).snr2(*floor)
 
 
-def _iterate(order, batch, own, background, snr_threshold, background_psd):
-    """The fast form's passes over viable candidates ``order`` (rows, rank order) with SNR terms
-    ``batch`` and own contributions ``own = (own_hc2, own_sh)``; n_candidates left at 0."""
+def _evaluator(batch, mode):
+    """The SNR evaluator of a :class:`SourceBatch` or :class:`TimingBatch`."""
+    return (_TimingSNR if isinstance(batch, TimingBatch) else _HarmonicSNR)(batch, mode)
+
+
+def _iterate(order, snrs, own, background, snr_threshold):
+    """The fast form's passes over viable candidates ``order`` (rows, rank order) with SNR evaluator
+    ``snrs`` and own contributions ``own = (own_hc2, own_sh)``; n_candidates left at 0."""
     own_hc2, own_sh = own
     hc2, sh = background.hc2.copy(), background.sh_vp.copy()
     resolved = np.zeros(order.size, dtype=bool)
     iterations = 0
     while True:
         iterations += 1
-        snr2 = batch.snr2(_pair_levels(batch, hc2, sh, background_psd, own=own))
+        snr2 = snrs.snr2(hc2, sh, own=own)
         new = np.flatnonzero(~resolved & (snr2 > snr_threshold**2))
         if new.size == 0:
             break
@@ -228,12 +317,12 @@ def _iterate(order, batch, own, background, snr_threshold, background_psd):
     # final SNR of a resolved source: the final background already lacks it and every other
     # resolved source, so no further self-exclusion
     final = np.flatnonzero(resolved)
-    pairs = batch.snr2_pairs(_pair_levels(batch, hc2, sh, background_psd))
+    snr, harmonics, snr2_split = snrs.final(hc2, sh, final)
     return Resolution(
         index=order[final],
-        snr=np.sqrt(np.bincount(batch.source, weights=pairs, minlength=order.size)[final]),
-        harmonics=[batch.n[batch.source == j] for j in final],
-        snr2=[pairs[batch.source == j] for j in final],
+        snr=snr,
+        harmonics=harmonics,
+        snr2=snr2_split,
         n_candidates=0,
         n_iterations=iterations,
         background=Background(background.span, background.cadence, hc2, sh),

@@ -1,0 +1,274 @@
+"""The exact finite-span SNR and Fisher matrix with a timing model (docs/equations.md §10), against a
+dense generalised-least-squares reference on the TOAs, its limits, and hasasia's transmission function."""
+
+from functools import lru_cache
+
+import numpy as np
+import pandas as pd
+import pytest
+from hasasia.sensitivity import get_Tf
+
+from eccpta.arrays.pta import PTA
+from eccpta.constants import DAY, YR
+from eccpta.fisher import fisher_errors, fisher_matrix
+from eccpta.fisher.derivatives import PARAMETERS
+from eccpta.resolve.iterate import resolve_one_at_a_time, resolve_sources
+from eccpta.signal.amplitude import threshold_amplitude
+from eccpta.signal.background import Background
+from eccpta.signal.snr import snr, snr2_per_harmonic
+from eccpta.signal.timing import TIMING_MODELS, design_matrix, timing_grid, toa_times
+from eccpta.signal.timing_snr import TimingBatch, signal_harmonics
+from eccpta.signal.waveform import residuals
+
+SPAN, CAD = 10 * YR, 14 * DAY
+
+
+def approx(expected, rel):
+    """pytest.approx with no absolute floor (the quantities are ~1e-30 to 1e3)."""
+    return pytest.approx(expected, rel=rel, abs=0.0)
+
+
+def small_pta(red=True, n=5, seed=3):
+    """n pulsars, 10 yr, 14 d; the first two with red noise (A = 10^-14.3, gamma = 4) if ``red``."""
+    rng = np.random.default_rng(seed)
+    first = np.arange(n) < 2
+    kw = dict(red_log10_A=np.where(first, -14.3, np.nan), red_gamma=np.where(first, 4.0, np.nan)) if red else {}
+    return PTA(rng.uniform(0, 2 * np.pi, n), np.arcsin(rng.uniform(-1, 1, n)), SPAN, CAD,
+               rng.uniform(0.5e-7, 2e-7, n), **kw)
+
+
+def powerlaw_background(pta, amplitude=2.4e-15):
+    """A binned background with h_c = A (f yr)^(-2/3) at the bin centres."""
+    centres = (np.arange(pta.n_bins + 1) + 0.5) / pta.span
+    hc2 = (amplitude * (centres * YR) ** (-2 / 3)) ** 2
+    return Background(pta.span, pta.cadence, hc2, hc2 / (12 * np.pi**2 * centres**3))
+
+
+def source(fk_t, e, zeta=3e-12, **over):
+    out = dict(zeta=zeta, fk=fk_t / SPAN, e=e, inc=1.1, psi=0.4, l0=2.3, gamma=0.8, ra=4.0, dec=-0.5)
+    out.update(over)
+    return out
+
+
+@lru_cache(maxsize=8)
+def reference_projectors(red, timing_model):
+    """:func:`dense_projectors` of ``small_pta(red)`` with its power-law background (cached)."""
+    pta = small_pta(red)
+    return dense_projectors(pta, powerlaw_background(pta) if red else None, timing_model)
+
+
+def dense_projectors(pta, background, timing_model):
+    """Per pulsar, C^-1 - C^-1 M (M^T C^-1 M)^-1 M^T C^-1 with the covariance written out on the TOAs:
+    sigma^2 I + F Phi F^T, F the sine and cosine columns at i / (n_t dt), i = 1..N."""
+    t = toa_times(pta.span, pta.cadence)
+    fundamental = t.size * pta.cadence
+    f = np.arange(1, pta.n_bins + 1) / fundamental
+    F = np.concatenate([np.sin(2 * np.pi * np.outer(t, f)), np.cos(2 * np.pi * np.outer(t, f))], axis=1)
+    sh = np.zeros(f.size) if background is None else background.bin_psd()[1:]
+    red = pta.red_psd(f)
+    M = design_matrix(t, pta.span, timing_model)
+    out = []
+    for k in range(pta.n_psr):
+        phi = np.tile((red[k] + sh) / fundamental, 2)
+        inv = np.linalg.inv(pta.sigma_w[k] ** 2 * np.eye(t.size) + (F * phi) @ F.T)
+        if M.shape[1]:
+            inv = inv - inv @ M @ np.linalg.solve(M.T @ inv @ M, M.T @ inv)
+        out.append(inv)
+    return t, np.array(out)
+
+
+def dense_snr2(src, pta, timing_model):
+    """The SNR^2 of ``src`` in ``small_pta(red)`` (``pta``) on the TOAs with the dense projectors."""
+    t, proj = reference_projectors(pta.has_red_noise.any(), timing_model)
+    s = residuals(t, src, pta.psr_ra, pta.psr_dec, nmax=signal_harmonics(src["fk"], src["e"], SPAN, CAD))
+    return float(np.einsum("kt,kts,ks->", s, proj, s))
+
+
+def dense_fisher(src, pta, timing_model):
+    """Central differences of the residuals on the TOAs in (zeta, f_k, e, inc, psi, l0, gamma, RA, colatitude)."""
+    t, proj = reference_projectors(pta.has_red_noise.any(), timing_model)
+    n_top = signal_harmonics(src["fk"], src["e"], SPAN, CAD)
+    values = {**src, "phi": src["ra"], "theta": np.pi / 2 - src["dec"]}
+
+    def res(v):
+        full = {**v, "ra": v["phi"], "dec": np.pi / 2 - v["theta"]}
+        return residuals(t, full, pta.psr_ra, pta.psr_dec, nmax=n_top)
+
+    derivs = []
+    for name in PARAMETERS:
+        h = 1e-5 * (abs(values[name]) if name in ("zeta", "fk") else max(abs(values[name]), 1.0))
+        hi, lo = dict(values), dict(values)
+        hi[name] += h
+        lo[name] -= h
+        derivs.append((res(hi) - res(lo)) / (2 * h))
+    d = np.array(derivs)
+    return np.einsum("ikt,kts,jks->ij", d, proj, d)
+
+
+@pytest.mark.parametrize("model", list(TIMING_MODELS))
+@pytest.mark.parametrize("e", [0.0, 0.5, 0.9])
+@pytest.mark.parametrize("fk_t", [0.4, 1.5, 6.3, 20.7])
+def test_snr_equals_the_dense_gls(model, e, fk_t):
+    pta = small_pta()
+    bg = powerlaw_background(pta)
+    src = source(fk_t, e)
+    expected = dense_snr2(src, pta, model)
+    assert snr(src, pta, bg, timing_model=model) ** 2 == approx(expected, 1e-9)
+
+
+@pytest.mark.parametrize("model", ["quadratic", "astrometric"])
+def test_snr_equals_the_dense_gls_in_white_noise(model):
+    pta = small_pta(red=False)
+    src = source(2.2, 0.3)
+    assert snr(src, pta, timing_model=model) ** 2 == approx(dense_snr2(src, pta, model), 1e-9)
+
+
+@pytest.mark.parametrize("model", ["no_fit", "astrometric"])
+@pytest.mark.parametrize("e, fk_t", [(0.05, 0.8), (0.5, 3.1), (0.9, 1.5), (0.5, 20.7)])
+def test_fisher_matrix_equals_the_dense_gls(model, e, fk_t):
+    pta = small_pta()
+    bg = powerlaw_background(pta)
+    src = source(fk_t, e, zeta=3e-10)
+    gamma, _ = fisher_matrix(src, pta, bg, timing_model=model)
+    expected = dense_fisher(src, pta, model)
+    scale = np.sqrt(np.outer(np.diag(expected), np.diag(expected)))
+    assert np.max(np.abs(gamma - expected) / scale) < 2e-5  # the reference's central differences
+    assert gamma[0, 0] * src["zeta"] ** 2 == approx(snr(src, pta, bg, timing_model=model) ** 2, 1e-9)
+
+
+@pytest.mark.parametrize("e", [0.0, 0.5])
+@pytest.mark.parametrize("model", ["quadratic", "astrometric"])
+def test_high_frequency_gives_the_harmonic_sum(e, model):
+    """f_k T >= 10 (away from the 1/yr and 2/yr astrometric lines): the corrected harmonic SNR within 1%."""
+    pta = small_pta()
+    bg = powerlaw_background(pta)
+    for fk_t in (13.7, 23.3):
+        src = source(fk_t, e)
+        assert snr(src, pta, bg, timing_model=model) == approx(snr(src, pta, bg), 1e-2)
+
+
+def test_terms_in_the_span_of_the_timing_model_change_nothing():
+    """Adding a constant, linear or quadratic term to the residual leaves the projected products unchanged."""
+    grid = timing_grid(SPAN, CAD, "quadratic")
+    x = grid.t / SPAN
+    rng = np.random.default_rng(5)
+    s = rng.normal(size=(2, x.size)) * 1e-7
+    shifted = s + np.array([[3e-7, -2e-7, 5e-7], [1e-7, 4e-7, -3e-7]]) @ np.stack([np.ones_like(x), x, x**2])
+    inverse = grid.inverse_noise(np.array([2.4e-8, 1e-7]), None, 10 ** rng.uniform(-10, -6, grid.n_bins))
+    before = grid.projected_gram(grid.transform(s).T[None], inverse)
+    after = grid.projected_gram(grid.transform(shifted).T[None], inverse)
+    assert np.allclose(after, before, rtol=1e-8, atol=1e-8 * np.abs(before).max())
+
+
+def test_offset_never_matters_with_a_timing_model():
+    pta, src = small_pta(), source(0.7, 0.6)
+    bg = powerlaw_background(pta)
+    for model in ("offset", "quadratic", "astrometric"):
+        assert snr(src, pta, bg, timing_model=model, subtract_t0=True) == approx(
+            snr(src, pta, bg, timing_model=model), 1e-9)
+    assert snr(src, pta, bg, timing_model="no_fit", subtract_t0=True) != approx(
+        snr(src, pta, bg, timing_model="no_fit"), 1e-3)
+
+
+def test_a_yearly_sinusoid_is_absorbed_by_the_astrometric_model():
+    grid, quadratic = timing_grid(SPAN, CAD, "astrometric"), timing_grid(SPAN, CAD, "quadratic")
+    t = grid.t
+    inverse = grid.inverse_noise(np.array([2.4e-8]))
+    for phase in (0.0, 1.1):
+        s = np.stack([1e-7 * np.sin(2 * np.pi * t / YR + phase), 1e-7 * np.cos(4 * np.pi * t / YR + phase)])
+        kept = grid.projected_gram(grid.transform(s).T[None], inverse)[0, 0]
+        seen = quadratic.projected_gram(quadratic.transform(s).T[None], inverse)[0, 0]
+        assert np.all(np.abs(np.diag(kept)) < 1e-10 * np.diag(seen))
+
+
+def test_timing_model_errors_never_below_the_no_fit_errors():
+    """Nested models (no_fit < offset < quadratic < astrometric) only add nuisance parameters."""
+    pta = small_pta(n=8)
+    bg = powerlaw_background(pta)
+    keys = ("d_zeta_rel", "d_fk_rel", "d_e", "d_inc", "d_psi", "d_l0", "d_gamma", "sky_area_deg2")
+    for fk_t, e in ((0.9, 0.5), (3.3, 0.3), (12.1, 0.7)):
+        src = source(fk_t, e, zeta=1e-10)
+        errors = [fisher_errors(src, pta, bg, timing_model=m) for m in TIMING_MODELS]
+        for a, b in zip(errors, errors[1:]):
+            for k in keys:
+                assert b[k] >= a[k] * (1 - 1e-7), (fk_t, e, k)
+
+
+@pytest.mark.parametrize("model", ["quadratic", "astrometric"])
+def test_white_noise_transmission_equals_hasasia(model):
+    """e = 0, white noise: the phase-averaged SNR^2(timing) / SNR^2(no timing model) is hasasia's
+    transmission function T(f) (same TOAs and design matrix) at f = 2 f_k."""
+    pta = small_pta(red=False, n=3)
+    t = toa_times(SPAN, CAD)
+    for f2_t in (0.7, 1.3, 2.5, 5.2, 15.3):
+        ratios = []
+        for l0 in (0.0, np.pi / 4, np.pi / 2, 3 * np.pi / 4):  # 2 l0 on four equally spaced phases
+            src = source(f2_t / 2, 0.0, l0=l0)
+            ratios.append((snr(src, pta, timing_model=model) ** 2, snr(src, pta, harmonics_below_band=True) ** 2))
+        ratio = np.sum([r[0] for r in ratios]) / np.sum([r[1] for r in ratios])
+        tf, _, _ = get_Tf(design_matrix(t, SPAN, model), t, freqs=np.array([f2_t / SPAN]))
+        assert ratio == approx(float(tf[0]), 1e-2), f2_t
+
+
+def test_timing_batch_equals_single_source_snrs():
+    pta = small_pta()
+    bg = powerlaw_background(pta)
+    rng = np.random.default_rng(2)
+    sources = pd.DataFrame([source(v, e) for v, e in zip(rng.uniform(0.3, 30, 6), rng.uniform(0, 0.9, 6))])
+    batch = TimingBatch(sources, pta, timing_model="astrometric")
+    sh = bg.bin_psd()[1:]
+    together = batch.snr2(sh)
+    alone = [snr(row.to_dict(), pta, bg, timing_model="astrometric") ** 2 for _, row in sources.iterrows()]
+    assert together == approx(alone, 1e-10)
+    per_source = batch.snr2(np.tile(sh, (6, 1)) * np.linspace(1, 2, 6)[:, None])
+    assert per_source[0] == approx(together[0], 1e-12) and np.all(per_source[1:] < together[1:])
+    assert batch.subset(np.arange(6) % 2 == 0).snr2(sh) == approx(together[::2], 1e-12)
+
+
+def test_no_per_harmonic_split_with_a_timing_model():
+    with pytest.raises(ValueError, match="per-harmonic"):
+        snr2_per_harmonic(source(3.0, 0.5), small_pta(), timing_model="quadratic")
+
+
+def test_unknown_timing_model_is_named():
+    with pytest.raises(ValueError, match="timing_model"):
+        snr(source(3.0, 0.5), small_pta(), timing_model="cubic")
+
+
+def _population(rng, m):
+    pop = pd.DataFrame(dict(
+        zeta=10 ** rng.uniform(-12.0, -9.8, m), fk=10 ** rng.uniform(np.log10(5e-10), np.log10(2e-8), m),
+        e=rng.uniform(0, 0.8, m), inc=np.arccos(rng.uniform(-1, 1, m)), psi=rng.uniform(0, np.pi, m),
+        l0=rng.uniform(0, 2 * np.pi, m), gamma=rng.uniform(0, 2 * np.pi, m), ra=rng.uniform(0, 2 * np.pi, m),
+        dec=np.arcsin(rng.uniform(-1, 1, m))))
+    pop["h"] = threshold_amplitude(pop["zeta"], pop["fk"])
+    return pop
+
+
+@pytest.mark.parametrize("psd", ["bin_centre", "variance_preserving"])
+def test_timing_resolve_equals_one_at_a_time(psd):
+    rng = np.random.default_rng(11)
+    pop, pta = _population(rng, 120), small_pta(n=12, seed=4)
+    bg = Background.from_binaries(pop["zeta"], pop["fk"], pop["e"], pop["inc"], SPAN, CAD)
+    res = resolve_sources(pop, bg, pta, snr_threshold=3.0, h_threshold=1e-16, background_psd=psd,
+                          timing_model="astrometric")
+    reference = resolve_one_at_a_time(pop, bg, pta, snr_threshold=3.0, h_threshold=1e-16, background_psd=psd,
+                                      timing_model="astrometric")
+    assert len(reference) >= 3 and res.n_iterations >= 3  # the subtraction matters
+    assert sorted(res.index.tolist()) == reference
+    assert np.all(res.snr > 3.0)
+    assert all(np.isnan(s).all() for s in res.snr2)
+
+
+def test_timing_resolve_does_not_depend_on_the_bound():
+    """The harmonic bound (times its margin) prunes no candidate that the exact SNR would resolve."""
+    rng = np.random.default_rng(12)
+    pop, pta = _population(rng, 300), small_pta(n=12, seed=5)
+    bg = Background.from_binaries(pop["zeta"], pop["fk"], pop["e"], pop["inc"], SPAN, CAD)
+    kw = dict(snr_threshold=3.0, h_thresholds=[1e-16], timing_model="quadratic")
+    from eccpta.resolve.iterate import resolve_sweep
+
+    pruned, = resolve_sweep(pop, bg, pta, **kw)
+    full, = resolve_sweep(pop, bg, pta, bound_margin=np.inf, **kw)
+    assert pruned.index.tolist() == full.index.tolist() and len(full.index) >= 3
+    assert pruned.snr == approx(full.snr, 1e-12)
