@@ -4,7 +4,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from eccpta.report.comparison import PAPER_CLAIMS, comparison_markdown, comparison_table
+from eccpta.report.comparison import PAPER_CLAIMS, comparison_markdown, comparison_summary, comparison_table
 from eccpta.report.headline import headline_table, nres_rows, source_rows
 
 T = {"mpta": 10.0, "ska": 30.0, "ska_white": 30.0}
@@ -67,25 +67,34 @@ def test_comparison_verdicts_follow_the_numbers():
     src, fisher = _sources(), _fisher()
     headline = headline_table(_presets(), {"paper": src, "corrected": src[src["draw"] == 0]}, {"paper": fisher},
                               T, subsample_draws=[0])
-    table = comparison_table(headline, {"headline_preset": "paper"}).set_index("key")
+    table = comparison_table(headline, {"headline_preset": "paper"}, ("paper", "corrected")).set_index("key")
     assert set(table.index) == {c.key for c in PAPER_CLAIMS}
-    assert table.loc["nres_ska_0", "verdict"] == "agrees"  # 30 [18, 42] against the paper's 30 [20, 41]
-    assert table.loc["dfk", "verdict"] == "agrees"  # all below 1%
-    assert table.loc["snr15", "verdict"] == "differs"  # 0.75 against ~0.90
+    assert table.loc["nres_ska_0", "verdict_paper"] == "agrees"  # 30 [18, 42] against the paper's 30 [20, 41]
+    assert table.loc["nres_ska_0", "verdict_corrected"] == "differs"  # 15 [9, 21]
+    assert table.loc["dfk", "verdict_paper"] == "agrees"  # all below 1%
+    assert table.loc["snr15", "verdict_paper"] == "differs"  # 0.75 against ~0.90
     assert table.loc["snr15", "cause"] == "not isolated by an experiment of the pipeline"
     assert table.loc["nres_ska_0", "ours_corrected"].startswith("15 [9, 21] (subsample")
-    md = comparison_markdown(table.reset_index(), headline_preset="paper", sources=["tables/headline.csv"])
+    md = comparison_markdown(table.reset_index(), headline_preset="paper", sources=["tables/headline.csv"],
+                             summary=comparison_summary(headline, ("paper", "corrected")))
     assert md.count("\n| ") == len(PAPER_CLAIMS) + 1 and "`tables/headline.csv`" in md
+    assert "| published | ours: paper preset | ours: corrected preset |" in md
+    assert "- **published** (Truant et al.): MPTA 4 [2, 7] → 4 [2, 7]" in md
+    assert "- **ours, corrected preset** (subsample populations): MPTA 2 [1.2, 2.8] → 2 [1.2, 2.8]; SKA 15 [9, 21]" in md
 
 
 def test_convention_study_is_the_cause_of_the_preset_gap():
     headline = headline_table(_presets(), {"paper": _sources()}, {}, T, subsample_draws=[0])
-    conventions = pd.DataFrame({"array": "ska", "convention": ["corrected", "subtract_t0_only", "harmonics_below_band_only", "paper"],
-                                "n_populations": 200, "mean_n_res": [14.0, 31.0, 14.2, 31.4]})
+    conventions = pd.DataFrame({"array": "ska", "convention": ["corrected", "subtract_t0_only", "harmonics_below_band_only",
+                                                               "paper", "exact_offset", "timing_quadratic", "timing"],
+                                "n_populations": 200, "mean_n_res": [14.0, 31.0, 14.2, 31.4, 16.0, 12.5, 12.0]})
     table = comparison_table(headline, {"headline_preset": "paper", "conventions": conventions}).set_index("key")
-    assert "corrected vs paper preset" in table.loc["nres_ska_0", "cause"]
-    assert "corrected 14 → paper 31.4" in table.loc["nres_ska_0", "cause"]
-    assert "subtract_t0_only: 31" in table.loc["nres_ska_0", "cause"]
+    cause = table.loc["nres_ska_0", "cause"]
+    assert "corrected 14 → paper 31.4; each switch alone: the s(t0) offset 31, the sub-band harmonics 14.2" in cause
+    assert ("corrected → timing 12 in steps: the exact span (exact SNR, offset fitted) 16, + spin-down fit 12.5, "
+            "+ astrometric fit 12") in cause
+    summary = comparison_summary(headline, ("paper",), conventions)
+    assert summary[-1].startswith("Measured causes, on the same populations: SKA: convention study (")
 
 
 def test_drift_fractions_enter_the_headline_and_are_compared():
@@ -97,15 +106,15 @@ def test_drift_fractions_enter_the_headline_and_are_compared():
     assert rows.loc[("frac_D_f_above_1", "candidates"), "populations"] == "subsample"
     assert rows.loc[("frac_D_f_above_1", "ska"), "populations"] == "all"  # the preset resolved every population
     table = comparison_table(headline, {"headline_preset": "paper"}).set_index("key")
-    assert table.loc["D_f_h_above_threshold", "verdict"] == "agrees"  # 0.04% < 0.1%
-    assert table.loc["D_f_ska_resolved", "verdict"] == "differs"  # 2% against ~0.1%
-    assert table.loc["D_gamma_ska_resolved", "verdict"] == "agrees"  # 0 within 0.1% of 0.1%
+    assert table.loc["D_f_h_above_threshold", "verdict_paper"] == "agrees"  # 0.04% < 0.1%
+    assert table.loc["D_f_ska_resolved", "verdict_paper"] == "differs"  # 2% against ~0.1%
+    assert table.loc["D_gamma_ska_resolved", "verdict_paper"] == "agrees"  # 0 within 0.1% of 0.1%
 
 
 def test_a_fraction_of_few_objects_agrees_within_its_binomial_error():
     drift = pd.DataFrame({"sample": ["ska_resolved"], "quantity": ["D_f"], "n_total": [200], "frac_above_1": [0.005]})
     headline = headline_table(_presets(), {"paper": _sources()}, {}, T, subsample_draws=[0], drift={"paper": drift})
-    verdict = comparison_table(headline, {"headline_preset": "paper"}).set_index("key").loc["D_f_ska_resolved", "verdict"]
+    verdict = comparison_table(headline, {"headline_preset": "paper"}).set_index("key").loc["D_f_ska_resolved", "verdict_paper"]
     assert verdict.startswith("agrees within statistics")  # 1 of 200 against 0.1%: 2 sigma = 0.0045
 
 

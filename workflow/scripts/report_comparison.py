@@ -8,7 +8,7 @@ import pandas as pd  # noqa: E402
 
 from eccpta.constants import YR  # noqa: E402
 from eccpta.provenance import atomic_output, write_csv  # noqa: E402
-from eccpta.report.comparison import comparison_markdown, comparison_table  # noqa: E402
+from eccpta.report.comparison import comparison_markdown, comparison_summary, comparison_table  # noqa: E402
 from eccpta.report.headline import headline_table  # noqa: E402
 from eccpta.resolve.catalogue import read_resolved  # noqa: E402
 
@@ -24,7 +24,8 @@ drift = {p: pd.concat([pd.read_csv(f) for f in sm.input.drift if f"/figures/{p}/
          for p in presets}
 headline = headline_table(pd.read_csv(sm.input.presets), sources, fisher, spans, sm.params.subsample_draws, drift)
 write_csv(sm.output.headline, headline, float_format="%.6g")
-context = {"headline_preset": presets[0], "conventions": pd.read_csv(sm.input.conventions),
+conventions = pd.read_csv(sm.input.conventions)
+context = {"headline_preset": presets[0], "conventions": conventions,
            "decomposition": pd.read_csv(sm.input.decomposition), "fisher": fisher[presets[0]]}
 table = comparison_table(headline, context, presets)
 write_csv(sm.output.table, table)
@@ -32,5 +33,6 @@ cited = [sm.output.headline, sm.input.presets, sm.input.conventions, sm.input.de
          f"{len(sm.input.resolved)} resolved catalogues (resolve/<preset>/chunk~*.h5)",
          f"{len(sm.input.fisher)} Fisher tables (fisher/<preset>/fisher_chunk~*.csv)"]
 with atomic_output(sm.output.markdown) as tmp:
-    tmp.write_text(comparison_markdown(table, headline_preset=presets[0], sources=cited))
+    tmp.write_text(comparison_markdown(table, headline_preset=presets[0], sources=cited,
+                                       summary=comparison_summary(headline, presets, conventions)))
 print(table[["key", "verdict"]].to_string(index=False), file=sys.stderr)

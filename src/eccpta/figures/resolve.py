@@ -12,7 +12,8 @@ __all__ = ["plot_threshold_study", "plot_nres_vs_e0", "eccentricity_distribution
 
 #: line style of each (preset, population set)
 _PRESET_STYLE = {("paper", "all"): ("tab:red", "o-"), ("paper", "subsample"): ("tab:red", "s--"),
-                 ("corrected", "all"): ("tab:blue", "o-"), ("corrected", "subsample"): ("tab:blue", "s--")}
+                 ("corrected", "all"): ("tab:blue", "o-"), ("corrected", "subsample"): ("tab:blue", "s--"),
+                 ("timing", "all"): ("tab:green", "o-"), ("timing", "subsample"): ("tab:green", "s--")}
 
 
 def plot_threshold_study(summary, path_png, path_pdf, *, h_default, array):

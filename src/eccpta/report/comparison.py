@@ -1,5 +1,5 @@
-"""The comparison report: every headline number of the paper beside ours in both convention
-presets, the difference, and its cause where an experiment of the pipeline measures one.
+"""The comparison report: every headline number of the paper beside ours in each convention
+preset, the difference, and its cause where an experiment of the pipeline measures one.
 
 Causes are read from the pipeline's own tables: the convention study (each switch of the paper
 preset on the same populations), the e0 decomposition (candidates and resolved sources per f_k
@@ -15,7 +15,7 @@ import pandas as pd
 
 from .. import paper
 
-__all__ = ["Claim", "PAPER_CLAIMS", "comparison_table", "comparison_markdown"]
+__all__ = ["Claim", "PAPER_CLAIMS", "comparison_table", "comparison_summary", "comparison_markdown"]
 
 
 @dataclass(frozen=True)
@@ -138,16 +138,21 @@ def _fmt(row):
 
 
 def _convention_cause(conventions, array):
-    """The convention study's split of corrected vs paper for an array (mean N_res, same populations)."""
+    """The convention study's split of the presets for an array (mean N_res on the same populations):
+    corrected -> paper by its two switches, corrected -> timing by its three steps."""
     c = conventions[conventions["array"] == array].set_index("convention")
     if not {"corrected", "paper"} <= set(c.index):
         return ""
-    base = c.loc["corrected", "mean_n_res"]
-    parts = [f"{name}: {c.loc[name, 'mean_n_res']:.3g}" for name in ("subtract_t0_only", "harmonics_below_band_only")
-             if name in c.index]
-    return (f"corrected vs paper preset = the two convention switches (convention_summary.csv, "
-            f"{int(c.loc['paper', 'n_populations'])} populations): mean N_res corrected {base:.3g} → paper "
-            f"{c.loc['paper', 'mean_n_res']:.3g}; each switch alone, " + ", ".join(parts))
+    mean = {name: c.loc[name, "mean_n_res"] for name in c.index}
+    text = (f"convention study (convention_summary.csv, {int(c.loc['paper', 'n_populations'])} populations, mean "
+            f"N_res): corrected {mean['corrected']:.3g} → paper {mean['paper']:.3g}; each switch alone: the s(t0) "
+            f"offset {mean.get('subtract_t0_only', np.nan):.3g}, the sub-band harmonics "
+            f"{mean.get('harmonics_below_band_only', np.nan):.3g}")
+    if {"exact_offset", "timing_quadratic", "timing"} <= set(c.index):
+        text += (f"; corrected → timing {mean['timing']:.3g} in steps: the exact span (exact SNR, offset fitted) "
+                 f"{mean['exact_offset']:.3g}, + spin-down fit {mean['timing_quadratic']:.3g}, + astrometric fit "
+                 f"{mean['timing']:.3g}")
+    return text
 
 
 def _e0_cause(decomposition, preset, array):
@@ -231,9 +236,9 @@ def _cause(claim, verdict, context):
     return "; ".join(n for n in notes if n)
 
 
-def comparison_table(headline, context, presets=("paper", "corrected")):
-    """One row per :data:`PAPER_CLAIMS` entry: the paper's value, ours in each preset, the verdict
-    (agrees/differs, against the headline preset) and the cause.
+def comparison_table(headline, context, presets=("paper", "timing")):
+    """One row per :data:`PAPER_CLAIMS` entry: the published value, ours in each preset, the verdict
+    in each preset, the difference (headline preset minus published) and the cause.
 
     Parameters
     ----------
@@ -244,38 +249,83 @@ def comparison_table(headline, context, presets=("paper", "corrected")):
         ``decomposition`` (e0_decomposition.csv) and ``fisher`` (the headline preset's per-source
         Fisher errors).
     presets : sequence of str
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns key, claim, where, published, ``ours_<preset>`` and ``verdict_<preset>`` per preset,
+        difference, cause.
     """
     context = {**context, "headline": headline}
     rows = []
     for claim in PAPER_CLAIMS:
         ours = {p: _ours(headline, claim, p) for p in presets}
         main = ours.get(context["headline_preset"])
-        verdict = _agrees(claim, main)
-        paper = f"{claim.value:g}" + (f" [{claim.low:g}, {claim.high:g}]" if claim.kind == "interval" else "")
-        paper = ("< " if claim.kind == "upper" else ("~" if claim.kind == "approx" else "")) + paper
-        rows.append({"key": claim.key, "claim": claim.text, "where": claim.where, "paper": paper,
+        verdicts = {p: _agrees(claim, ours[p]) for p in presets}
+        published = f"{claim.value:g}" + (f" [{claim.low:g}, {claim.high:g}]" if claim.kind == "interval" else "")
+        published = ("< " if claim.kind == "upper" else ("~" if claim.kind == "approx" else "")) + published
+        rows.append({"key": claim.key, "claim": claim.text, "where": claim.where, "published": published,
                      **{f"ours_{p}": _fmt(ours[p]) for p in presets},
+                     **{f"verdict_{p}": verdicts[p] for p in presets},
                      "difference": (f"{float(main['value']) - claim.value:+.3g}" if main is not None else "–"),
-                     "verdict": verdict, "cause": _cause(claim, verdict, context)})
+                     "cause": _cause(claim, verdicts.get(context["headline_preset"], "no value"), context)})
     return pd.DataFrame(rows)
 
 
-def comparison_markdown(table, *, headline_preset, sources):
-    """The comparison as Markdown: a table and the files each line can be checked against."""
-    cols = [c for c in table.columns if c.startswith("ours_")]
+def _nres_text(headline, preset, array):
+    """'median [p16, p84] at e0 = 0 → median [p16, p84] at e0 = 0.9' of a preset, or '–'."""
+    parts = []
+    for e0 in (0.0, 0.9):
+        row = _ours(headline, Claim("", "", "", "n_res", array, e0, "", NAN, "interval"), preset)
+        if row is None:
+            return "–"
+        parts.append(f"{row['value']:.3g} [{row['p16']:.3g}, {row['p84']:.3g}]")
+    return " → ".join(parts)
+
+
+def comparison_summary(headline, presets, conventions=None):
+    """The report's opening lines: N_res at e0 = 0 and 0.9 per array as published, in each of our
+    presets, and the measured steps between the presets (Markdown lines)."""
+    arrays = ("mpta", "ska")
+    published = {a: " → ".join(f"{paper.NRES[(a, e0)][0]:g} [{paper.NRES[(a, e0)][1]:g}, {paper.NRES[(a, e0)][2]:g}]"
+                               for e0 in (0.0, 0.9)) for a in arrays}
+    lines = ["N_res, median [16-84%] at e0 = 0 → e0 = 0.9:", "",
+             "- **published** (Truant et al.): " + "; ".join(f"{a.upper()} {published[a]}" for a in arrays)]
+    for p in presets:
+        pops = next((r["populations"] for r in [_ours(headline, Claim("", "", "", "n_res", "ska", 0.0, "", NAN,
+                                                                      "interval"), p)] if r is not None), "")
+        lines.append(f"- **ours, {p} preset** ({pops} populations): "
+                     + "; ".join(f"{a.upper()} {_nres_text(headline, p, a)}" for a in arrays))
+    causes = {a: _convention_cause(conventions, a) for a in arrays} if conventions is not None else {}
+    causes = {a: c for a, c in causes.items() if c}
+    if causes:
+        lines += ["", "Measured causes, on the same populations: " + " ".join(f"{a.upper()}: {c}." for a, c in causes.items())]
+    return lines
+
+
+def comparison_markdown(table, *, headline_preset, sources, summary=()):
+    """The comparison as Markdown: the summary lines, a table and the files each line can be checked against."""
+    presets = [c.removeprefix("ours_") for c in table.columns if c.startswith("ours_")]
     lines = [
         "# Headline numbers: the paper beside this run",
         "",
-        f"Verdicts compare the paper with the headline preset `{headline_preset}` (N_res: the paper's median "
-        "inside our 16-84% and ours inside the paper's 68% interval; ≈ values: within the stated tolerance, "
-        "fractions also within twice their binomial error). "
-        "Differences: ours minus the paper's. Every number comes from the files listed at the end.",
+        *summary,
         "",
-        "| claim (where) | paper | " + " | ".join(c.removeprefix("ours_") for c in cols) + " | difference | verdict | cause |",
-        "|---|---|" + "---|" * len(cols) + "---|---|---|",
+        "In the table, *published* is the paper's value and *ours: X preset* our value in convention preset X "
+        "(README, Conventions). Verdicts compare the published value with ours (N_res: the published median "
+        "inside our 16-84% and ours inside the published 68% interval; ≈ values: within the stated tolerance, "
+        "fractions also within twice their binomial error). "
+        f"Difference: ours in the `{headline_preset}` preset minus the published value. Every number comes from the "
+        "files listed at the end.",
+        "",
+        "| claim (where) | published | " + " | ".join(f"ours: {p} preset" for p in presets) + " | "
+        + " | ".join(f"verdict ({p} preset)" for p in presets) + " | difference | cause |",
+        "|---|---|" + "---|" * (2 * len(presets)) + "---|---|",
     ]
-    for r in table.itertuples():
-        ours = " | ".join(getattr(r, c) for c in cols)
-        lines.append(f"| {r.claim} ({r.where}) | {r.paper} | {ours} | {r.difference} | {r.verdict} | {r.cause or '–'} |")
+    for r in table.to_dict("records"):
+        ours = " | ".join(r[f"ours_{p}"] for p in presets)
+        verdicts = " | ".join(r[f"verdict_{p}"] for p in presets)
+        lines.append(f"| {r['claim']} ({r['where']}) | {r['published']} | {ours} | {verdicts} | {r['difference']} | "
+                     f"{r['cause'] or '–'} |")
     lines += ["", "## Files", ""] + [f"- `{s}`" for s in sources] + [""]
     return "\n".join(lines)

@@ -26,7 +26,7 @@ from ..settings import SNR_CONVENTIONS
 from ..signal.amplitude import hc2_harmonic
 from ..signal.background import PSD_MODES, Background, harmonic_contributions
 from ..signal.snr import HarmonicTerms, SourceBatch
-from ..signal.timing import check_timing_model
+from ..signal.timing import check_timing_model, timing_grid
 from ..signal.timing_snr import TimingBatch
 from ..validation import SOURCE_KEYS, require_positive
 
@@ -155,7 +155,19 @@ class _TimingSNR:
         return _TimingSNR(self.batch.subset(keep), self.mode)
 
     def snr2(self, hc2, sh_vp, own=None):
-        return self.batch.snr2(_bin_levels(hc2, sh_vp, self.mode, self.batch.grid.span, own))
+        span = self.batch.grid.span
+        common = _bin_levels(hc2, sh_vp, self.mode, span)
+        if own is None:
+            return self.batch.snr2(common)
+        # each candidate's background differs from the common one only in the bins of its own harmonics
+        part = own[0] if self.mode == "bin_centre" else own[1]
+        source, bins = np.nonzero(part[:, 1:] > 0)
+        bins = bins + 1
+        if self.mode == "bin_centre":
+            level = np.clip(hc2[bins] - part[source, bins], 0.0, None) / (12 * np.pi**2 * ((bins + 0.5) / span) ** 3)
+        else:
+            level = np.clip(sh_vp[bins] - part[source, bins], 0.0, None)
+        return self.batch.snr2_excluding(common, source, bins, level)
 
     def final(self, hc2, sh_vp, rows):
         total = np.clip(self.snr2(hc2, sh_vp)[rows], 0.0, None)
@@ -163,14 +175,27 @@ class _TimingSNR:
         return np.sqrt(total), harmonics, [np.full(h.size, np.nan) for h in harmonics]
 
 
-#: the cheap harmonic bound on the candidates' SNR^2 (sub-band harmonics against white noise only)
-#: times this factor prunes the candidates of a timing-model resolve before the exact SNRs; the
-#: largest ratio of the exact SNR^2 to the bound measured over 12,000 random sources (both study
-#: arrays, two background levels, models with a quadratic spin-down) is 7.6 (docs/resolve.md)
-TIMING_BOUND_MARGIN = 16.0
+#: the harmonic bound that prunes the candidates of a timing-model resolve before the exact SNRs:
+#: each pair's noise is the floor background TIMING_BOUND_SHIFT bins above its own (at least bin 1;
+#: the exact signal leaks into the nearby modes, where the background is lower), a sub-band pair's
+#: power is scaled by the timing model's largest transmission at its frequency, and the bound is
+#: multiplied by TIMING_BOUND_MARGIN. Over the candidates of full-study populations and random
+#: sources its ratio to the exact SNR^2 stays below 1.5 (docs/resolve.md, benchmarks/bench_timing.py --check)
+TIMING_BOUND_SHIFT = 2
+TIMING_BOUND_MARGIN = 4.0
 #: timing models without a spin-down fit: the harmonic bound does not hold (a sub-band harmonic's
 #: slow trend stands against white noise only), so every candidate gets the exact SNR
 _UNBOUNDED_MODELS = ("no_fit", "offset")
+
+
+def timing_bound(terms, pta, floor, background_psd, timing_model):
+    """The harmonic bound on the exact SNR^2 with ``timing_model`` of every source of ``terms`` against
+    the background ``floor = (hc2, sh_vp)`` (module constants above, without the margin); shape (m,)."""
+    levels = _bin_levels(*floor, background_psd, terms.span)
+    shifted = levels[np.minimum(np.maximum(terms.bins, 1) + TIMING_BOUND_SHIFT, levels.size) - 1]
+    shifted = np.where(terms.bins <= levels.size, shifted, 0.0)
+    grid = timing_grid(pta.span, pta.cadence, timing_model)
+    return terms.snr2_bound(pta, shifted, transmission=grid.transmission(terms.f))
 
 
 def resolve_sources(binaries, background, pta, *, snr_threshold, h_threshold, background_psd="bin_centre",
@@ -254,19 +279,20 @@ def resolve_sweep(binaries, background, pta, *, snr_threshold, h_thresholds, bac
         terms = _candidate_terms(binaries.iloc[order], pta, nmax_factor, {**conventions, "harmonics_below_band": True})
     terms.check_background(background)
     floor = _floor_background(terms, background)
-    levels = _pair_levels(terms, *floor, background_psd)
     if timing_model is None:
-        possible = terms.snr2_bound(pta, levels) > threshold2
+        possible = terms.snr2_bound(pta, _pair_levels(terms, *floor, background_psd)) > threshold2
         order, snrs = order[possible], _HarmonicSNR(SourceBatch.from_terms(terms.subset(possible), pta), background_psd)
         viable = snrs.batch.snr2() > threshold2
     else:
         possible = np.ones(order.size, dtype=bool)
         if timing_model not in _UNBOUNDED_MODELS and np.isfinite(bound_margin):
-            possible = bound_margin * terms.snr2_bound(pta, np.where(terms.bins == 0, 0.0, levels)) > threshold2
+            possible = bound_margin * timing_bound(terms, pta, floor, background_psd, timing_model) > threshold2
         order = order[possible]
-        snrs = _TimingSNR(TimingBatch(binaries.iloc[order], pta, timing_model=timing_model, nmax_factor=nmax_factor,
-                                      harmonics_above_nyquist=conventions.get("harmonics_above_nyquist", False),
-                                      subtract_t0=conventions.get("subtract_t0", False)), background_psd)
+        batch = TimingBatch.from_terms(terms.subset(possible), pta, timing_model=timing_model,
+                                       subtract_t0=conventions.get("subtract_t0", False))
+        # exact against the floor background: with white classes and no red noise (a bound), then exactly
+        possible = batch.snr2_bound(_bin_levels(*floor, background_psd, terms.span)) > threshold2
+        order, snrs = order[possible], _TimingSNR(batch.subset(possible), background_psd)
         viable = snrs.snr2(*floor) > threshold2
     order, snrs = order[viable], snrs.subset(viable)
     own = _own_contributions(binaries.iloc[order], background, nmax_factor)

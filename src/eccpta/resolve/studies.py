@@ -23,15 +23,20 @@ from .iterate import resolve_sources, resolve_sweep
 from .study import ARRAY_BACKGROUND
 
 #: the variants of the convention study, each a complete setting of the open switches (so the
-#: study does not depend on the config's preset): the two presets, each switch of the paper's
-#: procedure alone, and the paper with the variance-preserving background PSD. Differences are
-#: reported against "corrected".
+#: study does not depend on the config's preset): the presets, each switch of the paper's
+#: procedure alone, the paper with the variance-preserving background PSD, and the steps from the
+#: harmonic sum to the timing preset -- the exact SNR on the TOAs with only a phase offset fitted
+#: (the exact span), then with the spin-down (quadratic), then with the astrometric terms (timing).
+#: Differences are reported against "corrected".
 CONVENTION_VARIANTS = {
     "corrected": {"conventions": "corrected"},
     "subtract_t0_only": {"conventions": "corrected", "subtract_t0": True},
     "harmonics_below_band_only": {"conventions": "corrected", "harmonics_below_band": True},
     "paper": {"conventions": "paper"},
     "paper_variance_preserving": {"conventions": "paper", "background_psd": "variance_preserving"},
+    "exact_offset": {"conventions": "timing", "timing_model": "offset"},
+    "timing_quadratic": {"conventions": "timing", "timing_model": "quadratic"},
+    "timing": {"conventions": "timing"},
 }
 
 
@@ -141,7 +146,7 @@ def convention_study(paths, config, *, n_populations, arrays=("mpta", "ska"), po
             pta = array_from_config(array, config.get("arrays"), seed=seed, pool=pool)
             for name, change in CONVENTION_VARIANTS.items():
                 conventions, nmax_factor, psd = _signal(config, **{"subtract_t0": None, "harmonics_below_band": None,
-                                                                   **change})
+                                                                   "timing_model": None, **change})
                 res = resolve_sources(pop, bg, pta, snr_threshold=settings["snr_threshold"][array],
                                       h_threshold=settings["h_threshold"], background_psd=psd,
                                       nmax_factor=nmax_factor, **conventions)

@@ -104,6 +104,27 @@ class TimingGrid:
         self.xm = np.fft.rfft(q, axis=0)
         #: Re(conj(xm_ia) xm_ib), shape (n_f, m * m)
         self.mm = np.real(self.xm.conj()[:, :, None] * self.xm[:, None, :]).reshape(n_f, -1)
+        self._transmission = None
+
+    def transmission(self, f):
+        """Largest fraction of a sinusoid's power at frequency f [Hz] (over its phase) that the timing
+        model leaves in white noise, for 0 <= f <= 1/T (1 above); the larger of the two nearest nodes
+        of a table on 2001 frequencies, shape of ``f``."""
+        if self._transmission is None:
+            nodes = np.linspace(0.0, 1.0 / self.span, 2001)
+            q = np.linalg.qr(design_matrix(self.t, self.span, self.timing_model))[0] if self.n_model else None
+            x = 2 * np.pi * np.outer(nodes, self.t)
+            s, c = np.sin(x), np.cos(x)
+            proj = (lambda u, v: (u * v).sum(axis=1) - ((u @ q) * (v @ q)).sum(axis=1)) if q is not None else (
+                lambda u, v: (u * v).sum(axis=1))
+            g00, g11, g01 = proj(s, s), proj(c, c), proj(s, c)
+            lam = (g00 + g11) / 2 + np.sqrt(((g00 - g11) / 2) ** 2 + g01**2)
+            table = np.clip(lam / (self.t.size / 2), 0.0, None)
+            self._transmission = (nodes, np.maximum(table, np.append(table[1:], table[-1])))
+        nodes, table = self._transmission
+        f = np.asarray(f, dtype=float)
+        return np.where(f * self.span >= 1.0, 1.0, table[np.clip(np.floor(f / nodes[1]).astype(np.int64), 0,
+                                                                   nodes.size - 1)])
 
     @property
     def n_model(self):
@@ -138,6 +159,41 @@ class TimingGrid:
         variance[..., 1 : self.n_bins + 1] = band
         return self.weights * (2 * self.cadence) / variance
 
+    def projected_parts(self, x, inverse_noise):
+        """The three products of :meth:`projected_gram`: ``raw`` = sum_i w_i Re(conj(a_i) b_i) of every pair
+        of series (n_src, n_groups, q, q), ``b`` = the same between the design matrix's columns and the
+        series (n_src, n_groups, m, q), ``a`` = between the columns ((n_groups, m, m) for a common
+        noise, else (n_src, n_groups, m, m))."""
+        n_src, n_f, q = x.shape
+        m = self.n_model
+        xx = np.real(x.conj()[:, :, :, None] * x[:, :, None, :]).reshape(n_src, n_f, q * q)
+        if inverse_noise.ndim == 2:  # one noise for every source
+            w = inverse_noise
+            n_groups = w.shape[0]
+            raw = (np.swapaxes(xx, 1, 2).reshape(n_src * q * q, n_f) @ w.T).reshape(n_src, q, q, n_groups)
+            raw = np.moveaxis(raw, 3, 1)
+            wm = (w[:, :, None] * self.xm.conj()[None]).transpose(0, 2, 1).reshape(n_groups * m, n_f)
+            b = np.real(wm @ np.swapaxes(x, 0, 1).reshape(n_f, n_src * q)).reshape(n_groups, m, n_src, q)
+            b = np.moveaxis(b, 2, 0)
+            a = (w @ self.mm).reshape(n_groups, m, m)
+        else:
+            w = np.ascontiguousarray(np.moveaxis(inverse_noise, 0, 1))  # (n_src, n_groups, n_f)
+            n_groups = w.shape[1]
+            raw = (w @ xx).reshape(n_src, n_groups, q, q)
+            b = np.real(np.einsum("sgk,km,ska->sgma", w, self.xm.conj(), x, optimize=True))
+            a = (w @ self.mm).reshape(n_src, n_groups, m, m)
+        return {"raw": raw, "b": b, "a": a}
+
+    @staticmethod
+    def finish_gram(parts):
+        """raw - b^T a^-1 b of :meth:`projected_parts`."""
+        if parts["b"].shape[2] == 0:
+            return parts["raw"]
+        a, b = parts["a"], parts["b"]
+        if a.ndim == 3:  # one noise for every source: invert once per group
+            return parts["raw"] - np.einsum("sgma,gmn,sgnb->sgab", b, np.linalg.inv(a), b, optimize=True)
+        return parts["raw"] - np.einsum("sgma,sgmb->sgab", b, np.linalg.solve(a, b))
+
     def projected_gram(self, x, inverse_noise):
         """(a | b) of every pair of series of each source in each noise group.
 
@@ -152,26 +208,7 @@ class TimingGrid:
         -------
         ndarray, shape (n_src, n_groups, q, q)
         """
-        n_src, n_f, q = x.shape
-        m = self.n_model
-        xx = np.real(x.conj()[:, :, :, None] * x[:, :, None, :]).reshape(n_src, n_f, q * q)
-        xm = np.real(self.xm.conj()[None, :, :, None] * x[:, :, None, :]).reshape(n_src, n_f, m * q)
-        n_groups = inverse_noise.shape[0]
-        if inverse_noise.ndim == 2:  # one noise for every source: (n_f, .) products against (n_groups, n_f)
-            w = inverse_noise
-            gram = np.moveaxis((np.moveaxis(xx, 1, 2).reshape(-1, n_f) @ w.T).reshape(n_src, q, q, n_groups), 3, 1)
-            if m == 0:
-                return gram
-            b = np.moveaxis((np.moveaxis(xm, 1, 2).reshape(-1, n_f) @ w.T).reshape(n_src, m, q, n_groups), 3, 1)
-            a = (w @ self.mm).reshape(n_groups, m, m)
-        else:
-            w = np.ascontiguousarray(np.moveaxis(inverse_noise, 0, 1))  # (n_src, n_groups, n_f)
-            gram = (w @ xx).reshape(n_src, n_groups, q, q)
-            if m == 0:
-                return gram
-            b = (w @ xm).reshape(n_src, n_groups, m, q)
-            a = (w @ self.mm).reshape(n_src, n_groups, m, m)
-        return gram - np.einsum("sgma,sgmb->sgab", b, np.linalg.solve(a, b))
+        return self.finish_gram(self.projected_parts(x, inverse_noise))
 
 
 @lru_cache(maxsize=16)

@@ -1,42 +1,105 @@
 """Exact finite-span SNRs of many sources in one PTA with a timing model (docs/equations.md §10).
 
-Each source's residual polarisations s+ and sx are evaluated on the TOAs from every harmonic
-n <= n_max(e) whose bin floor(n f_k T) is at most N (sub-band harmonics included; above the last bin
-only with ``harmonics_above_nyquist``), transformed once, and every pulsar's SNR^2 is the projected
-quadratic form of :class:`eccpta.signal.timing.TimingGrid` of F+ s+ + Fx sx.
+A source's residual polarisations are s_a(t_j) = sum_n p_a,n sin(x_n,j) + q_a,n cos(x_n,j), a = +, x,
+x_n,j = n l0 + omega_n j with omega_n = 2 pi n f_k dt, over every harmonic n <= n_max(e) whose bin
+floor(n f_k T) is at most N (sub-band harmonics included; above the last bin only with
+``harmonics_above_nyquist``): the harmonic set of :class:`eccpta.signal.snr.HarmonicTerms` with the
+sub-band harmonics. Their discrete Fourier transforms are sums of Dirichlet kernels in closed form,
+
+    X_k = (q - i p) e^(i phi) D(omega - 2 pi k / n_t) / 2 + (q + i p) e^(-i phi) D(-omega - 2 pi k / n_t) / 2,
+    D(theta) = sum_j e^(i theta j) = e^(i theta (n_t - 1) / 2) sin(n_t theta / 2) / sin(theta / 2),
+
+so no series is evaluated on the TOAs. Every pulsar's SNR^2 is the projected quadratic form of
+:class:`eccpta.signal.timing.TimingGrid` of F+ s+ + Fx sx, summed over the pulsars of each noise group.
 """
 
 from __future__ import annotations
 
 import numpy as np
+from scipy import sparse
 
 from ..validation import check_sources
-from .background import harmonic_bin
+from .background import n_bins
 from .geometry import antenna_patterns
-from .harmonics import bessel_table, n_max
+from .harmonic_terms import HarmonicTerms, white_classes
 from .timing import timing_grid
-from .waveform import harmonic_series, polarisation_coefficients
 
-__all__ = ["signal_harmonics", "polarisation_series", "TimingBatch"]
+__all__ = ["signal_harmonics", "dirichlet_transform", "TimingBatch"]
 
 
 def signal_harmonics(fk, e, span, cadence, *, nmax_factor=4.0, harmonics_above_nyquist=False):
-    """The number of harmonics n = 1..n_top in the exact signal of a source (they are always the
-    first n_top: every harmonic below the last bin counts)."""
+    """The number n_top of harmonics in the exact signal of a source: they are always n = 1..n_top
+    (every harmonic below the last bin counts)."""
+    from .harmonics import n_max
+
     n = np.arange(1, n_max(e, nmax_factor) + 1)
     if harmonics_above_nyquist:
         return int(n.size)
-    return int(np.count_nonzero(harmonic_bin(n * fk, span) <= int(np.floor(span / (2 * cadence))) - 1))
+    return int(np.count_nonzero(np.floor(n * fk * span) <= n_bins(span, cadence)))
 
 
-def polarisation_series(src, t, n_top):
-    """s+ and sx of one source (mapping of floats) at times t [s] from harmonics 1..n_top, shape (2, n_t) [s]."""
-    if n_top == 0:
-        return np.zeros((2, np.size(t)))
-    n = np.arange(1, n_top + 1)
-    A, B, J = (v[:n_top] for v in bessel_table(src["e"], n_top))
-    pp, px, qp, qx = polarisation_coefficients(src["zeta"], src["fk"], src["e"], src["inc"], src["gamma"], n, A, B, J)
-    return harmonic_series(src["l0"] + 2 * np.pi * src["fk"] * t, np.stack([pp, px]), np.stack([qp, qx]))
+def _dirichlet(theta, n_t):
+    """D(theta) = sum_{j < n_t} e^(i theta j), shape of ``theta``; at theta = 2 pi k the ratio's
+    limit n_t (-1)^(k (n_t - 1))."""
+    half = np.sin(0.5 * theta)
+    small = np.abs(half) < 1e-12
+    turns = np.round(theta / (2 * np.pi))
+    limit = n_t * np.where((turns * (n_t - 1)) % 2 == 1, -1.0, 1.0)
+    ratio = np.where(small, limit, np.sin(0.5 * n_t * theta) / np.where(small, 1.0, half))
+    return np.exp(0.5j * (n_t - 1) * theta) * ratio
+
+
+def dirichlet_transform(coefficients, phase, omega, source, n_sources, n_t):
+    """rfft over n_t regular samples of the sums over pairs of p sin(phase + omega j) + q cos(phase + omega j).
+
+    With sin(n_t theta / 2) = (-1)^k sin(n_t omega / 2) at theta = omega - 2 pi k / n_t, every kernel is
+    a pair factor times a mode factor over sin(omega / 2 -+ pi k / n_t), so the work is one product
+    per (pair, mode) and no trigonometric function of both.
+
+    Parameters
+    ----------
+    coefficients : ndarray, shape (4, n_pairs)
+        p and q of two series: rows (p_0, p_1, q_0, q_1) [s].
+    phase, omega : ndarray, shape (n_pairs,)
+        Phase at j = 0 [rad] and phase per sample [rad].
+    source : ndarray of int, shape (n_pairs,)
+        The sum each pair belongs to (0..n_sources-1).
+    n_sources, n_t : int
+
+    Returns
+    -------
+    ndarray, shape (n_sources, n_f, 2), n_f = n_t // 2 + 1
+    """
+    k = np.arange(n_t // 2 + 1)
+    half_step = np.pi * k / n_t
+    mode = np.exp(-1j * half_step * (n_t - 1)) * np.where(k % 2, -1.0, 1.0)
+    sw, cw = np.sin(0.5 * omega), np.cos(0.5 * omega)
+    amp = np.sin(0.5 * n_t * omega)
+    turn = np.exp(0.5j * (n_t - 1) * omega)
+    along, across = np.outer(sw, np.cos(half_step)), np.outer(cw, np.sin(half_step))
+    rows = np.concatenate([source + j * n_sources for j in range(4)])
+    columns = np.tile(np.arange(source.size), 4)
+    out = np.zeros((4 * n_sources, k.size))  # rows: Re and Im of series 0, then Re and Im of series 1
+    limits = []
+    for sign, rot in ((-1.0, turn * np.exp(1j * phase)), (1.0, np.conj(turn) * np.exp(-1j * phase))):
+        den = along + sign * across  # sin(omega / 2 -+ pi k / n_t), shape (n_pairs, n_f)
+        small = np.abs(den) < 1e-10
+        with np.errstate(divide="ignore"):
+            inverse = 1.0 / den
+        inverse[small] = 0.0
+        c = [0.5 * (coefficients[a + 2] + sign * 1j * coefficients[a]) * rot for a in (0, 1)]  # (q -+ i p) e^(+-i phase)
+        data = np.concatenate([part for ca in c for part in ((ca * amp).real, (ca * amp).imag)])
+        out += sparse.csr_matrix((data, (rows, columns)), shape=(4 * n_sources, source.size)) @ inverse
+        # a harmonic on a Fourier mode: the kernel's limit (the mode factor is applied below, so divide it out)
+        for p_, k_ in zip(*np.nonzero(small)):
+            d = _dirichlet(-sign * omega[p_] - 2 * np.pi * k_ / n_t, n_t) / (mode[k_] * rot[p_] / np.exp(
+                -sign * 1j * phase[p_]))
+            limits += [(source[p_], k_, a, c[a][p_] * d) for a in (0, 1)]
+    result = np.stack([out[0:n_sources] + 1j * out[n_sources:2 * n_sources],
+                       out[2 * n_sources:3 * n_sources] + 1j * out[3 * n_sources:]], axis=2)
+    for src_, k_, a, value in limits:
+        result[src_, k_, a] += value
+    return result * mode[None, :, None]
 
 
 class TimingBatch:
@@ -51,7 +114,7 @@ class TimingBatch:
         A key of :data:`eccpta.signal.timing.TIMING_MODELS`.
     nmax_factor : float
     harmonics_above_nyquist : bool
-        Also evaluate the harmonics above the last bin (they alias on the regular TOAs).
+        Also include the harmonics above the last bin (they alias on the regular TOAs).
     subtract_t0 : bool
         Subtract s(t0) from the residuals (matters only for ``no_fit``: every other model fits an offset).
 
@@ -59,33 +122,64 @@ class TimingBatch:
     ----------
     n_top : ndarray of int, shape (m,)
         Harmonics 1..n_top of each source in its signal.
+    x : ndarray, shape (m, n_f, 2)
+        rfft of s+ and sx on the TOAs.
     pattern_sums : ndarray, shape (3, m, n_groups)
         Sums of F+^2, F+ Fx and Fx^2 over the pulsars of each noise group.
     """
 
     def __init__(self, sources, pta, *, timing_model, nmax_factor=4.0, harmonics_above_nyquist=False,
                  subtract_t0=False):
-        src = check_sources(sources)
-        self.size = src["zeta"].size
-        self.grid = timing_grid(pta.span, pta.cadence, timing_model)
-        self.n_top = np.array([signal_harmonics(src["fk"][j], src["e"][j], pta.span, pta.cadence,
-                                                nmax_factor=nmax_factor, harmonics_above_nyquist=harmonics_above_nyquist)
-                               for j in range(self.size)], dtype=np.int64)
-        series = np.stack([polarisation_series({k: v[j] for k, v in src.items()}, self.grid.t, self.n_top[j])
-                           for j in range(self.size)]) if self.size else np.zeros((0, 2, self.grid.t.size))
-        if subtract_t0:
-            series = series - series[:, :, :1]
-        #: rfft of s+ and sx, shape (m, n_f, 2)
-        self.x = np.ascontiguousarray(np.moveaxis(self.grid.transform(series), 1, 2))
+        terms = HarmonicTerms(check_sources(sources), pta.span, pta.cadence, harmonics_below_band=True,
+                              harmonics_above_nyquist=harmonics_above_nyquist, nmax_factor=nmax_factor)
+        self._build(terms, pta, timing_model, subtract_t0)
+
+    @classmethod
+    def from_terms(cls, terms, pta, *, timing_model, subtract_t0=False):
+        """The batch of precomputed :class:`eccpta.signal.snr.HarmonicTerms` made with the sub-band
+        harmonics (``harmonics_below_band=True``) for ``pta``'s span and cadence."""
+        if not (np.isclose(terms.span, pta.span) and np.isclose(terms.cadence, pta.cadence)):
+            raise ValueError(f"terms made for span {terms.span} s and cadence {terms.cadence} s, not this PTA's "
+                             f"{pta.span} s and {pta.cadence} s")
+        out = object.__new__(cls)
+        out._build(terms, pta, timing_model, subtract_t0)
+        return out
+
+    def _build(self, terms, pta, timing_model, subtract_t0, chunk=500):
+        src = terms.sources
+        self.size = terms.size
+        self.grid = grid = timing_grid(pta.span, pta.cadence, timing_model)
+        n_t = grid.t.size
+        self.n_top = np.bincount(terms.source, minlength=self.size).astype(np.int64)
+        self.x = np.zeros((self.size, grid.weights.size, 2), dtype=complex)
+        phase = terms.n * src["l0"][terms.source]
+        omega = 2 * np.pi * terms.f * pta.cadence
+        for lo in range(0, terms.n.size, chunk):  # the pairs are sorted by source: each chunk a run of sources
+            part = slice(lo, lo + chunk)
+            first, last = terms.source[part][0], terms.source[part][-1] + 1
+            self.x[first:last] += dirichlet_transform(terms.coefficients[:, part], phase[part], omega[part],
+                                                      terms.source[part] - first, last - first, n_t)
+        if subtract_t0:  # s(t0) = sum_n (p sin phi + q cos phi), a constant: mode 0 only
+            s0 = np.stack([np.bincount(terms.source, weights=terms.coefficients[a] * np.sin(phase)
+                                       + terms.coefficients[a + 2] * np.cos(phase), minlength=self.size)
+                           for a in (0, 1)], axis=1)
+            self.x[:, 0, :] -= n_t * s0
         rep, group = pta.noise_groups()
         self.white = pta.white_psd[rep]
-        modes = np.arange(1, self.grid.n_bins + 1) / (self.grid.t.size * pta.cadence)
+        modes = np.arange(1, grid.n_bins + 1) / (n_t * pta.cadence)
         self.red = pta.subset(rep).red_psd(modes)
         fplus, fcross = antenna_patterns(src["ra"], src["dec"], src["psi"], pta.unit_vectors)
         fplus, fcross = np.atleast_2d(fplus), np.atleast_2d(fcross)  # (m, n_psr)
-        products = np.stack([fplus**2, fplus * fcross, fcross**2])  # (3, m, n_psr)
-        self.pattern_sums = np.stack([np.stack([np.bincount(group, weights=row, minlength=rep.size) for row in p])
-                                      for p in products]) if self.size else np.zeros((3, 0, rep.size))
+        #: F+^2, F+ Fx, Fx^2 of every source and pulsar, shape (3, m, n_psr)
+        self.products = np.stack([fplus**2, fplus * fcross, fcross**2]) if self.size else np.zeros((3, 0, pta.n_psr))
+        self.pattern_sums = self._sums(group, rep.size)
+        self.pulsar_white = pta.white_psd
+
+    def _sums(self, member_of, n_sets):
+        """Pattern products summed over the pulsars of each of ``n_sets`` sets, shape (3, m, n_sets)."""
+        onehot = sparse.csr_matrix((np.ones(member_of.size), (np.arange(member_of.size), member_of)),
+                                   shape=(member_of.size, n_sets))
+        return np.stack([np.asarray(p @ onehot) for p in self.products]) if self.size else np.zeros((3, 0, n_sets))
 
     def subset(self, keep):
         """The batch of the sources selected by the boolean mask ``keep`` (shape (m,))."""
@@ -93,8 +187,27 @@ class TimingBatch:
         out = object.__new__(type(self))
         out.__dict__.update(self.__dict__)
         out.size, out.n_top, out.x = int(keep.sum()), self.n_top[keep], self.x[keep]
-        out.pattern_sums = self.pattern_sums[:, keep]
+        out.pattern_sums, out.products = self.pattern_sums[:, keep], self.products[:, keep]
         return out
+
+    def snr2_bound(self, sh=None, n_classes=8):
+        """Upper bound on :meth:`snr2` at the cost of ``n_classes`` noise groups: every pulsar's noise
+        lowered to the lowest white level of its class (:func:`eccpta.signal.snr.white_classes`), no red
+        noise; shape (m,)."""
+        if self.size == 0:
+            return np.zeros(0)
+        classes = white_classes(self.pulsar_white, n_classes)
+        member_of = np.zeros(self.pulsar_white.size, dtype=np.int64)
+        for k, members in enumerate(classes):
+            member_of[members] = k
+        white = np.array([self.pulsar_white[members].min() for members in classes])
+        gram = self.grid.projected_gram(self.x, self.grid.inverse_noise(white, None, sh))
+        ps = self._sums(member_of, len(classes))
+        return (ps[0] * gram[..., 0, 0] + 2 * ps[1] * gram[..., 0, 1] + ps[2] * gram[..., 1, 1]).sum(axis=1)
+
+    def _combine(self, gram):
+        ps = self.pattern_sums
+        return (ps[0] * gram[..., 0, 0] + 2 * ps[1] * gram[..., 0, 1] + ps[2] * gram[..., 1, 1]).sum(axis=1)
 
     def snr2(self, sh=None):
         """SNR^2 of every source, shape (m,).
@@ -106,6 +219,45 @@ class TimingBatch:
         """
         if self.size == 0:
             return np.zeros(0)
-        gram = self.grid.projected_gram(self.x, self.grid.inverse_noise(self.white, self.red, sh))  # (m, g, 2, 2)
-        ps = self.pattern_sums
-        return (ps[0] * gram[..., 0, 0] + 2 * ps[1] * gram[..., 0, 1] + ps[2] * gram[..., 1, 1]).sum(axis=1)
+        return self._combine(self.grid.projected_gram(self.x, self.grid.inverse_noise(self.white, self.red, sh)))
+
+    def snr2_excluding(self, sh, source, bins, sh_own):
+        """SNR^2 of every source against the common background ``sh`` (shape (N,)) changed to
+        ``sh_own`` in a few bins of its own, shape (m,).
+
+        Parameters
+        ----------
+        sh : ndarray, shape (N,)
+            Background PSD of bins 1..N [s^2/Hz].
+        source, bins : ndarray of int, shape (n_changes,)
+            Source and bin (1..N) of every change.
+        sh_own : ndarray, shape (n_changes,)
+            The source's background PSD in that bin [s^2/Hz].
+
+        Notes
+        -----
+        Equal to :meth:`snr2` with one background row per source, at the cost of the changed bins:
+        each projected product is the common one plus the change of the inverse noise in the
+        source's bins times the products' terms there.
+        """
+        if self.size == 0:
+            return np.zeros(0)
+        grid, m = self.grid, self.grid.n_model
+        base = grid.inverse_noise(self.white, self.red, sh)  # (n_groups, n_f)
+        gram = grid.projected_parts(self.x, base)
+        gram["a"] = np.broadcast_to(gram["a"], (self.size,) + gram["a"].shape).copy()
+        if source.size:
+            band = self.white[:, None] + self.red[:, bins - 1]  # (n_groups, n_changes)
+            delta = grid.weights[bins] * 2 * grid.cadence * (1 / (band + sh_own) - 1 / (band + sh[bins - 1]))
+            xs = self.x[source, bins]  # (n_changes, 2)
+            xx = np.real(xs.conj()[:, :, None] * xs[:, None, :]).reshape(-1, 4)
+            xm = np.real(grid.xm[bins].conj()[:, :, None] * xs[:, None, :]).reshape(-1, 2 * m)
+            terms = np.concatenate([xx, xm, grid.mm[bins]], axis=1)  # (n_changes, 4 + 2m + m^2)
+            for g in range(base.shape[0]):
+                pick = sparse.csr_matrix((delta[g], (source, np.arange(source.size))), shape=(self.size, source.size))
+                change = pick @ terms
+                gram["raw"][:, g] += change[:, :4].reshape(-1, 2, 2)
+                if m:
+                    gram["b"][:, g] += change[:, 4 : 4 + 2 * m].reshape(-1, m, 2)
+                    gram["a"][:, g] += change[:, 4 + 2 * m :].reshape(-1, m, m)
+        return self._combine(grid.finish_gram(gram))

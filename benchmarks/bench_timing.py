@@ -1,0 +1,97 @@
+"""Cost of the timing preset against the paper preset on the same stored populations (targets: at
+most 2x per population and array; the timing-preset Fisher errors at most 40 ms per source on 200
+pulsars with a background).
+
+    python benchmarks/bench_timing.py results/populations/draws/chunk~*.h5 --sample 60 [--check] [--fisher 20]
+
+For ``--sample`` populations drawn at random over the given draws chunk files (all with 0) it
+resolves every array in the paper and the timing preset and prints both times, N_res and their
+medians and ratio per array. ``--check`` resolves each timing case again with no pruning by the
+harmonic bound (``bound_margin=inf``) and asserts the same resolved set. ``--fisher K`` times the
+timing-preset Fisher errors of up to K resolved SKA and K MPTA sources.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import time
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+import numpy as np  # noqa: E402
+import yaml  # noqa: E402
+from bench_resolve import select  # noqa: E402 (benchmarks/ is on sys.path when run as a script)
+
+from eccpta.arrays.pta import ARRAY_NAMES, array_from_config  # noqa: E402
+from eccpta.fisher import fisher_errors  # noqa: E402
+from eccpta.population.distribution import population_seed  # noqa: E402
+from eccpta.population.store import DrawsFile  # noqa: E402
+from eccpta.resolve.iterate import resolve_sweep  # noqa: E402
+from eccpta.resolve.study import ARRAY_BACKGROUND, resolve_in_array  # noqa: E402
+from eccpta.settings import draw_settings, resolve_settings, signal_settings, snr_conventions  # noqa: E402
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("chunks", nargs="+", help="draws chunk files (results/populations/draws/*.h5)")
+    parser.add_argument("--config", default="config/config.yaml", help="config the chunks were made with")
+    parser.add_argument("--sample", type=int, default=0, help="this many random populations (0: all)")
+    parser.add_argument("--seed", type=int, default=1, help="seed of --sample")
+    parser.add_argument("--check", action="store_true", help="also resolve without the harmonic bound and compare")
+    parser.add_argument("--fisher", type=int, default=0, metavar="K", help="time the Fisher errors of K sources per array")
+    args = parser.parse_args(argv)
+    config = yaml.safe_load(open(args.config))
+    settings, study = resolve_settings(config), draw_settings(config)
+    timing = signal_settings(config, "timing")
+    mpta = array_from_config("mpta", config.get("arrays"))
+    times = {(a, p): [] for a in ARRAY_NAMES for p in ("paper", "timing")}
+    fisher_cases = {"ska": [], "mpta": []}
+    chosen = select(args.chunks, args.sample, args.seed)
+    for path in args.chunks:
+        draws = DrawsFile(path)
+        for k in chosen[path]:
+            rec = draws.records[k]
+            pop = draws.binaries(k)
+            seed = population_seed(study, int(rec["model"]), draws.e0, draws.C, int(rec["draw"])).entropy
+            for array in ARRAY_NAMES:
+                bg = draws.background(ARRAY_BACKGROUND[array], k)
+                pta = mpta if array == "mpta" else array_from_config(array, config.get("arrays"), seed=seed)
+                line = f"model {rec['model']:3d} e0 {draws.e0:g} C {draws.C:g} draw {rec['draw']} {array:9s}"
+                for preset in ("paper", "timing"):
+                    t0 = time.perf_counter()
+                    res = resolve_in_array(pop, bg, array, pta, config, preset)
+                    times[(array, preset)].append(time.perf_counter() - t0)
+                    line += f" {preset} N_res {res.index.size:3d} {times[(array, preset)][-1]:6.3f} s"
+                print(line + f" (candidates {res.n_candidates})", flush=True)
+                if args.check:
+                    full, = resolve_sweep(pop, bg, pta, snr_threshold=settings["snr_threshold"][array],
+                                          h_thresholds=[settings["h_threshold"]], background_psd=timing["background_psd"],
+                                          nmax_factor=float(timing["nmax_factor"]), bound_margin=np.inf,
+                                          **snr_conventions(timing))
+                    assert full.index.tolist() == res.index.tolist(), (path, k, array)
+                if array in fisher_cases:
+                    fisher_cases[array] += [(pop.iloc[j].to_dict(), pta, res.background) for j in res.index]
+    for array in ARRAY_NAMES:
+        paper, exact = np.array(times[(array, "paper")]), np.array(times[(array, "timing")])
+        if paper.size:
+            print(f"{array:9s} {paper.size} populations: median paper {np.median(paper):.3f} s, timing "
+                  f"{np.median(exact):.3f} s; totals {paper.sum():.1f} s and {exact.sum():.1f} s "
+                  f"(ratio {exact.sum() / paper.sum():.2f})")
+    if args.check:
+        print("check: every timing-preset resolution equals the one without the harmonic bound")
+    options = {"background_psd": timing["background_psd"], "nmax_factor": float(timing["nmax_factor"]),
+               **snr_conventions(timing)}
+    for array, cases in fisher_cases.items():
+        cases = cases[: args.fisher]
+        if not cases:
+            continue
+        t0 = time.perf_counter()
+        for src, pta, bg in cases:
+            fisher_errors(src, pta, bg, **options)
+        print(f"Fisher errors, timing preset, {array} ({cases[0][1].n_psr} pulsars): "
+              f"{1e3 * (time.perf_counter() - t0) / len(cases):.1f} ms per source ({len(cases)} sources)")
+
+
+if __name__ == "__main__":
+    main()
