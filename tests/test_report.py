@@ -86,13 +86,13 @@ def test_comparison_verdicts_follow_the_numbers():
 def test_convention_study_is_the_cause_of_the_preset_gap():
     headline = headline_table(_presets(), {"paper": _sources()}, {}, T, subsample_draws=[0])
     conventions = pd.DataFrame({"array": "ska", "convention": ["corrected", "subtract_t0_only", "harmonics_below_band_only",
-                                                               "paper", "exact_offset", "timing_quadratic", "timing"],
-                                "n_populations": 200, "mean_n_res": [14.0, 31.0, 14.2, 31.4, 16.0, 12.5, 12.0]})
+                                                               "paper", "timing_quadratic", "timing"],
+                                "n_populations": 200, "mean_n_res": [14.0, 31.0, 14.2, 31.4, 12.5, 12.0]})
     table = comparison_table(headline, {"headline_preset": "paper", "conventions": conventions}).set_index("key")
     cause = table.loc["nres_ska_0", "cause"]
     assert "corrected 14 → paper 31.4; each switch alone: the s(t0) offset 31, the sub-band harmonics 14.2" in cause
-    assert ("corrected → timing 12 in steps: the exact span (exact SNR, offset fitted) 16, + spin-down fit 12.5, "
-            "+ astrometric fit 12") in cause
+    assert ("corrected → timing 12 in steps: the exact span with the spin-down fitted (timing_quadratic) 12.5, "
+            "+ the astrometric fit 12") in cause
     summary = comparison_summary(headline, ("paper",), conventions)
     assert summary[-1].startswith("Measured causes, on the same populations: SKA: convention study (")
 

@@ -35,4 +35,4 @@ cited = [sm.output.headline, sm.input.presets, sm.input.conventions, sm.input.de
 with atomic_output(sm.output.markdown) as tmp:
     tmp.write_text(comparison_markdown(table, headline_preset=presets[0], sources=cited,
                                        summary=comparison_summary(headline, presets, conventions)))
-print(table[["key", "verdict"]].to_string(index=False), file=sys.stderr)
+print(table[["key", *(c for c in table.columns if c.startswith("verdict_"))]].to_string(index=False), file=sys.stderr)

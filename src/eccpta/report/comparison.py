@@ -148,10 +148,9 @@ def _convention_cause(conventions, array):
             f"N_res): corrected {mean['corrected']:.3g} → paper {mean['paper']:.3g}; each switch alone: the s(t0) "
             f"offset {mean.get('subtract_t0_only', np.nan):.3g}, the sub-band harmonics "
             f"{mean.get('harmonics_below_band_only', np.nan):.3g}")
-    if {"exact_offset", "timing_quadratic", "timing"} <= set(c.index):
-        text += (f"; corrected → timing {mean['timing']:.3g} in steps: the exact span (exact SNR, offset fitted) "
-                 f"{mean['exact_offset']:.3g}, + spin-down fit {mean['timing_quadratic']:.3g}, + astrometric fit "
-                 f"{mean['timing']:.3g}")
+    if {"timing_quadratic", "timing"} <= set(c.index):
+        text += (f"; corrected → timing {mean['timing']:.3g} in steps: the exact span with the spin-down fitted "
+                 f"(timing_quadratic) {mean['timing_quadratic']:.3g}, + the astrometric fit {mean['timing']:.3g}")
     return text
 
 

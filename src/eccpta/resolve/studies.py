@@ -24,9 +24,11 @@ from .study import ARRAY_BACKGROUND
 
 #: the variants of the convention study, each a complete setting of the open switches (so the
 #: study does not depend on the config's preset): the presets, each switch of the paper's
-#: procedure alone, the paper with the variance-preserving background PSD, and the steps from the
-#: harmonic sum to the timing preset -- the exact SNR on the TOAs with only a phase offset fitted
-#: (the exact span), then with the spin-down (quadratic), then with the astrometric terms (timing).
+#: procedure alone, the paper with the variance-preserving background PSD, and the two steps from
+#: the harmonic sum to the timing preset -- the exact SNR on the TOAs with the spin-down fitted
+#: (quadratic), then with the astrometric terms too (timing). (The exact SNR with only an offset
+#: fitted is no step: the periodic Fourier-basis noise leaves a slow trend's non-periodic part
+#: against white noise alone, and hundreds of binaries per population pass; docs/resolve.md.)
 #: Differences are reported against "corrected".
 CONVENTION_VARIANTS = {
     "corrected": {"conventions": "corrected"},
@@ -34,7 +36,6 @@ CONVENTION_VARIANTS = {
     "harmonics_below_band_only": {"conventions": "corrected", "harmonics_below_band": True},
     "paper": {"conventions": "paper"},
     "paper_variance_preserving": {"conventions": "paper", "background_psd": "variance_preserving"},
-    "exact_offset": {"conventions": "timing", "timing_model": "offset"},
     "timing_quadratic": {"conventions": "timing", "timing_model": "quadratic"},
     "timing": {"conventions": "timing"},
 }
