@@ -272,3 +272,62 @@ def test_timing_resolve_does_not_depend_on_the_bound():
     full, = resolve_sweep(pop, bg, pta, bound_margin=np.inf, **kw)
     assert pruned.index.tolist() == full.index.tolist() and len(full.index) >= 3
     assert pruned.snr == approx(full.snr, 1e-12)
+
+
+def test_dirichlet_transform_equals_the_fft_of_the_series():
+    """Including harmonics exactly on a Fourier mode, at zero frequency and above the Nyquist frequency."""
+    from eccpta.signal.timing_snr import dirichlet_transform
+
+    rng = np.random.default_rng(4)
+    for n_t in (261, 262):
+        j = np.arange(n_t)
+        omega = np.r_[rng.uniform(0, 3, 3), 2 * np.pi * 7 / n_t, 2 * np.pi * (n_t + 3) / n_t, 0.0]
+        phase, coef = rng.uniform(0, 6, 6), rng.normal(size=(4, 6))
+        owner = np.array([0, 0, 1, 2, 2, 2])
+        x = dirichlet_transform(coef, phase, omega, owner, 3, n_t)
+        for c in range(3):
+            for a in range(2):
+                series = sum(coef[a, p] * np.sin(phase[p] + omega[p] * j) + coef[a + 2, p] * np.cos(phase[p] + omega[p] * j)
+                             for p in np.flatnonzero(owner == c))
+                expected = np.fft.rfft(series)
+                assert np.abs(x[c, :, a] - expected).max() < 1e-12 * np.abs(expected).max()
+
+
+def test_class_bound_bounds_the_exact_snr():
+    """TimingBatch.snr2_bound (the lowest white level of each class, no red noise) >= snr2."""
+    rng = np.random.default_rng(6)
+    pta = PTA(rng.uniform(0, 2 * np.pi, 30), np.arcsin(rng.uniform(-1, 1, 30)), SPAN, CAD,
+              rng.uniform(0.5e-7, 3e-7, 30), red_log10_A=np.where(np.arange(30) < 10, -14.5, np.nan),
+              red_gamma=np.where(np.arange(30) < 10, 4.0, np.nan))
+    sources = pd.DataFrame([source(v, e) for v, e in zip(10 ** rng.uniform(-0.5, 1.5, 20), rng.uniform(0, 0.9, 20))])
+    batch = TimingBatch(sources, pta, timing_model="astrometric")
+    sh = powerlaw_background(pta).bin_psd()[1:]
+    exact, bound = batch.snr2(sh), batch.snr2_bound(sh)
+    assert np.all(bound >= exact * (1 - 1e-12)) and np.any(bound > 1.05 * exact)
+
+
+def test_transmission_bounds_the_projected_power_of_a_sinusoid():
+    """For sub-band frequencies, the fraction of a sinusoid's power left by the timing model in white
+    noise never exceeds TimingGrid.transmission, whatever its phase."""
+    grid = timing_grid(SPAN, CAD, "quadratic")
+    q = np.linalg.qr(design_matrix(grid.t, SPAN, "quadratic"))[0]
+    for f in np.linspace(0.01, 0.99, 23) / SPAN:
+        for phase in np.linspace(0, np.pi, 7):
+            s = np.sin(2 * np.pi * f * grid.t + phase)
+            left = (s @ s - np.sum((q.T @ s) ** 2)) / (grid.t.size / 2)
+            assert left <= grid.transmission(f) * (1 + 1e-9) + 1e-15
+    assert grid.transmission(2.0 / SPAN) == 1.0
+
+
+def test_self_exclusion_in_a_few_bins_equals_a_background_per_source():
+    pta = small_pta()
+    rng = np.random.default_rng(8)
+    sources = pd.DataFrame([source(v, e) for v, e in zip(rng.uniform(0.5, 20, 5), rng.uniform(0, 0.8, 5))])
+    batch = TimingBatch(sources, pta, timing_model="astrometric")
+    sh = powerlaw_background(pta).bin_psd()[1:]
+    owner = np.array([0, 0, 2, 3, 3, 3])
+    bins = np.array([1, 4, 2, 3, 9, 40])
+    own = sh[bins - 1] * rng.uniform(0.0, 0.9, bins.size)
+    rows = np.tile(sh, (5, 1))
+    rows[owner, bins - 1] = own
+    assert batch.snr2_excluding(sh, owner, bins, own) == approx(batch.snr2(rows), 1e-10)

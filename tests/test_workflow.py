@@ -140,7 +140,9 @@ def test_tiny_config_end_to_end(tiny_run):
         assert (wd / "results" / "tiny" / "figures" / f"{name}.png").stat().st_size > 0
     headline = pd.read_csv(wd / "results" / "tiny" / "tables" / "headline.csv")
     assert {"n_res", "frac_snr_below_15", "fisher_sky_area_deg2"} <= set(headline["quantity"])
-    assert "| claim (where) | paper |" in (wd / "results" / "tiny" / "report" / "comparison.md").read_text()
+    report = (wd / "results" / "tiny" / "report" / "comparison.md").read_text()
+    assert "| claim (where) | published | ours: paper preset | ours: timing preset |" in report
+    assert "- **ours, timing preset** (subsample populations): MPTA " in report
     h5 = [p for p in (wd / "results" / "tiny").rglob("*.h5")]
     assert len(h5) > 10 and all(verify_file(p) > 0 for p in h5)
     assert "Nothing to be done" in run(["-n", "--cores", "2", *TINY], cwd=wd).stdout

@@ -179,8 +179,8 @@ class _TimingSNR:
 #: each pair's noise is the floor background TIMING_BOUND_SHIFT bins above its own (at least bin 1;
 #: the exact signal leaks into the nearby modes, where the background is lower), a sub-band pair's
 #: power is scaled by the timing model's largest transmission at its frequency, and the bound is
-#: multiplied by TIMING_BOUND_MARGIN. Over the candidates of full-study populations and random
-#: sources its ratio to the exact SNR^2 stays below 1.5 (docs/resolve.md, benchmarks/bench_timing.py --check)
+#: multiplied by TIMING_BOUND_MARGIN. Over the candidates of full-study populations the exact SNR^2
+#: stays below 1.7 times the bound (docs/resolve.md; benchmarks/bench_timing.py --check compares)
 TIMING_BOUND_SHIFT = 2
 TIMING_BOUND_MARGIN = 4.0
 #: timing models without a spin-down fit: the harmonic bound does not hold (a sub-band harmonic's

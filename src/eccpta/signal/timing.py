@@ -100,8 +100,8 @@ class TimingGrid:
         if n_t % 2 == 0:
             self.weights[-1] = 1.0 / n_t
         M = design_matrix(self.t, span, timing_model)
-        q = np.linalg.qr(M)[0] if M.shape[1] else M
-        self.xm = np.fft.rfft(q, axis=0)
+        self._basis = np.linalg.qr(M)[0] if M.shape[1] else M  # orthonormal columns spanning M, (n_t, m)
+        self.xm = np.fft.rfft(self._basis, axis=0)
         #: Re(conj(xm_ia) xm_ib), shape (n_f, m * m)
         self.mm = np.real(self.xm.conj()[:, :, None] * self.xm[:, None, :]).reshape(n_f, -1)
         self._transmission = None
@@ -112,12 +112,14 @@ class TimingGrid:
         of a table on 2001 frequencies, shape of ``f``."""
         if self._transmission is None:
             nodes = np.linspace(0.0, 1.0 / self.span, 2001)
-            q = np.linalg.qr(design_matrix(self.t, self.span, self.timing_model))[0] if self.n_model else None
             x = 2 * np.pi * np.outer(nodes, self.t)
             s, c = np.sin(x), np.cos(x)
-            proj = (lambda u, v: (u * v).sum(axis=1) - ((u @ q) * (v @ q)).sum(axis=1)) if q is not None else (
-                lambda u, v: (u * v).sum(axis=1))
-            g00, g11, g01 = proj(s, s), proj(c, c), proj(s, c)
+            qs, qc = s @ self._basis, c @ self._basis
+
+            def product(u, qu, v, qv):  # u^T (I - Q Q^T) v per node
+                return (u * v).sum(axis=1) - (qu * qv).sum(axis=1)
+
+            g00, g11, g01 = product(s, qs, s, qs), product(c, qc, c, qc), product(s, qs, c, qc)
             lam = (g00 + g11) / 2 + np.sqrt(((g00 - g11) / 2) ** 2 + g01**2)
             table = np.clip(lam / (self.t.size / 2), 0.0, None)
             self._transmission = (nodes, np.maximum(table, np.append(table[1:], table[-1])))

@@ -192,7 +192,7 @@ class TimingBatch:
 
     def snr2_bound(self, sh=None, n_classes=8):
         """Upper bound on :meth:`snr2` at the cost of ``n_classes`` noise groups: every pulsar's noise
-        lowered to the lowest white level of its class (:func:`eccpta.signal.snr.white_classes`), no red
+        lowered to the lowest white level of its class (:func:`eccpta.signal.harmonic_terms.white_classes`), no red
         noise; shape (m,)."""
         if self.size == 0:
             return np.zeros(0)
@@ -202,11 +202,12 @@ class TimingBatch:
             member_of[members] = k
         white = np.array([self.pulsar_white[members].min() for members in classes])
         gram = self.grid.projected_gram(self.x, self.grid.inverse_noise(white, None, sh))
-        ps = self._sums(member_of, len(classes))
-        return (ps[0] * gram[..., 0, 0] + 2 * ps[1] * gram[..., 0, 1] + ps[2] * gram[..., 1, 1]).sum(axis=1)
+        return self._combine(gram, self._sums(member_of, len(classes)))
 
-    def _combine(self, gram):
-        ps = self.pattern_sums
+    def _combine(self, gram, pattern_sums=None):
+        """SNR^2 from the projected Gram matrices of s+, sx (shape (m, n_groups, 2, 2)) and the
+        pattern sums of the groups (default :attr:`pattern_sums`)."""
+        ps = self.pattern_sums if pattern_sums is None else pattern_sums
         return (ps[0] * gram[..., 0, 0] + 2 * ps[1] * gram[..., 0, 1] + ps[2] * gram[..., 1, 1]).sum(axis=1)
 
     def snr2(self, sh=None):
