@@ -51,6 +51,16 @@ def test_source_rows_fractions_and_medians():
     assert ska_all.loc["frac_f2_below_1_over_T", "value"] == 0.0
     mpta = rows[(rows["array"] == "mpta") & rows["e0"].isna()].set_index("quantity")
     assert mpta.loc["frac_f2_below_1_over_T", "value"] == pytest.approx(0.5)
+    # z uniform on [0, 1): the peak is the centre of the fullest 0.05-wide bin
+    counts = np.bincount(np.floor(g["z"] / 0.05).astype(int))
+    assert ska_all.loc["peak_z", "value"] == pytest.approx((np.argmax(counts) + 0.5) * 0.05)
+
+
+def test_redshift_peak_is_the_fullest_bin():
+    from eccpta.report.headline import redshift_peak
+
+    assert redshift_peak([0.01, 0.12, 0.13, 0.14, 0.6]) == pytest.approx(0.125)
+    assert redshift_peak([0.31]) == pytest.approx(0.325)
 
 
 def _fisher(n=400, seed=2):

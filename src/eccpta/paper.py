@@ -21,6 +21,8 @@ SOURCE_MEDIANS = {
     "ska": {"mc": 1e9, "f2": 10**-8.5},
     "mpta": {"mc": 10**9.5, "f2": 1e-8},
 }
+#: the redshift distribution of the resolved sources peaks at z < 0.25 for both arrays (Sect. 5.2)
+REDSHIFT_PEAK_BELOW = 0.25
 #: "up to half" of the MPTA detections at e0 = 0.9 have f_2 < 1/T (Sect. 5.2)
 FRAC_F2_BELOW_1_OVER_T = {("mpta", 0.9): 0.5}
 #: fractions with D > 1 (Sect. 6, computed with the paper's printed gamma''): D_f for < 0.1% of the

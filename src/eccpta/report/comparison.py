@@ -68,6 +68,9 @@ PAPER_CLAIMS = (
             f"median_log10_{key}", array, NAN, "", float(np.log10(m[key])), "approx", tolerance=0.25)
       for array, m in paper.SOURCE_MEDIANS.items()
       for q, key, label, unit in (("mc", "mc", "chirp mass", "Msun"), ("f2", "f2", "f_2", "Hz"))),
+    *(Claim(f"z_peak_{array}", f"the redshift distribution of the {array.upper()} detections peaks at z < 0.25",
+            "Sect. 5.2", "peak_z", array, NAN, "", paper.REDSHIFT_PEAK_BELOW, "upper")
+      for array in ("ska", "mpta")),
     *(Claim(f"f2_below_T_{array}", f"up to half of the {array.upper()} detections at e0 = {e0:g} have f_2 < 1/T",
             "Sect. 5.2", "frac_f2_below_1_over_T", array, e0, "", v, "approx", tolerance=0.15)
       for (array, e0), v in paper.FRAC_F2_BELOW_1_OVER_T.items()),

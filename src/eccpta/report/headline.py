@@ -57,10 +57,21 @@ def _median_rows(quantity, values, preset, pops, array, e0, transform=None):
     return [_row(quantity, preset, pops, array, e0, med, p16=p16, p84=p84, n=v.size)]
 
 
+#: bin width of the redshift histogram whose peak ``peak_z`` is (that of Fig. 6)
+Z_BIN = 0.05
+
+
+def redshift_peak(z):
+    """Centre of the most populated bin of width :data:`Z_BIN` from z = 0 (the first of equal ones)."""
+    counts = np.bincount(np.floor(np.asarray(z) / Z_BIN).astype(np.int64))
+    return (np.argmax(counts) + 0.5) * Z_BIN
+
+
 def source_rows(sources, preset, pops, spans):
     """Statistics of the resolved sources of one preset, per array and e0 (and over all e0):
     the fraction with SNR < 15, medians of log10 Mc, z, log10 f_2 and e, the fraction with
-    e < 0.6 and the fraction with f_2 < 1/T (:func:`eccpta.figures.sources.source_statistics`).
+    e < 0.6 and the fraction with f_2 < 1/T (:func:`eccpta.figures.sources.source_statistics`), and
+    the peak of the redshift distribution (:func:`redshift_peak`).
 
     Parameters
     ----------
@@ -84,6 +95,8 @@ def source_rows(sources, preset, pops, spans):
                                  p84=f(st[f"{key}_p84"]), n=n))
             for quantity in ("frac_snr_below_15", "frac_e_below_0.6", "frac_f2_below_1_over_T"):
                 rows.append(_row(quantity, preset, pops, array, e0, st[quantity], n=n))
+            if n:
+                rows.append(_row("peak_z", preset, pops, array, e0, redshift_peak(g["z"].to_numpy(float)), n=n))
     return rows
 
 

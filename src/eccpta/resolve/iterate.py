@@ -333,8 +333,9 @@ def _iterate(order, snrs, own, background, snr_threshold):
     iterations = 0
     while True:
         iterations += 1
-        snr2 = snrs.snr2(hc2, sh, own=own)
-        new = np.flatnonzero(~resolved & (snr2 > snr_threshold**2))
+        todo = np.flatnonzero(~resolved)  # a resolved source stays resolved: only the others are evaluated
+        snr2 = snrs.subset(~resolved).snr2(hc2, sh, own=(own_hc2[todo], own_sh[todo]))
+        new = todo[snr2 > snr_threshold**2]
         if new.size == 0:
             break
         resolved[new] = True
