@@ -1,9 +1,17 @@
-"""Small population studies shared by the tests (a few hundred cells, seconds to draw)."""
+"""Shared by the tests: the float comparison and small population studies (a few hundred cells,
+seconds to draw)."""
 
 import numpy as np
+import pytest
 
 from eccpta.population.distribution import cell_grid
 from eccpta.settings import draw_settings
+
+
+def approx(expected, rel=1e-6, abs=0.0):
+    """pytest.approx with no absolute floor unless one is given (docs/testing.md): pytest's default
+    abs=1e-12 exceeds every strain, PSD and amplitude of this study, so it would let 0 pass."""
+    return pytest.approx(expected, rel=rel, abs=abs)
 
 #: a small cell grid (a few hundred cells) for fast tests
 SMALL = {

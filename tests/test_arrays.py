@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from helpers import approx
 
 from eccpta.arrays.pta import (
     MPTA_DEFAULTS,
@@ -41,8 +42,8 @@ def test_mpta_78_pulsars_at_shipped_positions():
     assert pta.names == [r["psr"] for r in rows]
     np.testing.assert_allclose(np.rad2deg(pta.psr_ra), [float(r["raj_deg"]) for r in rows], rtol=0, atol=1e-12)
     np.testing.assert_allclose(np.rad2deg(pta.psr_dec), [float(r["decj_deg"]) for r in rows], rtol=0, atol=1e-12)
-    assert pta.span == pytest.approx(10 * YR)
-    assert pta.cadence == pytest.approx(14 * DAY)
+    assert pta.span == approx(10 * YR)
+    assert pta.cadence == approx(14 * DAY)
 
 
 def test_mpta_known_positions():
@@ -52,8 +53,8 @@ def test_mpta_known_positions():
         k = pta.names.index(name)
         ra = 15 * (ra_h[0] + ra_h[1] / 60 + ra_h[2] / 3600)
         dec = -(abs(dec_d[0]) + dec_d[1] / 60 + dec_d[2] / 3600)
-        assert np.rad2deg(pta.psr_ra[k]) == pytest.approx(ra, abs=2e-3)
-        assert np.rad2deg(pta.psr_dec[k]) == pytest.approx(dec, abs=2e-3)
+        assert np.rad2deg(pta.psr_ra[k]) == approx(ra, abs=2e-3)
+        assert np.rad2deg(pta.psr_dec[k]) == approx(dec, abs=2e-3)
 
 
 def test_mpta_white_noise_options():
@@ -63,7 +64,7 @@ def test_mpta_white_noise_options():
     np.testing.assert_allclose(per_toa.sigma_w, tres)
     wn = mpta(white_noise="efac_equad", epoch_average=False).sigma_w
     k = 0  # J0030+0451: EFAC 1.0423, log10 EQUAD -9.98
-    assert wn[k] == pytest.approx(np.hypot(1.04232810218732 * tres[k], 10**-9.98460950158429), rel=1e-12)
+    assert wn[k] == approx(np.hypot(1.04232810218732 * tres[k], 10**-9.98460950158429), rel=1e-12)
     missing = table["wn_efac_mptagw"].isna().to_numpy()
     assert missing.sum() == 1
     np.testing.assert_allclose(wn[missing], tres[missing])
@@ -80,7 +81,7 @@ def test_mpta_noise_is_averaged_over_the_toas_of_an_epoch():
     n = toas_per_epoch(table)
     ok = table["ntoa_par"].notna().to_numpy()
     np.testing.assert_allclose(n[ok], table["ntoa_par"][ok] / (table["span_yr"][ok] * 365.25 / 14))
-    assert np.median(n) == pytest.approx(13.28, abs=0.01) and n[~ok] == pytest.approx(np.median(n[ok]))
+    assert np.median(n) == approx(13.28, abs=0.01) and n[~ok] == approx(np.median(n[ok]))
     pta = mpta()
     span_s = table["span_yr"].to_numpy()[ok] * YR
     np.testing.assert_allclose(pta.white_psd[ok], 2 * tres[ok] ** 2 * span_s / table["ntoa_par"][ok], rtol=1e-12)
@@ -131,7 +132,7 @@ def test_ska_draw_reproducible_and_seed_dependent():
     for other in (c, d):
         assert len(set(a.names) & set(other.names)) < 20  # ~200^2/1e5 = 0.4 expected
         assert not np.array_equal(a.psr_ra, other.psr_ra)
-    assert a.span == pytest.approx(30 * YR) and a.cadence == pytest.approx(14 * DAY)
+    assert a.span == approx(30 * YR) and a.cadence == approx(14 * DAY)
     np.testing.assert_allclose(a.sigma_w, 1e-7)
 
 
@@ -192,12 +193,12 @@ def test_hasasia_curves_white_and_red():
     assert c["red_noise_available"] and c["n_red"] == n
     assert np.all(c["red"]["hc_gwb"] >= c["white"]["hc_gwb"] * (1 - 1e-9))
     assert c["red"]["hc_gwb"][0] > 3 * c["white"]["hc_gwb"][0]  # red noise dominates at 1/(5T)
-    assert c["freqs"][-1] == pytest.approx(red.f_nyquist)
+    assert c["freqs"][-1] == approx(red.f_nyquist)
     # white-noise curve rises with frequency like h_c ~ f^(3/2) well above 1/T
     f, hc = c["freqs"], c["white"]["hc_gwb"]
     hi = f > 2e-8
     slope = np.polyfit(np.log(f[hi]), np.log(hc[hi]), 1)[0]
-    assert slope == pytest.approx(1.5, abs=0.1)
+    assert slope == approx(1.5, abs=0.1)
     w = array_curves(red.white_only(), n_freq=40)
     assert not w["red_noise_available"]
     np.testing.assert_array_equal(w["white"]["hc_gwb"], w["red"]["hc_gwb"])

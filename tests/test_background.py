@@ -3,6 +3,7 @@ normalisation (I23)."""
 
 import numpy as np
 import pytest
+from helpers import approx
 
 from eccpta.constants import DAY, MPC, MSUN, YR, C, G
 from eccpta.signal.background import (
@@ -27,9 +28,9 @@ def test_bin_counts():
     """I23c: N = floor(T/(2 dt)) - 1 is 390 for SKA (30 yr) and 129 for MPTA (10 yr)."""
     assert n_bins(30 * YR, 14 * DAY) == 390
     assert n_bins(10 * YR, 14 * DAY) == 129
-    assert 1 / (30 * YR) == pytest.approx(1.0563e-9, rel=1e-4)
-    assert 1 / (10 * YR) == pytest.approx(3.1688e-9, rel=1e-4)
-    assert 1 / (2 * 14 * DAY) == pytest.approx(4.1336e-7, rel=1e-4)
+    assert 1 / (30 * YR) == approx(1.0563e-9, rel=1e-4)
+    assert 1 / (10 * YR) == approx(3.1688e-9, rel=1e-4)
+    assert 1 / (2 * 14 * DAY) == approx(4.1336e-7, rel=1e-4)
     bg = Background.empty(30 * YR, 14 * DAY)
     assert bg.hc2.shape == (391,) and bg.n_bins == 390
     np.testing.assert_allclose(bg.bin_centres[[0, 1, 390]], np.array([0.5, 1.5, 390.5]) / (30 * YR))
@@ -89,7 +90,7 @@ def test_one_circular_source_in_one_bin():
     bg = Background.from_binaries([zeta], [fk], [0.0], [inc], span, cad)
     hs = np.sqrt(32 / 5) * (G * mc) ** (5 / 3) * (np.pi * f2) ** (2 / 3) / (C**4 * dl)
     for mode in ("bin_centre", "variance_preserving"):
-        assert bg.psd(f2, mode) / span == pytest.approx(hs**2 / (12 * np.pi**2 * f2**2), rel=1e-12)
+        assert bg.psd(f2, mode) / span == approx(hs**2 / (12 * np.pi**2 * f2**2), rel=1e-12)
     assert np.count_nonzero(bg.hc2) == 1 and harmonic_bin(f2, span) == 40
 
 

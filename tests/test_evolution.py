@@ -3,6 +3,7 @@ observer-frame rates (I27), signs (I28b) and the environment's trends."""
 
 import numpy as np
 import pytest
+from helpers import approx
 
 from eccpta.constants import PC, G
 from eccpta.population.evolution import (
@@ -24,8 +25,8 @@ from eccpta.population.evolution import (
 
 def test_chirp_mass():
     """I24: Mc = M q^(3/5)/(1+q)^(6/5) = (m1 m2)^(3/5)/M^(1/5); 1.465078e9 Msun for 3e9 + 1e9."""
-    assert chirp_mass(4e9, 1 / 3) == pytest.approx(1.465078e9, rel=1e-6)
-    assert chirp_mass(4e9, 1 / 3) == pytest.approx((3e9 * 1e9) ** 0.6 / 4e9**0.2, rel=1e-12)
+    assert chirp_mass(4e9, 1 / 3) == approx(1.465078e9, rel=1e-6)
+    assert chirp_mass(4e9, 1 / 3) == approx((3e9 * 1e9) ** 0.6 / 4e9**0.2, rel=1e-12)
 
 
 def test_stellar_environment_of_sesana2010():
@@ -33,18 +34,18 @@ def test_stellar_environment_of_sesana2010():
     m6 = np.array([1.0, 100.0, 1e4])
     np.testing.assert_allclose(influence_radius(m6 * 1e6) / PC, 1.2 * m6**0.5, rtol=0.01)
     np.testing.assert_allclose(hardening_radius(m6 * 1e6, 1.0) / PC, 0.2 * m6**0.5 * 0.5, rtol=0.01)
-    assert velocity_dispersion(0.84e6) == pytest.approx(70e3, rel=1e-12)
+    assert velocity_dispersion(0.84e6) == approx(70e3, rel=1e-12)
     sigma, r = velocity_dispersion(1e8), influence_radius(1e8)
-    assert influence_density(1e8) == pytest.approx(sigma**2 / (2 * np.pi * G * r**2), rel=1e-12)
-    assert separation(kepler_frequency(3e16, 1e8), 1e8) == pytest.approx(3e16, rel=1e-12)
+    assert influence_density(1e8) == approx(sigma**2 / (2 * np.pi * G * r**2), rel=1e-12)
+    assert separation(kepler_frequency(3e16, 1e8), 1e8) == approx(3e16, rel=1e-12)
 
 
 def test_scattering_fits():
     """H and K reproduce SHM06 at tabulated nodes; K = 0 at e = 0; K >= 0 everywhere."""
     # Table 1, 1/q = 1: H = 14.55 (1 + a/3.48)^-0.95
-    assert hardening_rate(1.0, 1.0) == pytest.approx(14.55 * (1 + 1 / 3.48) ** -0.95, rel=1e-12)
+    assert hardening_rate(1.0, 1.0) == approx(14.55 * (1 + 1 / 3.48) ** -0.95, rel=1e-12)
     # Table 3, 1/q = 9, e = 0.45: K = 0.172 (1 + a/0.526)^-1.174 - 0.016
-    assert eccentricity_rate(0.05, 1 / 9, 0.45) == pytest.approx(0.172 * (1 + 0.05 / 0.526) ** -1.174 - 0.016, rel=1e-12)
+    assert eccentricity_rate(0.05, 1 / 9, 0.45) == approx(0.172 * (1 + 0.05 / 0.526) ** -1.174 - 0.016, rel=1e-12)
     assert eccentricity_rate(0.05, 0.5, 0.0) == 0.0
     grid = eccentricity_rate(np.logspace(-3, 1, 9)[:, None], 0.3, np.linspace(0, 0.99, 12)[None, :])
     assert grid.shape == (9, 12) and np.all(grid >= 0) and np.all(grid <= 0.4)
@@ -61,8 +62,8 @@ def test_stellar_rates_follow_the_chain_rule():
     K = eccentricity_rate(a / hardening_radius(m, q), q, e)
     dadt = -(a**2) * G * rho * H / sigma
     dfdt, dedt = stellar_rates(f, e, m, q, C_norm)
-    assert dfdt == pytest.approx(-1.5 * f / a * dadt, rel=1e-12)
-    assert dedt == pytest.approx(K * (-dadt / a), rel=1e-12)
+    assert dfdt == approx(-1.5 * f / a * dadt, rel=1e-12)
+    assert dedt == approx(K * (-dadt / a), rel=1e-12)
 
 
 def test_observer_frame_gw_rate():
@@ -70,7 +71,7 @@ def test_observer_frame_gw_rate():
     m, q, e, z, fr = 2e9, 0.5, 0.4, 0.7, 3e-8
     dfdt_r, _ = gw_rates(fr, e, m, q)
     dfdt_obs, _ = gw_rates(fr / (1 + z), e, m * (1 + z), q)
-    assert dfdt_r / (1 + z) ** 2 == pytest.approx(dfdt_obs, rel=1e-12)
+    assert dfdt_r / (1 + z) ** 2 == approx(dfdt_obs, rel=1e-12)
 
 
 def test_signs():
@@ -103,7 +104,7 @@ def test_stellar_hardening_raises_e_and_density_moves_the_transition():
     tracks = {c: evolve(m, q, c, 0.3, step=0.02) for c in (0.1, 1.0, 10.0)}
     e = tracks[1.0].e[:, 0]
     start = np.flatnonzero(np.isfinite(e))[0]
-    assert np.nanmax(e) > 0.3 + 0.05 and e[start] == pytest.approx(0.3)
+    assert np.nanmax(e) > 0.3 + 0.05 and e[start] == approx(0.3)
     f = np.exp(tracks[1.0].ln_f)
     transition = {}
     for c, tr in tracks.items():

@@ -5,6 +5,7 @@ import numpy as np
 import pandas as pd
 import pytest
 from astropy import units as u
+from helpers import approx
 
 from eccpta.constants import MSUN, YR, G
 from eccpta.constants import C as C_LIGHT
@@ -88,10 +89,10 @@ def test_property_summary_by_hand():
     ])
     s = property_summary(t, [0.0, 0.9], {"ska": T_SKA, "mpta": T_MPTA}).set_index(["array", "e0"])
     m = s.loc[("mpta", 0.9)]
-    assert m["n_sources"] == 3 and m["mc_median"] == pytest.approx(2e9) and m["z_median"] == pytest.approx(0.2)
-    assert m["mc_p16"] == pytest.approx(np.percentile([1e9, 2e9, 3e9], 16))
-    assert m["frac_e_below_0.6"] == pytest.approx(2 / 3) and m["frac_f2_below_1_over_T"] == pytest.approx(1 / 3)
-    assert m["paper_frac_f2_below_1_over_T"] == 0.5 and m["paper_mc_median"] == pytest.approx(10**9.5)
+    assert m["n_sources"] == 3 and m["mc_median"] == approx(2e9) and m["z_median"] == approx(0.2)
+    assert m["mc_p16"] == approx(np.percentile([1e9, 2e9, 3e9], 16))
+    assert m["frac_e_below_0.6"] == approx(2 / 3) and m["frac_f2_below_1_over_T"] == approx(1 / 3)
+    assert m["paper_frac_f2_below_1_over_T"] == 0.5 and m["paper_mc_median"] == approx(10**9.5)
     assert s.loc[("ska", 0.9), "frac_f2_below_1_over_T"] == 0.0
     assert np.isnan(s.loc[("ska", 0.9), "paper_frac_f2_below_1_over_T"])
     assert s.loc[("ska", 0.0), "n_sources"] == 0 and np.isnan(s.loc[("ska", 0.0), "mc_median"])
@@ -111,22 +112,22 @@ def test_property_histograms_share_bins_and_normalise():
     sums = h[h["n_total"] > 0].groupby(["array", "e0", "quantity"])["fraction"].sum()
     np.testing.assert_allclose(sums, 1.0)
     mc = h[(h["array"] == "ska") & (h["e0"] == 0.0) & (h["quantity"] == "log10_mc")]
-    assert mc.loc[np.isclose(mc["lo"], 9.0), "n_bin"].item() == 2
+    assert mc.loc[np.isclose(mc["lo"], 9.0, atol=0), "n_bin"].item() == 2
     assert h.loc[(h["array"] == "mpta") & (h["e0"] == 0.5), "n_total"].eq(0).all()
 
 
 def test_harmonic_strain_circular_and_power_sum():
     """e = 0: only n = 2, h_c^2 = 32/5 zeta^2 (2 pi f_k)^(4/3) 2 f_k T at the average inclination;
     e > 0: sum_n h_c,n^2 (n/2)^2 / (n f_k T) = 32/5 zeta^2 (2 pi f_k)^(4/3) F(e) (>= 99.8% kept)."""
-    assert orientation_factor(AVERAGE_INCLINATION) == pytest.approx(8 / 5, rel=1e-12)
+    assert orientation_factor(AVERAGE_INCLINATION) == approx(8 / 5, rel=1e-12)
     b = {"mc": 1e9, "fk": 1e-8, "z": 0.2, "inc": AVERAGE_INCLINATION}
     h = harmonic_strain([b], [0.0, 0.6], T_SKA)
     dl = make_cosmology().luminosity_distance(0.2).to_value(u.m)
     zeta = (G * 1e9 * MSUN * 1.2) ** (5 / 3) / (C_LIGHT**4 * dl)
     unit = 32 / 5 * zeta**2 * (2 * np.pi * 1e-8) ** (4 / 3)
     circ = h[h["e"] == 0.0]
-    assert circ["n"].tolist() == [2] and circ["f"].item() == pytest.approx(2e-8)
-    assert circ["hc"].item() ** 2 == pytest.approx(unit * 2e-8 * T_SKA, rel=1e-10)
+    assert circ["n"].tolist() == [2] and circ["f"].item() == approx(2e-8)
+    assert circ["hc"].item() ** 2 == approx(unit * 2e-8 * T_SKA, rel=1e-10)
     ecc = h[h["e"] == 0.6]
     power = np.sum(ecc["hc"] ** 2 * (ecc["n"] / 2) ** 2 / (ecc["n"] * 1e-8 * T_SKA)) / unit
     assert 0.998 * F_e(0.6) < power <= F_e(0.6) * (1 + 1e-9)
@@ -140,17 +141,17 @@ def test_drift_counts_distribution_and_fraction_above_one():
     assert counts.groupby("quantity")["n_bin"].sum().tolist() == [5, 5]
     d_f = counts[counts["quantity"] == "D_f"]
     assert d_f["n_bin"].iloc[0] == 1  # 1e-30 clipped into the first bin
-    assert d_f.loc[np.isclose(d_f["log10_lo"], -3.0), "n_bin"].item() == 2
+    assert d_f.loc[np.isclose(d_f["log10_lo"], -3.0, atol=0), "n_bin"].item() == 2
     halves = combine_counts([drift_counts(drifts.iloc[:2], "test"), drift_counts(drifts.iloc[2:], "test")])
     np.testing.assert_array_equal(halves["n_bin"], counts["n_bin"])
     dist = drift_distribution(counts)
     for quantity, frac in (("D_f", 0.2), ("D_gamma", 0.6)):
         g = dist[dist["quantity"] == quantity]
-        assert g["frac_above_1"].iloc[0] == pytest.approx(frac) and g["n_total"].iloc[0] == 5
-        assert np.sum(g["pdf"] * (g["log10_hi"] - g["log10_lo"])) == pytest.approx(1.0)
-        assert g["cdf"].iloc[-1] == pytest.approx(1.0)
+        assert g["frac_above_1"].iloc[0] == approx(frac) and g["n_total"].iloc[0] == 5
+        assert np.sum(g["pdf"] * (g["log10_hi"] - g["log10_lo"])) == approx(1.0)
+        assert g["cdf"].iloc[-1] == approx(1.0)
     d_f = dist[dist["quantity"] == "D_f"]
-    assert d_f.loc[np.isclose(d_f["log10_hi"], -2.9), "cdf"].item() == pytest.approx(3 / 5)
+    assert d_f.loc[np.isclose(d_f["log10_hi"], -2.9, atol=0), "cdf"].item() == approx(3 / 5)
     with pytest.raises(ValueError, match="edge at log10 D = 0"):
         drift_distribution(drift_counts(drifts, "test", edges=np.linspace(-3.05, 2.05, 5)))
 
@@ -162,9 +163,9 @@ def test_drift_values_of_a_table():
     d = drift_values(t, T_SKA)
     np.testing.assert_allclose(d["D_f"], frequency_drift(t["mc"], t["z"], t["fk"], t["e"], T_SKA))
     np.testing.assert_allclose(d["D_gamma"], precession_drift(t["mc"], t["q"], t["z"], t["fk"], t["e"], T_SKA))
-    assert d["D_gamma"].iloc[0] == pytest.approx(d["D_gamma_paper"].iloc[0], rel=1e-12)
-    assert d["D_gamma"].iloc[1] / d["D_gamma_paper"].iloc[1] == pytest.approx(7.74, rel=1e-3)
-    assert DRIFT_EDGES[0] < np.log10(d.to_numpy()).min() and np.any(np.isclose(DRIFT_EDGES, 0.0))
+    assert d["D_gamma"].iloc[0] == approx(d["D_gamma_paper"].iloc[0], rel=1e-12)
+    assert d["D_gamma"].iloc[1] / d["D_gamma_paper"].iloc[1] == approx(7.74, rel=1e-3)
+    assert DRIFT_EDGES[0] < np.log10(d.to_numpy()).min() and np.any(np.isclose(DRIFT_EDGES, 0.0, rtol=0, atol=1e-12))
 
 
 def test_figures_draw_from_the_tables():

@@ -4,6 +4,7 @@ the degenerate e = 0 and face-on cases (I32-I34)."""
 
 import numpy as np
 import pytest
+from helpers import approx
 
 from eccpta.arrays.pta import PTA
 from eccpta.constants import DAY, YR
@@ -38,7 +39,7 @@ def test_zeta_element_is_snr_squared(loud, pta, conventions):
     for src in (loud, low):
         gamma, names = fisher_matrix(src, pta, bg, **conventions)
         assert names == PARAMETERS
-        assert gamma[0, 0] * src["zeta"] ** 2 == pytest.approx(snr(src, pta, bg, **conventions) ** 2, rel=1e-9)
+        assert gamma[0, 0] * src["zeta"] ** 2 == approx(snr(src, pta, bg, **conventions) ** 2, rel=1e-9)
 
 
 def test_circular_frequency_error(pta):
@@ -49,7 +50,7 @@ def test_circular_frequency_error(pta):
         sub = gamma[np.ix_([1, 5], [1, 5])]
         sigma_f = np.sqrt(np.linalg.inv(sub)[0, 0])
         expected = np.sqrt(3) / (2 * np.pi * SPAN * snr(src, pta))
-        assert sigma_f == pytest.approx(expected, rel=0.01)
+        assert sigma_f == approx(expected, rel=0.01)
 
 
 def test_diagonal_is_stable_against_the_step(loud, pta):
@@ -130,17 +131,17 @@ def test_sky_area_is_the_same_in_three_parametrisations(pta):
         areas[sky] = 2 * np.pi * factor * det * (180 / np.pi) ** 2
     ours = fisher_errors(src, pta)["sky_area_deg2"]
     for area in areas.values():
-        assert area == pytest.approx(ours, rel=0.01)
+        assert area == approx(ours, rel=0.01)
 
 
 def test_errors_scale_with_snr(loud, pta):
     a = fisher_errors(loud, pta)
     b = fisher_errors(dict(loud, zeta=2 * loud["zeta"]), pta)
     assert set(a) == KEYS and a["flags"] == ""
-    assert b["snr"] == pytest.approx(2 * a["snr"], rel=1e-12)
+    assert b["snr"] == approx(2 * a["snr"], rel=1e-12)
     for key in ("d_zeta_rel", "d_fk_rel", "d_e", "d_inc", "d_psi", "d_l0", "d_gamma"):
-        assert b[key] == pytest.approx(a[key] / 2, rel=1e-9)
-    assert b["sky_area_deg2"] == pytest.approx(a["sky_area_deg2"] / 4, rel=1e-9)
+        assert b[key] == approx(a[key] / 2, rel=1e-9)
+    assert b["sky_area_deg2"] == approx(a["sky_area_deg2"] / 4, rel=1e-9)
     assert 1 < a["cond"] < 1e6
 
 
@@ -154,12 +155,12 @@ def test_conditional_errors(loud, pta):
     assert 0 < res["d_l0_gamma_known"] < res["d_l0"]
     gamma, _ = fisher_matrix(src, pta)
     cov, _, _ = covariance(gamma, src, known=[p for p in PARAMETERS if p != "zeta"])
-    assert np.sqrt(cov[0, 0]) / src["zeta"] == pytest.approx(1 / res["snr"], rel=1e-9)
+    assert np.sqrt(cov[0, 0]) / src["zeta"] == approx(1 / res["snr"], rel=1e-9)
     assert np.isnan(cov[1:, 1:]).all()
     cov, _, _ = covariance(gamma, src, known=["gamma"])
-    assert res["d_l0_gamma_known"] == pytest.approx(np.sqrt(cov[5, 5]), rel=1e-12)
+    assert res["d_l0_gamma_known"] == approx(np.sqrt(cov[5, 5]), rel=1e-12)
     circular = fisher_errors(dict(src, e=0.0), pta)
-    assert circular["d_l0_gamma_known"] == pytest.approx(circular["d_l0"], rel=1e-12)
+    assert circular["d_l0_gamma_known"] == approx(circular["d_l0"], rel=1e-12)
 
 
 def test_circular_and_face_on_sources_are_flagged_with_finite_errors(loud, pta):
@@ -181,4 +182,4 @@ def test_circular_and_face_on_sources_are_flagged_with_finite_errors(loud, pta):
     np.testing.assert_allclose(np.sqrt(np.diag(cov))[keep], np.sqrt(np.diag(pinv))[keep], rtol=1e-6)
     # near e = 0 the l0-gamma correlation approaches 1 and cond grows as e^-2 (I32)
     conds = [fisher_errors(dict(loud, e=e), pta)["cond"] for e in (1e-2, 1e-1)]
-    assert conds[0] / conds[1] == pytest.approx(100, rel=0.2)
+    assert conds[0] / conds[1] == approx(100, rel=0.2)

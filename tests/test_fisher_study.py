@@ -4,7 +4,7 @@ presets, and the medians of Figs 8 and A1."""
 import numpy as np
 import pandas as pd
 import pytest
-from helpers import SMALL, small_study, synthetic_density
+from helpers import SMALL, approx, small_study, synthetic_density
 
 from eccpta.arrays.msp_population import build_pool
 from eccpta.figures.fisher import (
@@ -60,7 +60,7 @@ def test_medians_and_figure(chunk, pool):
     sel = table[(table["array"] == "ska") & (table["e"] >= row["e_lo"]) & (table["e"] < row["e_hi"])]
     lo, hi = {"SNR 5-10": (5, 10), "SNR 10-15": (10, 15), "SNR > 15": (15, np.inf)}[row["snr_bin"]]
     sel = sel[(sel["snr"] >= lo) & (sel["snr"] < hi)]
-    assert row["d_inc_median"] == pytest.approx(np.median(np.degrees(sel["d_inc"])))
+    assert row["d_inc_median"] == approx(np.median(np.degrees(sel["d_inc"])))
     assert snr_bins("mpta")[0] == 3.0 and len(ERROR_PANELS) == 6
     fig = plot_fisher_errors(med, "ska")
     assert len(fig.axes) == 6

@@ -5,14 +5,11 @@ from importlib import resources
 import numpy as np
 import pytest
 import yaml
+from helpers import approx
 from scipy.integrate import quad
 
 from eccpta.population import galaxies as gal
 
-
-def approx(expected, rel=1e-6, abs=0.0):
-    """pytest.approx without its 1e-12 absolute floor (our values are often ~1e-15)."""
-    return pytest.approx(expected, rel=rel, abs=abs)
 
 LN10 = np.log(10.0)
 

@@ -1,7 +1,7 @@
 """Sky convention and antenna patterns: identities I5-I7 and I8b."""
 
 import numpy as np
-import pytest
+from helpers import approx
 
 from eccpta.signal.geometry import antenna_patterns, polarisation_basis, unit_vector
 
@@ -52,9 +52,9 @@ def test_sky_averages_of_patterns(rng):
     fp, fx = antenna_patterns(0.3, 0.2, 0.0, p)  # isotropic pulsars = isotropic sources
     rot = rng.uniform(0, np.pi, m)  # random psi: rotate (F+, Fx) by 2 psi
     fp, fx = fp * np.cos(2 * rot) + fx * np.sin(2 * rot), -fp * np.sin(2 * rot) + fx * np.cos(2 * rot)
-    assert np.mean(fp**2) == pytest.approx(1 / 6, abs=1.5e-3)
-    assert np.mean(fx**2) == pytest.approx(1 / 6, abs=1.5e-3)
-    assert np.mean(fp * fx) == pytest.approx(0, abs=1.5e-3)
+    assert np.mean(fp**2) == approx(1 / 6, abs=1.5e-3)
+    assert np.mean(fx**2) == approx(1 / 6, abs=1.5e-3)
+    assert np.mean(fp * fx) == approx(0, abs=1.5e-3)
 
 
 def test_patterns_rotate_with_psi(rng):

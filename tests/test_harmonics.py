@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+from helpers import approx
 from scipy.special import jv
 
 from eccpta.constants import MSUN, C, G
@@ -27,9 +28,9 @@ def test_sum_of_g_is_F(e, expected):
     """I9: sum_n g(n, e) = F(e) for n up to max(50, 40 n_peak)."""
     n = np.arange(1, max(50, int(np.ceil(40 * n_peak(e)))) + 1)
     total = g_ne(n, e).sum()
-    assert total == pytest.approx(F_e(e), rel=1e-10)
+    assert total == approx(F_e(e), rel=1e-10)
     if expected is not None:
-        assert F_e(e) == pytest.approx(expected, rel=1e-10)
+        assert F_e(e) == approx(expected, rel=1e-10)
 
 
 def test_paper_misprint_of_F_fails_the_sum():
@@ -37,7 +38,7 @@ def test_paper_misprint_of_F_fails_the_sum():
     e = 0.5
     literal = (1 + 73 / 24 * e**2 + 37 / 96 * e**4) / (1 - e) ** 3.5
     total = g_ne(np.arange(1, 200), e).sum()
-    assert literal == pytest.approx(20.189, rel=1e-4)
+    assert literal == approx(20.189, rel=1e-4)
     assert abs(total / literal - 1) > 0.5
 
 
@@ -56,11 +57,11 @@ def test_n_peak_fit(e, argmax, fit):
     """I10: the Hamers fit against the integer argmax of g(n, e)."""
     n = np.arange(1, 4 * argmax + 10)
     assert n[np.argmax(g_ne(n, e))] == argmax
-    assert n_peak(e) == pytest.approx(fit, abs=0.01)
+    assert n_peak(e) == approx(fit, abs=0.01)
     if e <= 0.8:
         assert abs(n_peak(e) - argmax) <= 0.6
     else:
-        assert n_peak(e) == pytest.approx(argmax, rel=5e-3)
+        assert n_peak(e) == approx(argmax, rel=5e-3)
 
 
 def test_n_peak_circular_and_nmax():
@@ -89,8 +90,8 @@ def test_peters_rates_from_F_and_G():
     dedt = -304 / 15 * e * G**3 * m1 * m2 * M / (C**5 * a**4 * (1 - e**2) ** 2.5) * (1 + 121 / 304 * e**2)
     dfdt = 96 / 5 * (G * mc) ** (5 / 3) / C**5 * (2 * np.pi) ** (8 / 3) * f ** (11 / 3) * F_e(e)
     dedt_f = -1 / 15 * (G * mc) ** (5 / 3) / C**5 * (2 * np.pi * f) ** (8 / 3) * G_e(e)
-    assert dfdt == pytest.approx(-1.5 * f / a * dadt, rel=1e-12)
-    assert dedt_f == pytest.approx(dedt, rel=1e-12)
+    assert dfdt == approx(-1.5 * f / a * dadt, rel=1e-12)
+    assert dedt_f == approx(dedt, rel=1e-12)
     assert G_e(0.0) == 0.0
 
 

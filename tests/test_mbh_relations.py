@@ -2,14 +2,11 @@
 
 import numpy as np
 import pytest
+from helpers import approx
 
 from eccpta.population import galaxies as gal
 from eccpta.population import mbh_relations as mr
 
-
-def approx(expected, rel=1e-6, abs=0.0):
-    """pytest.approx without its 1e-12 absolute floor (our values are often ~1e-15)."""
-    return pytest.approx(expected, rel=rel, abs=abs)
 
 
 @pytest.fixture(scope="module")

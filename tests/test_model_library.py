@@ -7,16 +7,13 @@ import pytest
 import yaml
 from astropy import constants as const
 from astropy import units as u
+from helpers import approx
 from scipy.special import roots_legendre
 
 from eccpta import settings
 from eccpta.population import merger_rate as pop
 from eccpta.population import model_library as ml
 
-
-def approx(expected, rel=1e-6, abs=0.0):
-    """pytest.approx without its 1e-12 absolute floor (our values are often ~1e-15)."""
-    return pytest.approx(expected, rel=rel, abs=abs)
 
 ROOT = Path(__file__).resolve().parents[1]
 QUICK = {"n_z": 26, "n_log10_mstar": 40, "n_q_star": 12, "d_log10_mbh": 0.05,
@@ -175,7 +172,7 @@ def test_calibrated_library_has_the_measured_median_and_the_as_built_one_is_kept
     built = np.array([float(m["A_yr_built"]) for m in models])
     scale = np.array([float(m["density_scale"]) for m in models])
     np.testing.assert_allclose(a, built * np.sqrt(scale), rtol=1e-6)
-    assert 1.9e-15 <= np.median(a) <= 3.0e-15 and np.median(a) == pytest.approx(2.4e-15, rel=0.01)
+    assert 1.9e-15 <= np.median(a) <= 3.0e-15 and np.median(a) == approx(2.4e-15, rel=0.01)
     assert np.all(np.diff(a) > 0) and summary["calibration"] == "measured"
     _, as_built, _ = ml.build_library({**QUICK, "calibration": "none"})
     assert all(float(m["density_scale"]) == 1.0 and m["A_yr"] == m["A_yr_built"] for m in as_built)

@@ -6,6 +6,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from helpers import approx
 from scipy.stats import kstest
 
 from eccpta.arrays import msp_population as mp
@@ -32,19 +33,19 @@ def test_radial_distribution_follows_surface_density():
     res = kstest(r, lambda x: np.interp(x, grid, cdf))
     assert res.statistic < 0.01
     # mode of R rho(R) at (a + 1) R0 / b
-    assert grid[np.argmax(pdf)] == pytest.approx((model.radial_a + 1) * 8.5 / model.radial_b, abs=0.01)
+    assert grid[np.argmax(pdf)] == approx((model.radial_a + 1) * 8.5 / model.radial_b, abs=0.01)
 
 
 def test_height_period_luminosity_distributions():
     pop = mp.simulate_msps(np.random.default_rng(2), 200_000)
-    assert np.mean(np.abs(pop["z"])) == pytest.approx(0.5, rel=0.01)
+    assert np.mean(np.abs(pop["z"])) == approx(0.5, rel=0.01)
     logp = np.log10(pop["period_ms"])
     counts, _ = np.histogram(logp, bins=np.linspace(0, 1.5, 10))
     w = np.array([1, 3, 5, 16, 9, 5, 5, 3, 2], float)
     np.testing.assert_allclose(counts / counts.sum(), w / w.sum(), atol=0.004)
-    assert np.mean(np.log10(pop["lum_mjy_kpc2"])) == pytest.approx(-1.1, abs=0.01)
-    assert np.std(np.log10(pop["lum_mjy_kpc2"])) == pytest.approx(0.9, abs=0.01)
-    assert np.mean(pop["spindex"]) == pytest.approx(-1.4, abs=0.01)
+    assert np.mean(np.log10(pop["lum_mjy_kpc2"])) == approx(-1.1, abs=0.01)
+    assert np.std(np.log10(pop["lum_mjy_kpc2"])) == approx(0.9, abs=0.01)
+    assert np.mean(pop["spindex"]) == approx(-1.4, abs=0.01)
     np.testing.assert_allclose(pop["s1400_mjy"], pop["lum_mjy_kpc2"] / pop["d_kpc"] ** 2)
 
 
@@ -55,13 +56,13 @@ def test_galactic_geometry():
     np.testing.assert_allclose(d, [8.5, 1.0, 1.0])
     # the Galactic centre in ICRS: RA 266.405, Dec -28.936 (astropy)
     ra, dec = mp.galactic_to_icrs(0.0, 0.0)
-    assert ra == pytest.approx(266.405, abs=1e-3) and dec == pytest.approx(-28.936, abs=1e-3)
+    assert ra == approx(266.405, abs=1e-3) and dec == approx(-28.936, abs=1e-3)
 
 
 def test_scattering_and_radiometer():
     # Bhat et al. 2004 at 1 GHz, DM = 100: log10 tau = -6.46 + 0.308 + 4.28
-    assert mp.scattering_time_ms(100.0, 1000.0) == pytest.approx(10 ** (-6.46 + 0.154 * 2 + 1.07 * 4))
-    assert mp.scattering_time_ms(100.0, 2000.0) == pytest.approx(
+    assert mp.scattering_time_ms(100.0, 1000.0) == approx(10 ** (-6.46 + 0.154 * 2 + 1.07 * 4))
+    assert mp.scattering_time_ms(100.0, 2000.0) == approx(
         mp.scattering_time_ms(100.0, 1000.0) * 2**-3.86
     )
     n = 40_000
@@ -85,7 +86,7 @@ def test_scattering_and_radiometer():
     edge = np.exp(-2.7726 / 4)  # Gaussian beam at offset FWHM/2 (= 1/2 up to rounding of 4 ln 2)
     assert ratio.min() >= edge - 1e-12 and ratio.max() <= 1.0 + 1e-12
     # mean beam factor for offsets uniform in area inside FWHM/2: (1 - edge) / (2.7726/4)
-    assert ratio.mean() == pytest.approx((1 - edge) / (2.7726 / 4), rel=5e-3)
+    assert ratio.mean() == approx((1 - edge) / (2.7726 / 4), rel=5e-3)
     # pulses broader than the period are smeared out
     smeared = dict(pop, width_ms=np.full(n, 6.0))
     assert np.all(mp.survey_snr(smeared, dm, rng=np.random.default_rng(3))[0] == -1)
@@ -93,7 +94,7 @@ def test_scattering_and_radiometer():
 
 def test_dm_grid_against_ne2001p(dm_grid):
     # psrpoppy.md: mwprop NE2001p gives DM 36.97 for J1909-3744 (l 359.731, b -19.596) at 1.16 kpc
-    assert dm_grid(359.731, -19.596, 1.16) == pytest.approx(36.97, rel=0.03)
+    assert dm_grid(359.731, -19.596, 1.16) == approx(36.97, rel=0.03)
     assert dm_grid(10.0, 30.0, 0.0) == 0.0
     d = np.linspace(0, 30, 50)
     assert np.all(np.diff(dm_grid(np.full(50, 45.0), np.full(50, 2.0), d)) >= -1e-6)  # float32 table
@@ -114,7 +115,7 @@ def test_dm_grid_live_mwprop(dm_grid):
         warnings.simplefilter("ignore")
         out = ne2001(142.0, -41.0, 2.3, -1, classic=False, dmd_only=True)
     live = float(out[1]["DM"])
-    assert dm_grid(142.0, -41.0, 2.3) == pytest.approx(live, rel=0.05)
+    assert dm_grid(142.0, -41.0, 2.3) == approx(live, rel=0.05)
 
 
 def test_pool_is_reproducible_and_detected(dm_grid):

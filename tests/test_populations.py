@@ -10,7 +10,7 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
-from helpers import SMALL, small_study, synthetic_density
+from helpers import SMALL, approx, small_study, synthetic_density
 from scipy import stats
 
 from eccpta.constants import DAY, MPC, MSUN, YR, G
@@ -99,7 +99,7 @@ def test_cell_counts_follow_comoving_merger_equation(study, tracks05):
     res = np.exp(np.interp(np.log(fr), tracks05.ln_f, np.log(tracks05.residence[:, im, iq])))
     expect = (dens[iz, im, iq] * vol * res * np.diff(g.lm_edges)[im] * np.diff(g.q_edges)[iq]
               * np.diff(g.lnf_edges)[jf])
-    assert dist.counts[iz, im, iq, jf] == pytest.approx(expect, rel=1e-3)  # 16-node trapezoid in z
+    assert dist.counts[iz, im, iq, jf] == approx(expect, rel=1e-3)  # 16-node trapezoid in z
 
 
 def test_g_table_accuracy():
@@ -131,7 +131,7 @@ def test_fast_background_matches_exact():
         big = exact.hc2 >= 1e-3 * exact.hc2.max()
         np.testing.assert_allclose(bg.hc2[big], exact.hc2[big], rtol=5e-3)
         np.testing.assert_allclose(bg.sh_vp[big], exact.sh_vp[big], rtol=5e-3)
-        assert bg.hc2.sum() == pytest.approx(exact.hc2.sum(), rel=1e-4)
+        assert bg.hc2.sum() == approx(exact.hc2.sum(), rel=1e-4)
         assert np.all((bg.hc2 > 0) <= (exact.hc2 > 0))
     # a circular population is exact (only n = 2)
     circ = binned_backgrounds(zeta, fk, np.zeros(m), inc, spans[:1], cad, g_table=table)[0]
@@ -148,7 +148,7 @@ def test_harmonics_conserve_emitted_power():
     for e in (0.1, 0.5, 0.8):
         n = np.arange(1, 3000)
         power = np.sum(n / 2 * hc2_harmonic(zeta, fk, e, inc, n, span))
-        assert power == pytest.approx(F_e(e) * circ, rel=1e-9)
+        assert power == approx(F_e(e) * circ, rel=1e-9)
         nk = np.arange(1, n_max(e) + 1)
         kept = np.sum(nk / 2 * hc2_harmonic(zeta, fk, e, inc, nk, span))
         assert 0.998 * power <= kept <= power
@@ -161,7 +161,7 @@ def test_harmonics_conserve_emitted_power():
     bg = binned_backgrounds(z, fk, e, i, [span], 14 * DAY, g_table=GTable(e_max=0.9, du=0.005))[0]
     total = sum(np.sum(hc2_harmonic(z[k], fk[k], e[k], i[k], np.arange(1, n_max(e[k]) + 1), span))
                 for k in range(50))
-    assert bg.hc2.sum() == pytest.approx(total, rel=1e-4)
+    assert bg.hc2.sum() == approx(total, rel=1e-4)
 
 
 def test_circular_gw_driven_population_has_hc_slope_minus_two_thirds():
@@ -183,14 +183,14 @@ def test_circular_gw_driven_population_has_hc_slope_minus_two_thirds():
     fk = np.exp(g.lnf)
     spec = np.einsum("zmqf,zmq,f->f", dist.counts, zeta**2, 32 / 5 * (2 * np.pi * fk) ** (4 / 3))
     slope = np.polyfit(np.log(2 * fk), np.log(spec), 1)[0]
-    assert slope == pytest.approx(-4 / 3, abs=2e-3)
+    assert slope == approx(-4 / 3, abs=2e-3)
     pop = dist.sample(5)
     assert np.all(pop["e"] == 0) and len(pop) > 5e5
     bg = population_backgrounds(pop, st)["ska"]
     f = bg.bin_centres
     sel = (np.arange(f.size) >= 6) & (f < 1.5e-8)
     slope = np.polyfit(np.log(f[sel]), np.log(bg.hc2[sel]), 1)[0]
-    assert slope == pytest.approx(-4 / 3, abs=0.1)
+    assert slope == approx(-4 / 3, abs=0.1)
 
 
 def test_poisson_draws_are_unbiased(study, tracks05):
@@ -207,7 +207,7 @@ def test_poisson_draws_are_unbiased(study, tracks05):
         per_z += np.histogram(pop["z"], bins=dist.grid.z_edges)[0]
     mean = np.mean(totals)
     assert abs(mean - dist.total) < 4 * np.sqrt(dist.total / n_rep)
-    assert np.var(totals, ddof=1) == pytest.approx(dist.total, rel=0.25)  # Poisson: var = mean
+    assert np.var(totals, ddof=1) == approx(dist.total, rel=0.25)  # Poisson: var = mean
     expected = dist.counts.sum(axis=(1, 2, 3)) * n_rep
     chi2 = np.sum((per_z - expected) ** 2 / expected)
     assert stats.chi2.sf(chi2, per_z.size - 1) > 1e-4
@@ -399,10 +399,11 @@ def test_faint_expectation_matches_drawn_faint_binaries(tiered_fine):
         n_good += good.sum()
         # within 4 sigma plus 3 % (cell-centre eccentricities, 4 sub-frequencies per cell)
         assert np.all(np.abs(exp[good] - mean[good]) < 4 * err[good] + 0.03 * mean[good])
-        assert exp.sum() == pytest.approx(rows.sum(axis=1).mean(), rel=0.03)
+        total = rows.sum(axis=1)  # the same rule for the total (its Monte-Carlo error ~2 % here)
+        assert abs(exp.sum() - total.mean()) < 4 * total.std(ddof=1) / np.sqrt(n_rep) + 0.03 * total.mean()
     assert n_good >= 6
     np.testing.assert_allclose(d.faint_e_hist(edges), np.mean(hist, axis=0), rtol=0.03, atol=3)
-    assert d.faint_mean_e() == pytest.approx(np.mean(mean_e), rel=0.01)
+    assert d.faint_mean_e() == approx(np.mean(mean_e), rel=0.01)
 
 
 def test_workflow_background_is_individual_plus_faint_expectation(tiered):

@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+from helpers import approx
 
 from eccpta.arrays.pta import PTA
 from eccpta.constants import DAY, YR
@@ -13,7 +14,7 @@ def test_attributes_and_white_psd():
     np.testing.assert_array_equal(pta.psr_dec, [0.0, 0.5, -1.0])
     assert pta.span == 30 * YR and pta.cadence == 14 * DAY and pta.n_psr == 3
     np.testing.assert_allclose(pta.white_psd, 2 * 14 * DAY * np.array([1e-7, 2e-7, 5e-8]) ** 2)
-    assert pta.n_bins == 390 and pta.f_nyquist == pytest.approx(4.1336e-7, rel=1e-4)
+    assert pta.n_bins == 390 and pta.f_nyquist == approx(4.1336e-7, rel=1e-4)
     assert np.all(np.isnan(pta.red_log10_A)) and not pta.has_red_noise.any()
     np.testing.assert_allclose(np.linalg.norm(pta.unit_vectors, axis=1), 1.0)
 

@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+from helpers import approx
 
 from eccpta.arrays.pta import PTA, powerlaw_psd
 from eccpta.constants import DAY, F_YR, YR
@@ -22,7 +23,7 @@ def test_white_psd_integrates_to_variance():
     np.testing.assert_allclose(integral, pta.sigma_w**2, rtol=1e-12)
     # S_w = 2 dt sigma^2, the SKA value of docs/equations.md §7 (2.419e-8 s^3 for 100 ns)
     ska_like = PTA([0.0], [0.0], 30 * YR, 14 * DAY, 1e-7)
-    assert ska_like.white_psd[0] == pytest.approx(2.419e-8, rel=1e-3)
+    assert ska_like.white_psd[0] == approx(2.419e-8, rel=1e-3)
 
 
 def test_red_noise_13_3_reproduces_background_psd():
@@ -43,7 +44,7 @@ def test_red_noise_13_3_reproduces_background_psd():
 def test_red_noise_yr3_factor_present():
     """Without the yr^3 factor the red noise would be 3e22 times smaller (docs/equations.md §7)."""
     psd = powerlaw_psd([F_YR], [-14.0], [4.0])[0, 0]
-    assert psd == pytest.approx(1e-28 / (12 * np.pi**2) * YR**3, rel=1e-13)
+    assert psd == approx(1e-28 / (12 * np.pi**2) * YR**3, rel=1e-13)
 
 
 def test_noise_psd_rejects_bad_frequencies():

@@ -2,7 +2,7 @@
 
 import numpy as np
 import pandas as pd
-import pytest
+from helpers import approx
 
 from eccpta.report.comparison import PAPER_CLAIMS, comparison_markdown, comparison_table
 from eccpta.report.headline import headline_table, nres_rows, source_rows
@@ -35,22 +35,22 @@ def test_nres_rows_and_white_excess():
     n = rows[(rows["quantity"] == "n_res") & (rows["conventions"] == "paper") & (rows["populations"] == "all")]
     assert len(n) == 6 and n[(n["array"] == "ska") & (n["e0"] == 0.9)]["value"].item() == 40
     white = rows[(rows["quantity"] == "white_excess") & (rows["conventions"] == "paper") & (rows["populations"] == "all")]
-    assert white[white["e0"] == 0.0]["value"].item() == pytest.approx(39 / 30 - 1)
-    assert white[white["e0"].isna()]["value"].item() == pytest.approx(np.median([39 / 30, 52 / 40]) - 1)
+    assert white[white["e0"] == 0.0]["value"].item() == approx(39 / 30 - 1)
+    assert white[white["e0"].isna()]["value"].item() == approx(np.median([39 / 30, 52 / 40]) - 1)
 
 
 def test_source_rows_fractions_and_medians():
     src = _sources()
     rows = pd.DataFrame(source_rows(src, "paper", "all", T))
     ska_all = rows[(rows["array"] == "ska") & rows["e0"].isna()].set_index("quantity")
-    assert ska_all.loc["frac_snr_below_15", "value"] == pytest.approx(0.75)  # 3 of every 4 SNR values
+    assert ska_all.loc["frac_snr_below_15", "value"] == approx(0.75)  # 3 of every 4 SNR values
     g = src[src["array"] == "ska"]
-    assert ska_all.loc["median_log10_mc", "value"] == pytest.approx(np.log10(np.median(g["mc"])))
-    assert ska_all.loc["frac_e_below_0.6", "value"] == pytest.approx((g["e"] < 0.6).mean())
+    assert ska_all.loc["median_log10_mc", "value"] == approx(np.log10(np.median(g["mc"])))
+    assert ska_all.loc["frac_e_below_0.6", "value"] == approx((g["e"] < 0.6).mean())
     # f_2 T < 1: 0.05 * 30 = 1.5 and 0.2 * 30 = 6 for the SKA (none); 0.05 * 10 = 0.5 for the MPTA (half)
     assert ska_all.loc["frac_f2_below_1_over_T", "value"] == 0.0
     mpta = rows[(rows["array"] == "mpta") & rows["e0"].isna()].set_index("quantity")
-    assert mpta.loc["frac_f2_below_1_over_T", "value"] == pytest.approx(0.5)
+    assert mpta.loc["frac_f2_below_1_over_T", "value"] == approx(0.5)
 
 
 def _fisher(n=400, seed=2):

@@ -4,6 +4,7 @@ monotonicity, empty and single-loud-binary populations."""
 import numpy as np
 import pandas as pd
 import pytest
+from helpers import approx
 
 from eccpta.arrays.pta import PTA
 from eccpta.constants import DAY, YR
@@ -73,7 +74,7 @@ def test_self_exclusion(rng):
     pta = array(rng)
     res = resolve_sources(pop, background_of(pop), pta, snr_threshold=5.0, h_threshold=1e-17)
     assert res.index.tolist() == [0]
-    assert res.snr[0] == pytest.approx(snr(pop.iloc[0].to_dict(), pta), rel=1e-10)
+    assert res.snr[0] == approx(snr(pop.iloc[0].to_dict(), pta), rel=1e-10)
 
 
 def test_lower_background_never_lowers_snr(rng):
@@ -176,7 +177,7 @@ def test_resolved_sources_round_trip(tmp_path, rng):
     np.testing.assert_allclose(back["snr"].to_numpy()[: len(table)], table["snr"])
     for (n, s2), n0, s0, snr_value in zip(split, res.harmonics * 2, res.snr2 * 2, np.tile(res.snr, 2)):
         np.testing.assert_array_equal(n, n0)
-        assert np.sqrt(s2.sum()) == pytest.approx(snr_value)
+        assert np.sqrt(s2.sum()) == approx(snr_value)
 
 
 def test_nres_never_grows_with_the_candidate_threshold():

@@ -4,7 +4,7 @@ catalogues, N_res nested in h_th and equal to separate resolutions, conventions 
 import numpy as np
 import pandas as pd
 import pytest
-from helpers import SMALL, small_study, synthetic_density
+from helpers import SMALL, approx, small_study, synthetic_density
 
 from eccpta.arrays.msp_population import build_pool
 from eccpta.arrays.pta import array_from_config
@@ -99,7 +99,7 @@ def test_convention_study_against_the_default(draws_files, pool):
     summary = convention_summary(table).set_index(["array", "convention"])
     assert summary.loc[("ska", "corrected"), "mean_change"] == 0.0
     assert summary.loc[("mpta", "harmonics_below_band_only"), "mean_change"] > 0.0
-    assert summary.loc[("ska", "corrected"), "mean_n_res"] == pytest.approx(ska["corrected"].mean())
+    assert summary.loc[("ska", "corrected"), "mean_n_res"] == approx(ska["corrected"].mean())
 
 
 def test_e0_decomposition_counts_candidates_and_resolved_per_bin(draws_files, pool):
@@ -119,10 +119,10 @@ def test_e0_decomposition_counts_candidates_and_resolved_per_bin(draws_files, po
         n = [int((f.binaries(k)["h"] > 6e-17).sum()) for k in range(len(f.records))]
         cand = fk[(fk["array"] == "candidates") & (fk["populations"] == "all") & (fk["e0"] == e0)]
         assert len(cand) == len(FK_EDGES) - 1
-        assert cand["mean_per_population"].sum() == pytest.approx(np.mean(n))
+        assert cand["mean_per_population"].sum() == approx(np.mean(n))
         ecc = table[(table["binning"] == "e") & (table["array"] == "candidates") & (table["populations"] == "all")
                     & (table["e0"] == e0)]
-        assert len(ecc) == len(E_EDGES) - 1 and ecc["mean_per_population"].sum() == pytest.approx(np.mean(n))
+        assert len(ecc) == len(E_EDGES) - 1 and ecc["mean_per_population"].sum() == approx(np.mean(n))
     # resolved: the bins add up to the mean N_res of each preset, array and e0
     for preset, sets in (("paper", ("all", "subsample")), ("corrected", ("subsample",))):
         got = fk[fk["conventions"] == preset]
@@ -130,4 +130,4 @@ def test_e0_decomposition_counts_candidates_and_resolved_per_bin(draws_files, po
         for (array, e0), grp in resolved[preset].groupby(["array", "e0"]):
             row = got[(got["populations"] == sets[0]) & (got["array"] == array) & (got["e0"] == e0)]
             n_pop = row["n_populations"].iloc[0]
-            assert row["mean_per_population"].sum() == pytest.approx(len(grp) / n_pop)
+            assert row["mean_per_population"].sum() == approx(len(grp) / n_pop)

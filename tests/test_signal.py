@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+from helpers import approx
 from scipy.optimize import brentq
 from scipy.special import jv
 
@@ -122,12 +123,12 @@ def test_paper_literal_residual_coefficient_fails():
     literal = jv(n - 2, x) - 2 * e * jv(n - 1, x) * (2 / n) * jv(n, x) + 2 * e * jv(n + 1, x) - jv(n + 2, x)
     # a_n = -n zeta B_n cos(n l); its integral over t is -zeta B_n sin(n l) (omega = 1):
     # amplitude of a~_n must be zeta B_n; the literal bracket gives a different amplitude.
-    assert abs(literal / B - 1) == pytest.approx(0.48, abs=0.01)
+    assert abs(literal / B - 1) == approx(0.48, abs=0.01)
     # and the library's e=0.5 series integrates its strain exactly (I2 checks dt; here the level)
     src = dict(zeta=zeta, fk=fk, e=e, inc=0.0, psi=0.0, l0=0.0, gamma=0.0, ra=0.0, dec=0.0)
     sp, _ = _single_harmonic(np.array([np.pi / (2 * n)]), src, n)
     # face-on, gamma = 0: s+_n = -2 a~_n = 2 zeta B_n sin(n l) at sin(n l) = 1
-    assert sp[0] == pytest.approx(2 * zeta * B, rel=1e-12)
+    assert sp[0] == approx(2 * zeta * B, rel=1e-12)
 
 
 @pytest.mark.parametrize("nmax", [1, 2, 8, 205, 213])

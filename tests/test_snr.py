@@ -3,6 +3,7 @@ brute-force time-domain SNR, the harmonic-set rule, and invariances."""
 
 import numpy as np
 import pytest
+from helpers import approx
 from scipy.integrate import quad
 
 from eccpta.arrays.pta import PTA
@@ -39,7 +40,7 @@ def test_closed_form_matches_quadrature(nft, offset):
     P, Q, x0, span = 1.3, -0.7, 2.1, 1.0
     omega = 2 * np.pi * nft / span
     closed = harmonic_integrals(np.array([P]), np.array([Q]), np.array([x0]), np.array([omega]), span, subtract_t0=offset)[0]
-    assert closed == pytest.approx(quad_integral(P, Q, x0, omega, span, offset), rel=1e-12)
+    assert closed == approx(quad_integral(P, Q, x0, omega, span, offset), rel=1e-12)
 
 
 def test_limits_of_the_integral(rng):
@@ -68,7 +69,7 @@ def test_offset_doubles_the_power_on_average(rng):
     P, Q = R * np.cos(delta), R * np.sin(delta)
     omega = np.full(m, 2 * np.pi * 200.25)
     ratio = harmonic_integrals(P, Q, x0, omega, 1.0, subtract_t0=True) / harmonic_integrals(P, Q, x0, omega, 1.0)
-    assert ratio.mean() == pytest.approx(2.0, abs=0.02)
+    assert ratio.mean() == approx(2.0, abs=0.02)
     assert ratio.min() > 0.99 and ratio.max() < 3.01
 
 
@@ -100,7 +101,7 @@ def test_white_noise_consistency(ft):
     t = np.linspace(0, toas[-1] + DT, 100_001)
     s = residuals(t, src, [2.0], [-0.3])[0]
     integral = np.sum((s[1:] ** 2 + s[:-1] ** 2) / 2 * np.diff(t))
-    assert 2 / (2 * DT * sigma**2) * integral == pytest.approx(td, rel=2e-3)
+    assert 2 / (2 * DT * sigma**2) * integral == approx(td, rel=2e-3)
 
 
 @pytest.mark.parametrize("fkt, e", [(5.5, 0.0), (5.5, 0.3), (5.5, 0.7), (19.0, 0.5)])
@@ -116,7 +117,7 @@ def test_harmonic_snr_matches_time_domain(fkt, e, rng):
         n, _ = snr2_per_harmonic(src, pta)
         np.testing.assert_array_equal(n, np.arange(1, n_max(e) + 1))  # every emitted harmonic is in band
         td = np.sqrt(np.sum(residuals(toas, src, ra, dec) ** 2) / 1e-14)
-        assert snr(src, pta) == pytest.approx(td, rel=0.02)
+        assert snr(src, pta) == approx(td, rel=0.02)
 
 
 def test_harmonic_snr_is_not_time_domain_snr_below_one_cycle(rng):
@@ -150,7 +151,7 @@ def test_sky_averaged_snr_normalisation(rng):
     n = np.arange(1, 18)
     n = n[(n * fk * T30 >= 1) & (n * fk * T30 < pta.n_bins + 1)]
     expected = np.sum(T30 * mean_square_strain(1e-12, fk, e, n) / (12 * np.pi**2 * (n * fk) ** 2 * pta.white_psd[0]))
-    assert np.mean(vals) == pytest.approx(expected, rel=0.05)
+    assert np.mean(vals) == approx(expected, rel=0.05)
 
 
 def test_harmonic_set_rule():
@@ -173,8 +174,8 @@ def test_invariances_and_scaling(source, white_pta):
     base = snr(source, white_pta)
     assert base > 0
     for key, shift in (("psi", np.pi), ("gamma", np.pi), ("l0", 2 * np.pi)):
-        assert snr(dict(source, **{key: source[key] + shift}), white_pta) == pytest.approx(base, rel=1e-10)
-    assert snr(dict(source, zeta=3 * source["zeta"]), white_pta) == pytest.approx(3 * base, rel=1e-12)
+        assert snr(dict(source, **{key: source[key] + shift}), white_pta) == approx(base, rel=1e-10)
+    assert snr(dict(source, zeta=3 * source["zeta"]), white_pta) == approx(3 * base, rel=1e-12)
 
 
 def test_background_lowers_snr_and_must_match_the_array(source, white_pta):
@@ -205,7 +206,7 @@ def test_timing_fit_absorbs_harmonics_below_one_cycle(nft, surviving, rng):
         s = np.sin(2 * np.pi * nft * t + phase)
         resid = s - design @ np.linalg.lstsq(design, s, rcond=None)[0]
         fractions.append(np.sum(resid**2) / np.sum(s**2))
-    assert np.mean(fractions) == pytest.approx(surviving, abs=0.01)
+    assert np.mean(fractions) == approx(surviving, abs=0.01)
 
 
 def test_batch_equals_single_source_snr(rng):

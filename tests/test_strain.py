@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+from helpers import approx
 
 from eccpta.constants import MPC, MSUN, C, G
 from eccpta.signal import polarisation_harmonics, strain
@@ -34,7 +35,7 @@ def test_orientation_averaged_power(e, n):
     for c, w in zip(GL_NODES, GL_WEIGHTS):
         for g in GAMMAS:
             total += w / 2 * harmonic_mean_square(dict(src, inc=np.arccos(c), gamma=g), n) / GAMMAS.size
-    assert total == pytest.approx(mean_square_strain(1.0, src["fk"], e, n), rel=1e-10)
+    assert total == approx(mean_square_strain(1.0, src["fk"], e, n), rel=1e-10)
 
 
 def test_boxed_form_is_not_pointwise_exact():
@@ -43,8 +44,8 @@ def test_boxed_form_is_not_pointwise_exact():
     exact = np.mean([harmonic_mean_square(dict(src, gamma=g), 1) for g in GAMMAS])
     span = 10.0
     boxed = hc2_harmonic(1.0, src["fk"], 0.5, np.pi / 2, 1, span) / (1 * src["fk"] * span)
-    assert exact == pytest.approx(0.32735, rel=1e-4)
-    assert boxed == pytest.approx(0.22952, rel=1e-4)
+    assert exact == approx(0.32735, rel=1e-4)
+    assert boxed == approx(0.22952, rel=1e-4)
 
 
 @pytest.mark.parametrize("c, value", [(0.0, 2.0), (0.5, 5.125), (1.0, 16.0)])
@@ -53,8 +54,8 @@ def test_boxed_form_exact_when_circular(c, value):
     src = dict(zeta=1.0, fk=1 / (2 * np.pi), e=0.0, inc=np.arccos(c), psi=0.0, l0=0.0, gamma=0.0, ra=0.0, dec=0.0)
     exact = np.mean([harmonic_mean_square(dict(src, gamma=g), 2) for g in GAMMAS[:8]])
     boxed = hc2_harmonic(1.0, src["fk"], 0.0, src["inc"], 2, 1.0) / (2 * src["fk"])
-    assert exact == pytest.approx(value, rel=1e-10)
-    assert boxed == pytest.approx(value, rel=1e-10)
+    assert exact == approx(value, rel=1e-10)
+    assert boxed == approx(value, rel=1e-10)
 
 
 def test_correction_of_the_paper_circular_strain():
@@ -62,7 +63,7 @@ def test_correction_of_the_paper_circular_strain():
     zeta, fk, inc, span = 1e-12, 5e-9, 0.7, 3e8
     A, B = 1 + np.cos(inc) ** 2, -2 * np.cos(inc)
     literal = (A**2 + B**2) / 2 * zeta**2 * (2 * np.pi * fk / 2) ** (4 / 3) * g_ne(2, 0.0) / 1.0 * 2 * fk * span
-    assert hc2_harmonic(zeta, fk, 0.0, inc, 2, span) / literal == pytest.approx(4 * 2 ** (4 / 3), rel=1e-12)
+    assert hc2_harmonic(zeta, fk, 0.0, inc, 2, span) / literal == approx(4 * 2 ** (4 / 3), rel=1e-12)
 
 
 def test_circular_strain_matches_sky_averaged_amplitude():
@@ -71,8 +72,8 @@ def test_circular_strain_matches_sky_averaged_amplitude():
     zeta = (G * mc) ** (5 / 3) / (C**4 * dl)
     hs = np.sqrt(32 / 5) * (G * mc) ** (5 / 3) * (np.pi * 2 * fk) ** (2 / 3) / (C**4 * dl)
     avg = sum(w / 2 * hc2_harmonic(zeta, fk, 0.0, np.arccos(c), 2, span) for c, w in zip(GL_NODES, GL_WEIGHTS))
-    assert avg == pytest.approx(hs**2 * 2 * fk * span, rel=1e-12)
-    assert sum(w / 2 * 2 * orientation_factor(np.arccos(c)) for c, w in zip(GL_NODES, GL_WEIGHTS)) == pytest.approx(16 / 5, rel=1e-12)
+    assert avg == approx(hs**2 * 2 * fk * span, rel=1e-12)
+    assert sum(w / 2 * 2 * orientation_factor(np.arccos(c)) for c, w in zip(GL_NODES, GL_WEIGHTS)) == approx(16 / 5, rel=1e-12)
 
 
 @pytest.mark.parametrize("e", [0.0, 0.5, 0.8])
@@ -103,9 +104,9 @@ def test_threshold_amplitude_definitions():
     """I16b: Mc = 1e9 Msun, D_L = 100 Mpc, f_k = 5 nHz; definition ratios 1.5874 and 2.0079."""
     zeta = (G * 1e9 * MSUN) ** (5 / 3) / (C**4 * 100 * MPC)
     h = threshold_amplitude(zeta, 5e-9)
-    assert h == pytest.approx(1.738e-15, rel=1e-3)
-    assert threshold_amplitude(zeta, 5e-9, "zeta_pi_f2") / h == pytest.approx(1.5874, rel=1e-4)
-    assert threshold_amplitude(zeta, 5e-9, "h_s") / h == pytest.approx(2.0079, rel=1e-4)
+    assert h == approx(1.738e-15, rel=1e-3)
+    assert threshold_amplitude(zeta, 5e-9, "zeta_pi_f2") / h == approx(1.5874, rel=1e-4)
+    assert threshold_amplitude(zeta, 5e-9, "h_s") / h == approx(2.0079, rel=1e-4)
     with pytest.raises(ValueError, match="threshold definition"):
         threshold_amplitude(zeta, 5e-9, "literal")
     with pytest.raises(ValueError, match="fk must"):
