@@ -4,6 +4,7 @@ normalisation (I23)."""
 import numpy as np
 import pytest
 from helpers import approx
+from scipy.special import jv
 
 from eccpta.constants import DAY, MPC, MSUN, YR, C, G
 from eccpta.signal.background import (
@@ -92,6 +93,28 @@ def test_one_circular_source_in_one_bin():
     for mode in ("bin_centre", "variance_preserving"):
         assert bg.psd(f2, mode) / span == approx(hs**2 / (12 * np.pi**2 * f2**2), rel=1e-12)
     assert np.count_nonzero(bg.hc2) == 1 and harmonic_bin(f2, span) == 40
+
+
+def test_one_eccentric_source_in_every_bin():
+    """S_h of each bin holding one harmonic of one eccentric binary, from docs/equations.md §4, §5a and
+    §5c written out here: h_c,n^2 = 4 (A^2 + B^2)/2 zeta^2 (2 pi f_k)^(4/3) g(n, e) (2/n)^2 n f_k T,
+    S_h = h_c,n^2 / (12 pi^2 f^3) at the bin centre or at f_n (variance-preserving)."""
+    span, cad = 10 * YR, 14 * DAY
+    zeta, fk, e, inc = 2e-12, 3.5 / span, 0.6, 0.8  # harmonic n lands in bin floor(3.5 n): one per bin
+    bg = Background.from_binaries([zeta], [fk], [e], [inc], span, cad)
+    n = np.arange(1, n_max(e) + 1)
+    n = n[n * fk * span < n_bins(span, cad) + 1]
+    x = n * e
+    a_n = jv(n - 2, x) - 2 * jv(n, x) + jv(n + 2, x)
+    b_n = jv(n - 2, x) - 2 * e * jv(n - 1, x) + (2 / n) * jv(n, x) + 2 * e * jv(n + 1, x) - jv(n + 2, x)
+    g = n**4 / 32 * (b_n**2 + (1 - e**2) * a_n**2 + 4 / (3 * n**2) * jv(n, x) ** 2)
+    c = np.cos(inc)
+    hc2 = 4 * ((1 + c**2) ** 2 + 4 * c**2) / 2 * zeta**2 * (2 * np.pi * fk) ** (4 / 3) * g * (2 / n) ** 2 * n * fk * span
+    i = np.floor(n * fk * span).astype(int)
+    assert np.unique(i).size == n.size and np.count_nonzero(bg.hc2) == n.size
+    f_i = (i + 0.5) / span
+    np.testing.assert_allclose(bg.bin_psd("bin_centre")[i], hc2 / (12 * np.pi**2 * f_i**3), rtol=1e-12)
+    np.testing.assert_allclose(bg.bin_psd("variance_preserving")[i], hc2 / (12 * np.pi**2 * (n * fk) ** 3), rtol=1e-12)
 
 
 def test_psd_modes_and_range(rng):

@@ -9,7 +9,9 @@ from helpers import approx
 from eccpta.arrays.pta import PTA
 from eccpta.constants import DAY, YR
 from eccpta.fisher import PARAMETERS, covariance, fisher_errors, fisher_matrix
-from eccpta.signal.background import Background
+from eccpta.settings import CONVENTION_PRESETS
+from eccpta.signal.background import Background, n_bins
+from eccpta.signal.harmonics import n_max
 from eccpta.signal.waveform import residuals
 from eccpta.snr import snr
 
@@ -117,6 +119,86 @@ def test_matches_a_brute_force_time_domain_fisher(pta):
     assert worst < 0.01 and np.all(np.abs(ratio - 1) < 0.01)
     worst, ratio = _compare(dict(base, fk=6.2 / SPAN), pta)
     assert 0.01 < worst < 0.06 and np.all(np.abs(ratio - 1) < 0.05)
+
+
+def per_harmonic_fisher(src, pta, harmonics, noise, subtract_t0, n_nodes=400, rel_step=1e-6):
+    """Gamma = sum_n sum_k (2 / noise[k, n]) int_0^T d_i s_n d_j s_n dt, with s_n harmonic n alone of
+    eccentricity.signal.residuals (the series to n minus the series to n - 1), minus its value at t = 0
+    if ``subtract_t0``; derivatives by central differences in (phi, colatitude), Gauss-Legendre nodes."""
+    x, w = np.polynomial.legendre.leggauss(n_nodes)
+    t = np.concatenate([[0.0], 0.5 * pta.span * (x + 1)])
+    weight = 0.5 * pta.span * w
+
+    def s_n(p, n):
+        q = {k: v for k, v in p.items() if k not in ("phi", "theta")}
+        q.update(ra=p["phi"], dec=np.pi / 2 - p["theta"])
+        s = residuals(t, q, pta.psr_ra, pta.psr_dec, nmax=n)
+        if n > 1:
+            s = s - residuals(t, q, pta.psr_ra, pta.psr_dec, nmax=n - 1)
+        return s[:, 1:] - s[:, :1] if subtract_t0 else s[:, 1:]
+
+    base = {k: v for k, v in src.items() if k not in ("ra", "dec")}
+    base.update(phi=src["ra"], theta=np.pi / 2 - src["dec"])
+    gamma = np.zeros((9, 9))
+    for j, n in enumerate(harmonics):
+        derivs = []
+        for name in PARAMETERS:
+            h = rel_step * (abs(base[name]) if name in ("zeta", "fk", "e") else max(abs(base[name]), 1.0))
+            hi, lo = dict(base), dict(base)
+            hi[name] += h
+            lo[name] -= h
+            derivs.append((s_n(hi, n) - s_n(lo, n)) / (2 * h))
+        d = np.array(derivs)  # (9, n_psr, n_t)
+        gamma += np.einsum("ikt,jkt,t,k->ij", d, d, weight, 2 / noise[:, j])
+    return gamma
+
+
+def _normalised_difference(gamma, ref):
+    return np.max(np.abs(gamma - ref) / np.sqrt(np.outer(np.diag(ref), np.diag(ref))))
+
+
+def test_paper_preset_matches_a_per_harmonic_brute_force_fisher(pta):
+    """Paper preset (s(t0) offset subtracted per harmonic, the harmonic below 1/T counted, noise from
+    bin 0): fisher_matrix equals the per-harmonic brute force to 1e-7 of sqrt(Gamma_ii Gamma_jj)."""
+    src = dict(zeta=2e-10, fk=0.7 / SPAN, e=0.3, inc=1.0, psi=0.7, l0=1.9, gamma=2.4, ra=2.2, dec=0.4)
+    bg = Background.from_binaries([3e-11], [1.2 / SPAN], [0.5], [0.9], SPAN, CAD)
+    n = np.arange(1, n_max(src["e"]) + 1)
+    n = n[np.floor(n * src["fk"] * SPAN) <= n_bins(SPAN, CAD)]  # every emitted harmonic, bin 0 included
+    assert np.floor(src["fk"] * SPAN) == 0  # n = 1 lies below 1/T
+    noise = 2 * CAD * pta.sigma_w[:, None] ** 2 + bg.psd(n * src["fk"])[None, :]
+    ref = per_harmonic_fisher(src, pta, n, noise, subtract_t0=True)
+    gamma = fisher_matrix(src, pta, bg, **CONVENTION_PRESETS["paper"])[0]
+    assert _normalised_difference(gamma, ref) < 1e-7
+
+
+def test_red_noise_variance_preserving_and_aliased_harmonics_match_the_brute_force(rng):
+    """Corrected preset with red noise, a variance-preserving background and the harmonics above the
+    last bin counted (pulsar noise only there): fisher_matrix equals the per-harmonic brute force."""
+    cad = 200 * DAY  # N = 8 bins: harmonics n >= 4 of f_k T = 2.5 lie above them
+    n_psr = 6
+    red = np.where(np.arange(n_psr) % 2 == 0, -14.0, np.nan)
+    pta = PTA(rng.uniform(0, 2 * np.pi, n_psr), np.arcsin(rng.uniform(-1, 1, n_psr)), SPAN, cad, 1e-7,
+              red_log10_A=red, red_gamma=np.where(np.isfinite(red), 4.0, np.nan))
+    src = dict(zeta=2e-10, fk=2.5 / SPAN, e=0.3, inc=1.0, psi=0.7, l0=1.9, gamma=2.4, ra=2.2, dec=0.4)
+    bg = Background.from_binaries([3e-11, 5e-11], [1.3 / SPAN, 3.1 / SPAN], [0.5, 0.2], [0.9, 2.0], SPAN, cad)
+    n = np.arange(1, n_max(src["e"]) + 1)
+    n = n[n * src["fk"] * SPAN >= 1]
+    assert n.max() * src["fk"] * SPAN > n_bins(SPAN, cad) + 1
+    f = n * src["fk"]
+    white = 2 * cad * pta.sigma_w[:, None] ** 2
+    red_psd = np.where(np.isfinite(red)[:, None], 1e-28 / (12 * np.pi**2) * (f * YR) ** -4.0 * YR**3, 0.0)
+    noise = white + red_psd + bg.psd(f, "variance_preserving")[None, :]
+    ref = per_harmonic_fisher(src, pta, n, noise, subtract_t0=False)
+    gamma = fisher_matrix(src, pta, bg, background_psd="variance_preserving", harmonics_above_nyquist=True)[0]
+    assert _normalised_difference(gamma, ref) < 1e-7
+
+
+def test_fisher_without_a_harmonic_in_band_and_near_e_one(pta, loud):
+    """No harmonic in a bin: Gamma = 0; e + delta_e >= 1: the e derivative cannot be taken."""
+    gamma, names = fisher_matrix(dict(loud, fk=0.05 / SPAN, e=0.0), pta)
+    assert names == PARAMETERS and np.array_equal(gamma, np.zeros((9, 9)))
+    with pytest.raises(ValueError, match="no room for the e derivative"):
+        fisher_matrix(dict(loud, e=1 - 5e-6), pta)
 
 
 def test_sky_area_is_the_same_in_three_parametrisations(pta):

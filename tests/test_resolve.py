@@ -19,7 +19,7 @@ from eccpta.resolve.iterate import (
 )
 from eccpta.signal.amplitude import threshold_amplitude
 from eccpta.signal.background import Background
-from eccpta.signal.snr import SourceBatch, snr
+from eccpta.signal.snr import SourceBatch, snr, snr2_per_harmonic
 
 SPAN, CAD = 10 * YR, 14 * DAY
 
@@ -45,16 +45,49 @@ def background_of(pop):
     return Background.from_binaries(pop["zeta"], pop["fk"], pop["e"], pop["inc"], SPAN, CAD)
 
 
+PAPER_ALIASED = {"subtract_t0": True, "harmonics_below_band": True, "harmonics_above_nyquist": True}
+
+
 @pytest.mark.parametrize("seed", [1, 3, 7])
-def test_fast_form_equals_one_at_a_time(seed):
+@pytest.mark.parametrize("psd", ["bin_centre", "variance_preserving"])
+def test_fast_form_equals_one_at_a_time(seed, psd):
+    """The fast form resolves the set of the paper's procedure (Background.without and snr per source)."""
     rng = np.random.default_rng(seed)
     pop, pta = population(rng, 150), array(rng)
     bg = background_of(pop)
-    res = resolve_sources(pop, bg, pta, snr_threshold=5.0, h_threshold=1e-16)
-    reference = resolve_one_at_a_time(pop, bg, pta, snr_threshold=5.0, h_threshold=1e-16)
+    res = resolve_sources(pop, bg, pta, snr_threshold=5.0, h_threshold=1e-16, background_psd=psd)
+    reference = resolve_one_at_a_time(pop, bg, pta, snr_threshold=5.0, h_threshold=1e-16, background_psd=psd)
     assert len(reference) >= 3  # the subtraction matters in these populations
     assert sorted(res.index.tolist()) == reference
     assert np.all(res.snr > 5.0)
+
+
+def test_fast_form_equals_one_at_a_time_with_every_switch_on():
+    """The same with the offset, the harmonics below 1/T and those above the last bin counted."""
+    rng = np.random.default_rng(3)
+    pop, pta = population(rng, 150), array(rng)
+    bg = background_of(pop)
+    batch = SourceBatch(pop, pta, **PAPER_ALIASED)
+    assert np.any(batch.bins > bg.n_bins) and np.any(batch.bins == 0)
+    res = resolve_sources(pop, bg, pta, snr_threshold=5.0, h_threshold=1e-16, **PAPER_ALIASED)
+    reference = resolve_one_at_a_time(pop, bg, pta, snr_threshold=5.0, h_threshold=1e-16, **PAPER_ALIASED)
+    assert len(reference) >= 3 and sorted(res.index.tolist()) == reference
+
+
+@pytest.mark.parametrize("psd", ["bin_centre", "variance_preserving"])
+def test_final_snr_is_against_the_background_without_every_resolved_source(psd):
+    """Each reported SNR is snr() against the full background minus all resolved sources (itself
+    included once), and the returned background is that background."""
+    rng = np.random.default_rng(1)
+    pop, pta = population(rng, 150), array(rng)
+    bg = background_of(pop)
+    res = resolve_sources(pop, bg, pta, snr_threshold=5.0, h_threshold=1e-16, background_psd=psd)
+    done = pop.iloc[res.index]
+    final = bg.without(done["zeta"], done["fk"], done["e"], done["inc"])
+    assert res.index.size >= 3
+    np.testing.assert_allclose(res.background.bin_psd(psd), final.bin_psd(psd), rtol=1e-9, atol=0)
+    expect = [snr(row.to_dict(), pta, final, background_psd=psd) for _, row in done.iterrows()]
+    np.testing.assert_allclose(res.snr, expect, rtol=1e-9)
 
 
 def test_subtraction_resolves_more_than_a_single_pass(rng):
@@ -128,7 +161,11 @@ def test_one_loud_binary_is_exactly_what_resolves(rng):
     assert res.index.tolist() == [300]
     table = resolved_table(both, res)
     assert len(table) == 1 and table["f2"].iloc[0] == 2 * both["fk"].iloc[300]
-    np.testing.assert_allclose(res.snr2[0].sum(), table["snr"].iloc[0] ** 2)
+    others = background_of(pop)  # the final background: every binary but the resolved one
+    expect = snr2_per_harmonic(both.iloc[300].to_dict(), pta, others)
+    np.testing.assert_array_equal(res.harmonics[0], expect[0])
+    np.testing.assert_allclose(res.snr2[0], expect[1], rtol=1e-9)
+    assert table["snr"].iloc[0] == approx(np.sqrt(expect[1].sum()), rel=1e-9)
 
 
 def test_threshold_cut_and_validation(rng):
