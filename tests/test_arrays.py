@@ -80,8 +80,10 @@ def test_mpta_noise_is_averaged_over_the_toas_of_an_epoch():
     tres = table["tres_us_par"].to_numpy() * 1e-6
     n = toas_per_epoch(table)
     ok = table["ntoa_par"].notna().to_numpy()
-    np.testing.assert_allclose(n[ok], table["ntoa_par"][ok] / (table["span_yr"][ok] * 365.25 / 14))
-    assert np.median(n) == approx(13.28, abs=0.01) and n[~ok] == approx(np.median(n[ok]))
+    rate = (table["ntoa_par"] / (table["span_yr"] * 365.25 / 14)).to_numpy()
+    np.testing.assert_allclose(n[ok], rate[ok])
+    assert n[~ok] == approx(np.median(rate[ok]))
+    assert np.median(n) == approx(13.3, abs=0.05)  # docs/equations.md §7: median 13.3 TOAs per epoch
     pta = mpta()
     span_s = table["span_yr"].to_numpy()[ok] * YR
     np.testing.assert_allclose(pta.white_psd[ok], 2 * tres[ok] ** 2 * span_s / table["ntoa_par"][ok], rtol=1e-12)
@@ -92,9 +94,16 @@ def test_mpta_noise_is_averaged_over_the_toas_of_an_epoch():
     ec = mpta(white_noise="efac_equad_ecorr").sigma_w
     wn = mpta(white_noise="efac_equad").sigma_w
     np.testing.assert_allclose(ec**2, wn**2 + np.where(np.isfinite(ecorr), ecorr**2, 0.0), rtol=1e-12)
-    # pulsars below 1 us (docs/arrays.md; Miles et al. 2023 report 67 of 78 from the frequency-averaged data)
-    below = {opt: int((s < 1e-6).sum()) for opt, s in (("per_toa", tres), ("epoch", pta.sigma_w), ("epoch_ecorr", ec))}
-    assert below == {"per_toa": 20, "epoch": 70, "epoch_ecorr": 48}
+    # sigma_w from the table's columns; below 1 us Miles et al. 2023 report 67 of 78 pulsars (frequency-averaged
+    # data, docs/arrays.md): more than our per-TOA rms, fewer than our epoch averages
+    efac, equad = table["wn_efac_mptagw"].to_numpy(), 10.0 ** table["wn_log10_tnequad_mptagw"].to_numpy()
+    var_toa = np.where(np.isfinite(efac) & np.isfinite(equad), (efac * tres) ** 2 + equad**2, tres**2)
+    rate = np.where(ok, rate, np.median(rate[ok]))
+    expected = {"per_toa": tres, "epoch": tres / np.sqrt(rate),
+                "epoch_ecorr": np.sqrt(var_toa / rate + np.where(np.isfinite(ecorr), ecorr**2, 0.0))}
+    for name, sigma in (("per_toa", mpta(epoch_average=False).sigma_w), ("epoch", pta.sigma_w), ("epoch_ecorr", ec)):
+        np.testing.assert_allclose(sigma, expected[name], rtol=1e-12)
+    assert (pta.sigma_w < 1e-6).sum() > 67 > (tres < 1e-6).sum()
 
 
 def test_mpta_has_no_invented_red_noise():

@@ -229,8 +229,8 @@ def test_errors_scale_with_snr(loud, pta):
 
 def test_conditional_errors(loud, pta):
     """Holding parameters known never raises an error; with all eight others known the error of
-    zeta is zeta / SNR (1 / sqrt(Gamma_zz)); the reported conditional errors are those of
-    :func:`covariance` with ``known``; for a circular source gamma is already fixed."""
+    zeta is zeta / SNR (1 / sqrt(Gamma_zz)); the reported conditional errors are the inverse of Gamma
+    without the known parameter's row and column; for a circular source gamma is already fixed."""
     src = dict(loud, e=0.1, inc=0.4)
     res = fisher_errors(src, pta)
     assert 0 < res["d_zeta_rel_inc_known"] < res["d_zeta_rel"]
@@ -239,8 +239,13 @@ def test_conditional_errors(loud, pta):
     cov, _, _ = covariance(gamma, src, known=[p for p in PARAMETERS if p != "zeta"])
     assert np.sqrt(cov[0, 0]) / src["zeta"] == approx(1 / res["snr"], rel=1e-9)
     assert np.isnan(cov[1:, 1:]).all()
-    cov, _, _ = covariance(gamma, src, known=["gamma"])
-    assert res["d_l0_gamma_known"] == approx(np.sqrt(cov[5, 5]), rel=1e-12)
+    for key, name, known in (("d_l0_gamma_known", "l0", "gamma"), ("d_zeta_rel_inc_known", "zeta", "inc")):
+        keep = [k for k, p in enumerate(PARAMETERS) if p != known]
+        sub = gamma[np.ix_(keep, keep)]
+        d = np.sqrt(np.diag(sub))
+        cov = np.linalg.inv(sub / np.outer(d, d)) / np.outer(d, d)
+        i = keep.index(PARAMETERS.index(name))
+        assert res[key] == approx(np.sqrt(cov[i, i]) / (src["zeta"] if name == "zeta" else 1.0), rel=1e-9)
     circular = fisher_errors(dict(src, e=0.0), pta)
     assert circular["d_l0_gamma_known"] == approx(circular["d_l0"], rel=1e-12)
 

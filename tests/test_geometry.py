@@ -25,15 +25,19 @@ def test_basis_is_orthonormal(rng):
 
 
 def test_printed_u_is_not_orthogonal():
-    """I5: the paper's printed u_x (-sin psi cos theta) breaks orthonormality by O(1)."""
-    worst = 0.0
+    """I5: with the paper's printed u_x (-sin psi cos(lat) where -sin psi sin(phi) belongs) u differs from
+    polarisation_basis's u in x only, by sin psi (sin phi - cos lat), so u.n = that times n_x, O(0.3)."""
+    phi = 0.7
+    dots, expected = [], []
     for lat in np.linspace(-1.5, 1.5, 31):
         for psi in np.linspace(0, np.pi, 31):
-            n, u, v = paper_latitude_vectors(lat, 0.7, psi)
-            u[0] = np.cos(psi) * np.sin(lat) * np.cos(0.7) - np.sin(psi) * np.cos(lat)
-            basis = np.array([n, u, v])
-            worst = max(worst, np.abs(basis @ basis.T - np.eye(3)).max())
-    assert worst > 0.5
+            n, u, _ = polarisation_basis(phi, lat, psi)
+            printed = u.copy()
+            printed[0] = np.cos(psi) * np.sin(lat) * np.cos(phi) - np.sin(psi) * np.cos(lat)
+            dots.append(printed @ n)
+            expected.append(np.sin(psi) * (np.sin(phi) - np.cos(lat)) * np.cos(lat) * np.cos(phi))
+    np.testing.assert_allclose(dots, expected, rtol=0, atol=1e-12)
+    assert np.max(np.abs(dots)) > 0.25
 
 
 def test_colatitude_vectors_equal_corrected_paper_vectors(rng):

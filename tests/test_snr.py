@@ -93,7 +93,7 @@ def test_harmonic_orthogonality(fkt, bound):
 
 @pytest.mark.parametrize("ft", [3.0, 7.3, 20.0])
 def test_white_noise_consistency(ft):
-    """I20: (2/S_w) int s^2 dt = sum_i s(t_i)^2 / sigma^2 for S_w = 2 dt sigma^2 (30 yr, 14 d)."""
+    """I20: (2/S_w) int s^2 dt = sum_i s(t_i)^2 / sigma^2 with S_w = PTA.white_psd (30 yr, 14 d)."""
     src = dict(zeta=1e-12, fk=ft / T30 / 2, e=0.0, inc=0.5, psi=0.2, l0=0.3, gamma=0.9, ra=1.0, dec=0.1)
     sigma = 1e-7
     toas = np.arange(int(T30 / DT)) * DT
@@ -101,7 +101,7 @@ def test_white_noise_consistency(ft):
     t = np.linspace(0, toas[-1] + DT, 100_001)
     s = residuals(t, src, [2.0], [-0.3])[0]
     integral = np.sum((s[1:] ** 2 + s[:-1] ** 2) / 2 * np.diff(t))
-    assert 2 / (2 * DT * sigma**2) * integral == approx(td, rel=2e-3)
+    assert 2 / PTA([2.0], [-0.3], T30, DT, sigma).white_psd[0] * integral == approx(td, rel=2e-3)
 
 
 @pytest.mark.parametrize("fkt, e", [(5.5, 0.0), (5.5, 0.3), (5.5, 0.7), (19.0, 0.5)])
@@ -123,7 +123,8 @@ def test_harmonic_snr_matches_time_domain(fkt, e, rng):
 def test_harmonic_snr_is_not_time_domain_snr_below_one_cycle(rng):
     """For f_k T < 1 the harmonics are not orthogonal over the span: the harmonic sum (with the
     harmonics below 1/T switched on) misestimates the time-domain SNR by up to ~20%, in either
-    direction (docs/equations.md §6, caveat i); by default those harmonics do not count at all."""
+    direction (docs/equations.md §6, caveat i), never by a factor; by default those harmonics do not
+    count at all."""
     ra, dec = rng.uniform(0, 2 * np.pi, 20), np.arcsin(rng.uniform(-1, 1, 20))
     pta = PTA(ra, dec, T30, DT, 1e-7)
     toas = np.arange(int(np.floor(T30 / DT))) * DT
@@ -135,7 +136,7 @@ def test_harmonic_snr_is_not_time_domain_snr_below_one_cycle(rng):
         td = np.sqrt(np.sum(residuals(toas, src, ra, dec) ** 2) / 1e-14)
         devs.append(snr(src, pta, harmonics_below_band=True) / td - 1)
         assert snr(src, pta) < snr(src, pta, harmonics_below_band=True)
-    assert np.max(np.abs(devs)) > 0.05
+    assert min(devs) < -0.05 and max(devs) > 0.05 and np.max(np.abs(devs)) < 0.3
 
 
 def test_sky_averaged_snr_normalisation(rng):
@@ -195,18 +196,27 @@ def test_offset_switch_raises_snr(source, white_pta):
     assert snr(src, white_pta, subtract_t0=True) > snr(src, white_pta)
 
 
-@pytest.mark.parametrize("nft, surviving", [(0.5, 0.008), (1.0, 0.234), (2.0, 0.895), (5.0, 0.987)])
-def test_timing_fit_absorbs_harmonics_below_one_cycle(nft, surviving, rng):
-    """I21: fraction of int s_n^2 left after a least-squares quadratic (1, t, t^2) fit,
-    averaged over phase: why harmonics with n f_k T < 1 are excluded by default."""
-    t = np.linspace(0, 1, 4001)
-    design = np.vander(t, 3)
-    fractions = []
-    for phase in rng.uniform(0, 2 * np.pi, 400):
-        s = np.sin(2 * np.pi * nft * t + phase)
-        resid = s - design @ np.linalg.lstsq(design, s, rcond=None)[0]
-        fractions.append(np.sum(resid**2) / np.sum(s**2))
-    assert np.mean(fractions) == approx(surviving, abs=0.01)
+@pytest.mark.parametrize("nft", [0.5, 1.0, 2.0, 5.0])
+def test_timing_fit_absorbs_harmonics_below_one_cycle(nft, rng):
+    """I21: a least-squares quadratic (1, t, t^2) timing fit leaves of a circular source's residual
+    (f_2 T = nft) the SNR^2 of the harmonic sum times 1 - sum_k c_k^2 / int s^2, c_k its projections on
+    the first three Legendre polynomials (Gauss-Legendre); below one cycle that is ~1 %, which is why
+    such harmonics do not count by default."""
+    pta = _one_pulsar(T30)
+    toas = np.arange(int(T30 / DT)) * DT
+    design = np.vander(toas / T30, 3)
+    x, w = np.polynomial.legendre.leggauss(64)
+    legendre = np.array([np.sqrt(2 * k + 1) * np.polynomial.legendre.Legendre.basis(k)(x) for k in range(3)])
+    for _ in range(3):
+        src = dict(zeta=1e-12, fk=nft / (2 * T30), e=0.0, inc=rng.uniform(0, np.pi), psi=rng.uniform(0, np.pi),
+                   l0=rng.uniform(0, 2 * np.pi), gamma=rng.uniform(0, 2 * np.pi), ra=rng.uniform(0, 2 * np.pi), dec=0.2)
+        s = residuals(toas, src, pta.psr_ra, pta.psr_dec)[0]
+        post_fit = np.sum((s - design @ np.linalg.lstsq(design, s, rcond=None)[0]) ** 2) / pta.sigma_w[0] ** 2
+        s_gl = residuals(T30 * (x + 1) / 2, src, pta.psr_ra, pta.psr_dec)[0]
+        fraction = 1 - np.sum((legendre @ (w / 2 * s_gl)) ** 2) / np.sum(w / 2 * s_gl**2)
+        assert post_fit == approx(snr(src, pta, harmonics_below_band=True) ** 2 * fraction, rel=0.03)
+        assert (snr(src, pta) > 0) == (nft >= 1)
+        assert fraction < 0.02 if nft < 1 else fraction > 0.05
 
 
 def test_batch_equals_single_source_snr(rng):

@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 from helpers import approx
+from scipy.special import jv
 
 from eccpta.constants import MPC, MSUN, C, G
 from eccpta.signal import polarisation_harmonics, strain
@@ -39,13 +40,20 @@ def test_orientation_averaged_power(e, n):
 
 
 def test_boxed_form_is_not_pointwise_exact():
-    """I13b: edge-on, e = 0.5, n = 1, gamma-averaged: exact 0.32735 vs boxed form 0.22952."""
-    src = dict(zeta=1.0, fk=1 / (2 * np.pi), e=0.5, inc=np.pi / 2, psi=0.0, l0=0.0, gamma=0.0, ra=0.0, dec=0.0)
+    """I13b: edge-on (c = 0, h_x = 0), zeta = omega = 1, gamma-averaged <h_+,n^2> = (B_n^2 + (1-e^2) A_n^2)
+    n^2/4 + 2 J_n^2 (docs/equations.md §1: the cos 2 gamma cross terms average out), 0.32735 at e = 0.5,
+    n = 1; the boxed form gives 4 (1/2) g(1, e) (2/1)^2 = 8 g(1, e) = 0.22952."""
+    e = 0.5
+    src = dict(zeta=1.0, fk=1 / (2 * np.pi), e=e, inc=np.pi / 2, psi=0.0, l0=0.0, gamma=0.0, ra=0.0, dec=0.0)
     exact = np.mean([harmonic_mean_square(dict(src, gamma=g), 1) for g in GAMMAS])
     span = 10.0
-    boxed = hc2_harmonic(1.0, src["fk"], 0.5, np.pi / 2, 1, span) / (1 * src["fk"] * span)
-    assert exact == approx(0.32735, rel=1e-4)
-    assert boxed == approx(0.22952, rel=1e-4)
+    boxed = hc2_harmonic(1.0, src["fk"], e, np.pi / 2, 1, span) / (1 * src["fk"] * span)
+    j = {k: jv(k, e) for k in (-1, 0, 1, 2, 3)}
+    a1 = j[-1] - 2 * j[1] + j[3]
+    b1 = j[-1] - 2 * e * j[0] + 2 * j[1] + 2 * e * j[2] - j[3]
+    assert exact == approx((b1**2 + (1 - e**2) * a1**2) / 4 + 2 * j[1] ** 2, rel=1e-12)
+    assert boxed == approx(8 * (b1**2 + (1 - e**2) * a1**2 + 4 / 3 * j[1] ** 2) / 32, rel=1e-12)
+    assert exact == approx(0.32735, rel=1e-4) and boxed == approx(0.22952, rel=1e-4)
 
 
 @pytest.mark.parametrize("c, value", [(0.0, 2.0), (0.5, 5.125), (1.0, 16.0)])
@@ -101,12 +109,14 @@ def test_residual_power_matches_strain(e, rng):
 
 
 def test_threshold_amplitude_definitions():
-    """I16b: Mc = 1e9 Msun, D_L = 100 Mpc, f_k = 5 nHz; definition ratios 1.5874 and 2.0079."""
+    """I16b (docs/equations.md §5d): Mc = 1e9 Msun, D_L = 100 Mpc, f_k = 5 nHz: h = 2 zeta (pi f_k)^(2/3);
+    the other definitions are 2^(2/3) = 1.5874 and sqrt(32/5) 2^(2/3) / 2 = 2.0079 times larger."""
     zeta = (G * 1e9 * MSUN) ** (5 / 3) / (C**4 * 100 * MPC)
     h = threshold_amplitude(zeta, 5e-9)
+    assert h == approx(2 * zeta * (np.pi * 5e-9) ** (2 / 3), rel=1e-12)
     assert h == approx(1.738e-15, rel=1e-3)
-    assert threshold_amplitude(zeta, 5e-9, "zeta_pi_f2") / h == approx(1.5874, rel=1e-4)
-    assert threshold_amplitude(zeta, 5e-9, "h_s") / h == approx(2.0079, rel=1e-4)
+    assert threshold_amplitude(zeta, 5e-9, "zeta_pi_f2") / h == approx(2 ** (2 / 3), rel=1e-12)
+    assert threshold_amplitude(zeta, 5e-9, "h_s") / h == approx(np.sqrt(32 / 5) * 2 ** (2 / 3) / 2, rel=1e-12)
     with pytest.raises(ValueError, match="threshold definition"):
         threshold_amplitude(zeta, 5e-9, "literal")
     with pytest.raises(ValueError, match="fk must"):
