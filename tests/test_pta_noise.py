@@ -47,6 +47,22 @@ def test_red_noise_yr3_factor_present():
     assert psd == approx(1e-28 / (12 * np.pi**2) * YR**3, rel=1e-13)
 
 
+def test_dm_noise_adds_its_power_law():
+    """DM noise at the reference frequency is the same power law, added to white and red noise
+    (docs/equations.md §7): S = S_w + A_red^2/(12 pi^2) (f/f_yr)^-g_red yr^3 + the same for DM."""
+    f = np.geomspace(1e-9, 1e-7, 5)
+    pta = _pta(red_log10_A=[-14.0, np.nan, np.nan], red_gamma=[4.0, np.nan, np.nan],
+               dm_log10_A=[-13.5, -13.0, np.nan], dm_gamma=[2.0, 3.0, np.nan])
+
+    def law(log10_a, gamma):
+        return 10 ** (2 * log10_a) / (12 * np.pi**2) * (f * YR) ** -gamma * YR**3
+
+    total = pta.noise_psd(f)
+    np.testing.assert_allclose(total[0], pta.white_psd[0] + law(-14.0, 4.0) + law(-13.5, 2.0), rtol=1e-13)
+    np.testing.assert_allclose(total[1], pta.white_psd[1] + law(-13.0, 3.0), rtol=1e-13)
+    np.testing.assert_allclose(total[2], pta.white_psd[2], rtol=0)
+
+
 def test_noise_psd_rejects_bad_frequencies():
     with pytest.raises(ValueError, match="f > 0"):
         _pta().noise_psd([0.0, 1e-8])

@@ -4,7 +4,7 @@ import numpy as np
 import pandas as pd
 from helpers import approx
 
-from eccpta.report.comparison import PAPER_CLAIMS, comparison_markdown, comparison_table
+from eccpta.report.comparison import PAPER_CLAIMS, _e0_cause, comparison_markdown, comparison_table
 from eccpta.report.headline import headline_table, nres_rows, source_rows
 
 T = {"mpta": 10.0, "ska": 30.0, "ska_white": 30.0}
@@ -128,3 +128,26 @@ def test_conditional_fisher_errors_and_white_noise_f2_enter_the_causes():
     cause = table.loc["f2_ska", "cause"]
     assert f"white noise only (same populations) gives median log10 f_2 {np.log10(0.1):.3g}" in cause
     assert f"against {ska:.3g} with red noise" in cause
+
+
+def _decomposition(populations):
+    """e0_decomposition rows: the paper preset's SKA and the candidates in two log10 f_k bins."""
+    rows = []
+    for array, conventions, means in (("ska", "paper", {0.0: (3.0, 5.0), 0.9: (5.0, 4.0)}),
+                                      ("candidates", "", {0.0: (100.0, 50.0), 0.9: (110.0, 55.5)})):
+        for e0, values in means.items():
+            for b, v in zip(("log10 f_k/Hz -8.5", "log10 f_k/Hz -8"), values):
+                rows.append({"binning": "fk", "conventions": conventions, "populations": populations, "array": array,
+                             "e0": e0, "bin": b, "mean_per_population": v})
+    rows.append(dict(rows[0], binning="mc", mean_per_population=99.0))  # another binning: ignored
+    return pd.DataFrame(rows)
+
+
+def test_e0_cause_states_the_change_per_frequency_bin():
+    """The change from e0 = 0 to 0.9 of the mean per population, per f_k bin, resolved then candidates."""
+    expected = ("e0 trend: from e0 = 0 to 0.9 the mean number per population changes by log10 f_k bin "
+                "(e0_decomposition.csv): resolved -8.5: +2, -8: -1; candidates -8.5: +10, -8: +5.5")
+    for populations in ("all", "subsample"):
+        assert _e0_cause(_decomposition(populations), "paper", "ska") == expected
+    no_high_e0 = _decomposition("all")
+    assert _e0_cause(no_high_e0[no_high_e0["e0"] == 0.0], "paper", "ska") == ""

@@ -8,6 +8,7 @@ from helpers import SMALL, approx, small_study, synthetic_density
 
 from eccpta.arrays.msp_population import build_pool
 from eccpta.arrays.pta import array_from_config
+from eccpta.paper import NRES
 from eccpta.population.distribution import model_tracks, population_seed
 from eccpta.population.draws import draw_chunk
 from eccpta.population.store import DrawsFile
@@ -19,7 +20,7 @@ from eccpta.resolve.studies import (
     threshold_study,
     threshold_summary,
 )
-from eccpta.resolve.study import resolve_in_array
+from eccpta.resolve.study import nres_summary, preset_table, resolve_in_array
 
 H_THRESHOLDS = [1e-16, 1.5e-17, 3e-17, 6e-17]
 
@@ -131,3 +132,37 @@ def test_e0_decomposition_counts_candidates_and_resolved_per_bin(draws_files, po
             row = got[(got["populations"] == sets[0]) & (got["array"] == array) & (got["e0"] == e0)]
             n_pop = row["n_populations"].iloc[0]
             assert row["mean_per_population"].sum() == approx(len(grp) / n_pop)
+
+
+def _nres(draws, values):
+    """nres.csv rows: the same N_res values in each (array, e0), one per draw."""
+    return pd.DataFrame([{"array": a, "e0": e0, "draw": d, "n_res": v}
+                         for a in ("mpta", "ska") for e0 in (0.0, 0.9) for d, v in zip(draws, values)])
+
+
+def test_nres_summary_gives_quantiles_and_the_papers_values():
+    """Median, 16/84 percentiles (linear interpolation: position 0.16 (n - 1) of the sorted values)
+    and mean per (array, e0), beside eccpta.paper.NRES; NaN where the paper gives none."""
+    values = [1.0, 2.0, 3.0, 4.0, 10.0]
+    nres = pd.concat([_nres(range(5), values), pd.DataFrame([{"array": "ska", "e0": 0.5, "draw": 0, "n_res": 7}])])
+    summary = nres_summary(nres).set_index(["array", "e0"])
+    row = summary.loc[("ska", 0.9)]
+    assert (row["n_populations"], row["median"], row["mean"]) == (5, 3.0, 4.0)
+    assert row["p16"] == approx(1 + 0.64 * (2 - 1), rel=1e-12) and row["p84"] == approx(4 + 0.36 * (10 - 4), rel=1e-12)
+    assert tuple(row[["paper_median", "paper_p16", "paper_p84"]]) == NRES[("ska", 0.9)]
+    assert np.isnan(summary.loc[("ska", 0.5), "paper_median"]) and summary.loc[("ska", 0.5), "median"] == 7
+    assert list(summary.index) == [("mpta", 0.0), ("mpta", 0.9), ("ska", 0.0), ("ska", 0.5), ("ska", 0.9)]
+
+
+def test_preset_table_compares_the_presets_on_the_subsample():
+    """A preset resolved on all draws gets rows for all and for the subsample; one resolved on the
+    subsample only, subsample rows; sem = std (ddof 1) / sqrt(n)."""
+    table = preset_table({"paper": _nres(range(4), [2.0, 4.0, 6.0, 9.0]), "corrected": _nres([0, 1], [1.0, 3.0])},
+                         subsample_draws=[0, 1])
+    keys = table[["conventions", "populations"]].drop_duplicates().apply(tuple, axis=1).tolist()
+    assert keys == [("paper", "all"), ("paper", "subsample"), ("corrected", "subsample")]
+    rows = table.set_index(["conventions", "populations", "array", "e0"])
+    assert rows.loc[("paper", "all", "ska", 0.0), "mean"] == 5.25
+    assert rows.loc[("paper", "all", "ska", 0.0), "sem"] == approx(np.std([2, 4, 6, 9], ddof=1) / 2, rel=1e-12)
+    assert rows.loc[("paper", "subsample", "mpta", 0.9), "median"] == 3.0
+    assert rows.loc[("corrected", "subsample", "ska", 0.9), "sem"] == approx(np.std([1, 3], ddof=1) / np.sqrt(2), rel=1e-12)
