@@ -9,6 +9,7 @@ from scipy.special import jv
 from eccpta.constants import DAY, MPC, MSUN, YR, C, G
 from eccpta.signal.background import (
     Background,
+    GTable,
     harmonic_bin,
     harmonic_contributions,
     n_bins,
@@ -133,6 +134,23 @@ def test_psd_modes_and_range(rng):
     assert np.all(ratio[live] >= ((i + 0.5) / (i + 1)) ** 3 * (1 - 1e-12))
     with pytest.raises(ValueError, match="background_psd"):
         bg.bin_psd("median")
+
+
+def test_removing_what_is_not_there_leaves_zero():
+    """Background.without clips at 0: removing a binary from an empty background leaves no power."""
+    got = Background.empty(10 * YR, 14 * DAY).without([1e-12], [4e-9], [0.3], [0.5])
+    assert np.all(got.hc2 == 0) and np.all(got.sh_vp == 0)
+
+
+def test_g_table_checks_its_range():
+    """e outside [0, e_max], n outside [1, n_cols] and e_max outside (0, 1) are rejected."""
+    table = GTable(e_max=0.5, du=0.05)
+    with pytest.raises(ValueError, match=r"e must lie in \[0, e_max=0.5\]"):
+        table(2, 0.6)
+    with pytest.raises(ValueError, match=f"n must lie in \\[1, {table.n_cols}\\]"):
+        table(table.n_cols + 1, 0.1)
+    with pytest.raises(ValueError, match="e_max must lie in"):
+        GTable(e_max=0.0)
 
 
 def test_background_validation():

@@ -9,6 +9,7 @@ from helpers import approx
 from eccpta.arrays.pta import PTA
 from eccpta.constants import DAY, YR
 from eccpta.fisher import PARAMETERS, covariance, fisher_errors, fisher_matrix
+from eccpta.fisher.matrix import derivative_step
 from eccpta.settings import CONVENTION_PRESETS
 from eccpta.signal.background import Background, n_bins
 from eccpta.signal.harmonics import n_max
@@ -53,6 +54,14 @@ def test_circular_frequency_error(pta):
         sigma_f = np.sqrt(np.linalg.inv(sub)[0, 0])
         expected = np.sqrt(3) / (2 * np.pi * SPAN * snr(src, pta))
         assert sigma_f == approx(expected, rel=0.01)
+
+
+def test_derivative_steps():
+    """docs/equations.md §9: zeta, f_k relative; e relative to max(e, 1e-2); angles max(|lambda|, 1) rad."""
+    assert derivative_step("zeta", 3e-10) == approx(3e-15, rel=1e-12)
+    assert derivative_step("fk", -4e-8) == approx(4e-13, rel=1e-12)
+    assert derivative_step("e", 0.4) == approx(4e-6, rel=1e-12) and derivative_step("e", 0.0) == approx(1e-7, rel=1e-12)
+    assert derivative_step("psi", 0.3) == 1e-5 and derivative_step("theta", -2.5, rel_step=1e-3) == approx(2.5e-3, rel=1e-12)
 
 
 def test_diagonal_is_stable_against_the_step(loud, pta):
@@ -197,8 +206,44 @@ def test_fisher_without_a_harmonic_in_band_and_near_e_one(pta, loud):
     """No harmonic in a bin: Gamma = 0; e + delta_e >= 1: the e derivative cannot be taken."""
     gamma, names = fisher_matrix(dict(loud, fk=0.05 / SPAN, e=0.0), pta)
     assert names == PARAMETERS and np.array_equal(gamma, np.zeros((9, 9)))
-    with pytest.raises(ValueError, match="no room for the e derivative"):
-        fisher_matrix(dict(loud, e=1 - 5e-6), pta)
+    for e, rel_step in ((1 - 5e-6, 1e-5), (0.95, 0.1)):
+        with pytest.raises(ValueError, match="no room for the e derivative"):
+            fisher_matrix(dict(loud, e=e), pta, rel_step=rel_step)
+
+
+def _correlated(pair, rho):
+    """A 9 x 9 Fisher matrix: unit diagonal, the two parameters of ``pair`` correlated by rho."""
+    gamma = np.eye(9)
+    i, j = (PARAMETERS.index(p) for p in pair)
+    gamma[i, j] = gamma[j, i] = rho
+    return gamma
+
+
+def test_covariance_finds_the_degeneracies_from_the_matrix():
+    """Away from e = 0 and face-on, a correlation > 1 - 1e-6 with cond > 1e10 flags the degeneracy
+    and fixes gamma; an unmeasured parameter (zero diagonal) is dropped and named; shape (9, 9)."""
+    generic = {"e": 0.5, "inc": 1.0}
+    for pair, flag in ((("l0", "gamma"), "e_degenerate"), (("psi", "gamma"), "face_on")):
+        cov, cond, flags = covariance(_correlated(pair, 1 - 1e-12), generic)
+        assert cov.shape == (9, 9) and cond > 1e10 and any(f.startswith(flag) for f in flags)
+        assert np.isnan(cov[PARAMETERS.index("gamma")]).all()
+        np.testing.assert_allclose(np.diag(cov)[[0, 1, 2]], 1.0, rtol=1e-12)
+    gamma = _correlated(("l0", "gamma"), 1 - 1e-12)
+    gamma[4, 4] = 0.0  # psi unmeasured
+    cov, cond, flags = covariance(gamma, generic)
+    assert flags[0] == "unmeasured:psi" and cond == np.inf and np.isnan(cov[4, 4])
+    assert flags[1].startswith("e_degenerate") and len(flags) == 2
+    with pytest.raises(ValueError, match="must be finite with a non-negative diagonal"):
+        covariance(np.full((9, 9), np.nan), generic)
+
+
+def test_circular_face_on_flags_name_what_was_fixed(loud, pta):
+    res = fisher_errors(dict(loud, e=0.0, inc=0.0), pta)
+    assert res["flags"].split(";") == [
+        "unmeasured:inc", "e_degenerate: gamma fixed, d_l0 is the error on l0 + gamma",
+        "face_on: gamma fixed, d_psi is the error on psi + gamma",
+        "circular_face_on: psi fixed too, d_l0 is the error on l0 + gamma + psi"]
+    assert np.isnan(res["d_psi"]) and np.isfinite(res["d_l0"]) and res["cond"] == np.inf
 
 
 def test_sky_area_is_the_same_in_three_parametrisations(pta):

@@ -9,17 +9,19 @@ from helpers import approx
 from eccpta.arrays.pta import PTA
 from eccpta.constants import DAY, YR
 from eccpta.resolve.iterate import (
+    _floor_background,
     _own_contributions,
     _pair_levels,
     floor_snr2,
     resolve_one_at_a_time,
     resolve_sources,
     resolve_sweep,
+    rank_strain,
     resolved_table,
 )
 from eccpta.signal.amplitude import threshold_amplitude
 from eccpta.signal.background import Background
-from eccpta.signal.snr import SourceBatch, snr, snr2_per_harmonic
+from eccpta.signal.snr import HarmonicTerms, SourceBatch, snr, snr2_per_harmonic
 
 SPAN, CAD = 10 * YR, 14 * DAY
 
@@ -110,6 +112,27 @@ def test_self_exclusion(rng):
     assert res.snr[0] == approx(snr(pop.iloc[0].to_dict(), pta), rel=1e-10)
 
 
+def test_floor_background_is_the_background_of_the_others(rng):
+    """_floor_background (the background without every candidate) equals the background of the
+    remaining binaries in every bin where a candidate's harmonic counts."""
+    pop = population(rng, 120)
+    bg = background_of(pop)
+    loud = np.arange(len(pop)) < 30
+    terms = HarmonicTerms(pop[loud], SPAN, CAD)
+    hc2, sh = _floor_background(terms, bg)
+    rest = background_of(pop[~loud])
+    b = np.unique(terms.bins)
+    np.testing.assert_allclose(hc2[b], rest.hc2[b], rtol=1e-9, atol=1e-12 * bg.hc2.max())
+    np.testing.assert_allclose(sh[b], rest.sh_vp[b], rtol=1e-9, atol=1e-12 * bg.sh_vp.max())
+
+
+def test_resolved_sources_are_listed_in_rank_order(rng):
+    pop, pta = population(np.random.default_rng(1), 150), array(rng)
+    res = resolve_sources(pop, background_of(pop), pta, snr_threshold=5.0, h_threshold=1e-16)
+    assert res.index.size >= 3
+    assert np.all(np.diff(rank_strain(pop.iloc[res.index])) <= 0)
+
+
 def test_lower_background_never_lowers_snr(rng):
     pop, pta = population(rng, 20), array(rng)
     batch = SourceBatch(pop, pta)
@@ -175,6 +198,8 @@ def test_threshold_cut_and_validation(rng):
     assert res.n_candidates == 0
     with pytest.raises(ValueError, match="snr_threshold"):
         resolve_sources(pop, bg, pta, snr_threshold=0.0, h_threshold=1e-17)
+    with pytest.raises(ValueError, match="background_psd must be one of"):
+        resolve_sources(pop, bg, pta, snr_threshold=5.0, h_threshold=1e-17, background_psd="mean")
     with pytest.raises(ValueError, match="unknown SNR conventions"):
         resolve_sources(pop, bg, pta, snr_threshold=5.0, h_threshold=1e-17, harmonics="all")
     with pytest.raises(ValueError, match="lacks columns"):

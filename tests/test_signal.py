@@ -170,6 +170,19 @@ def test_bad_source_is_rejected(source, key, value, match):
         residuals(np.linspace(0, 1e8, 5), dict(source, **{key: value}), [0.0], [0.0])
 
 
+def test_pulsar_positions_must_be_finite(source):
+    for ra, dec, name in (([np.nan], [0.0], "psr_ra"), ([0.0], [np.inf], "psr_dec")):
+        with pytest.raises(ValueError, match=f"{name} must be finite"):
+            residuals(np.linspace(0, 1e8, 5), source, ra, dec)
+
+
+def test_strain_sums_the_harmonics_up_to_n_max_by_default(source):
+    t = np.linspace(0, 1e8, 40)
+    full = strain(t, source, nmax=n_max(source["e"]))
+    np.testing.assert_array_equal(strain(t, source), full)
+    assert not np.allclose(strain(t, source, nmax=n_max(source["e"]) - 3)[0], full[0], rtol=1e-12, atol=0)
+
+
 def test_missing_source_key_is_named(source):
     bad = dict(source)
     del bad["gamma"]
