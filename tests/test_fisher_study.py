@@ -40,6 +40,7 @@ def test_every_resolved_source_of_the_subsample_gets_errors(chunk, pool, convent
     nres, sources, _ = resolve_chunk(chunk, config, conventions=conventions, draws=[0], pool=pool)
     ref = sources[sources["array"].isin(["ska", "mpta"])]
     assert set(table["draw"]) == {0} and len(table) == len(ref) > 5
+    assert set(table["e0"]) == {0.5} and set(table["C"]) == {1.0}  # the chunk's (draw_chunk above)
     key = ["model", "array", "fk"]
     merged = table.merge(ref[key + ["snr"]], on=key, suffixes=("", "_resolve"))
     assert len(merged) == len(table)
