@@ -116,7 +116,7 @@ def test_g_table_accuracy():
 def test_fast_background_matches_exact():
     """binned_backgrounds (g table + per-bin harmonic sums) equals Background.from_binaries:
     to 5e-3 in every bin holding >= 1e-3 of the peak bin, 1e-4 in total, for both spans; e above
-    the table's e_max goes through the exact path."""
+    the table's e_max goes through the exact path; chunking does not change it."""
     rng = np.random.default_rng(7)
     m = 400
     zeta = 10 ** rng.uniform(-13, -11, m)
@@ -126,6 +126,9 @@ def test_fast_background_matches_exact():
     table = GTable(e_max=0.9, du=0.005)
     spans, cad = [10 * YR, 30 * YR], 14 * DAY
     fast = binned_backgrounds(zeta, fk, e, inc, spans, cad, g_table=table)
+    for bg, part in zip(fast, binned_backgrounds(zeta, fk, e, inc, spans, cad, g_table=table, chunk=97)):
+        np.testing.assert_allclose(part.hc2, bg.hc2, rtol=1e-12)  # the chunks add up
+        np.testing.assert_allclose(part.sh_vp, bg.sh_vp, rtol=1e-12)
     for span, bg in zip(spans, fast):
         exact = Background.from_binaries(zeta, fk, e, inc, span, cad)
         big = exact.hc2 >= 1e-3 * exact.hc2.max()

@@ -65,14 +65,16 @@ def test_fast_form_equals_one_at_a_time(seed, psd):
 
 
 def test_fast_form_equals_one_at_a_time_with_every_switch_on():
-    """The same with the offset, the harmonics below 1/T and those above the last bin counted."""
+    """The same with the offset, the harmonics below 1/T and those above the last bin counted, and
+    harmonics to ceil(3 n_peak) instead of ceil(4 n_peak)."""
     rng = np.random.default_rng(3)
     pop, pta = population(rng, 150), array(rng)
-    bg = background_of(pop)
+    bg = Background.from_binaries(pop["zeta"], pop["fk"], pop["e"], pop["inc"], SPAN, CAD, nmax_factor=3.0)
     batch = SourceBatch(pop, pta, **PAPER_ALIASED)
     assert np.any(batch.bins > bg.n_bins) and np.any(batch.bins == 0)
-    res = resolve_sources(pop, bg, pta, snr_threshold=5.0, h_threshold=1e-16, **PAPER_ALIASED)
-    reference = resolve_one_at_a_time(pop, bg, pta, snr_threshold=5.0, h_threshold=1e-16, **PAPER_ALIASED)
+    res = resolve_sources(pop, bg, pta, snr_threshold=5.0, h_threshold=1e-16, nmax_factor=3.0, **PAPER_ALIASED)
+    reference = resolve_one_at_a_time(pop, bg, pta, snr_threshold=5.0, h_threshold=1e-16, nmax_factor=3.0,
+                                      **PAPER_ALIASED)
     assert len(reference) >= 3 and sorted(res.index.tolist()) == reference
 
 
@@ -86,7 +88,7 @@ def test_final_snr_is_against_the_background_without_every_resolved_source(psd):
     res = resolve_sources(pop, bg, pta, snr_threshold=5.0, h_threshold=1e-16, background_psd=psd)
     done = pop.iloc[res.index]
     final = bg.without(done["zeta"], done["fk"], done["e"], done["inc"])
-    assert res.index.size >= 3
+    assert res.index.size >= 3 and np.all(res.background.hc2 >= 0) and np.all(res.background.sh_vp >= 0)
     np.testing.assert_allclose(res.background.bin_psd(psd), final.bin_psd(psd), rtol=1e-9, atol=0)
     expect = [snr(row.to_dict(), pta, final, background_psd=psd) for _, row in done.iterrows()]
     np.testing.assert_allclose(res.snr, expect, rtol=1e-9)
@@ -124,6 +126,19 @@ def test_floor_background_is_the_background_of_the_others(rng):
     b = np.unique(terms.bins)
     np.testing.assert_allclose(hc2[b], rest.hc2[b], rtol=1e-9, atol=1e-12 * bg.hc2.max())
     np.testing.assert_allclose(sh[b], rest.sh_vp[b], rtol=1e-9, atol=1e-12 * bg.sh_vp.max())
+
+
+@pytest.mark.parametrize("psd", ["bin_centre", "variance_preserving"])
+def test_pair_levels_are_the_background_psd_at_each_harmonic(rng, psd):
+    """Without own contributions, _pair_levels is Background.psd at each pair's frequency (0 above
+    the last bin), the last bin included."""
+    pop = population(rng, 40)
+    last = pop.iloc[:1].assign(fk=129.5 / SPAN / 2, e=0.0)  # its n = 2 lies in bin N = 129
+    pop = pd.concat([last, pop], ignore_index=True)
+    bg = background_of(pop)
+    batch = SourceBatch(pop, array(rng), harmonics_above_nyquist=True)
+    assert np.any(batch.bins == bg.n_bins) and np.any(batch.bins > bg.n_bins)
+    np.testing.assert_allclose(_pair_levels(batch, bg.hc2, bg.sh_vp, psd), bg.psd(batch.f, psd), rtol=1e-12, atol=0)
 
 
 def test_resolved_sources_are_listed_in_rank_order(rng):

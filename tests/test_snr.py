@@ -238,6 +238,25 @@ def test_batch_equals_single_source_snr(rng):
         np.testing.assert_allclose(batch.snr2(), single, rtol=1e-10)
 
 
+def test_snr2_bound_is_attained_by_a_face_on_circular_source():
+    """Face-on and circular, over whole cycles, I_n = lambda |F|^2 exactly (circular polarisation), and
+    |F|^2 = (1 + n.p)^2 / 4: with one white level the bound is the SNR^2 itself (times 1 + 1e-9)."""
+    pta = PTA([0.3, 2.0, 4.1], [0.5, -0.2, 1.0], T30, DT, 1e-7)
+    src = {k: [v] for k, v in dict(zeta=1e-12, fk=10 / T30, e=0.0, inc=0.0, psi=0.4, l0=1.0, gamma=0.3,
+                                    ra=1.0, dec=0.2).items()}
+    batch = SourceBatch(src, pta)
+    assert batch.snr2_bound(pta)[0] == approx(batch.snr2()[0] * (1 + 1e-9), rel=1e-9)
+
+
+def test_two_source_batch_equals_single_source_snr(rng):
+    """Two sources of different e (a batch of one takes another path to its Bessel terms)."""
+    pta = PTA(rng.uniform(0, 2 * np.pi, 8), np.arcsin(rng.uniform(-1, 1, 8)), T30, DT, 1e-7)
+    sources = {k: v[:2] for k, v in _random_sources(rng, 2).items()}
+    sources["e"] = np.array([0.2, 0.7])
+    single = [snr({k: v[j] for k, v in sources.items()}, pta) ** 2 for j in range(2)]
+    np.testing.assert_allclose(SourceBatch(sources, pta).snr2(), single, rtol=1e-12)
+
+
 def test_batch_subset_keeps_the_selected_sources(rng):
     pta = PTA(rng.uniform(0, 2 * np.pi, 10), np.arcsin(rng.uniform(-1, 1, 10)), T30, DT, 1e-7)
     m = 8
