@@ -179,9 +179,8 @@ def test_drift_values_of_a_table():
     assert DRIFT_EDGES[0] < np.log10(d.to_numpy()).min() and np.any(np.isclose(DRIFT_EDGES, 0.0, rtol=0, atol=1e-12))
 
 
-def via_csv(table, tmp_path, float_format="%.6g"):
-    """``table`` as the workflow writes it and a reader gets it back."""
-    path = tmp_path / "figure.csv"
+def via_csv(table, path, float_format="%.6g"):
+    """``table`` as the workflow writes it to ``path`` and a reader gets it back."""
     write_csv(path, table, float_format=float_format)
     return pd.read_csv(path)
 
@@ -200,7 +199,7 @@ def sources():
 
 def test_fig05_cdf_and_ratio_are_those_of_its_csv(sources, tmp_path):
     table = snr_distribution(sources, [0.0, 0.5, 0.9], snr_edges(5.0, sources["snr"].max()))
-    csv = via_csv(table, tmp_path)
+    csv = via_csv(table, tmp_path / "fig.csv")
     top, bottom = plot_snr_distribution(table).axes
     drawn = [ln for ln in top.get_lines() if ln.get_label().startswith("$e_0")]
     ratios = steps(bottom)
@@ -219,7 +218,7 @@ def test_fig05_cdf_and_ratio_are_those_of_its_csv(sources, tmp_path):
 def test_fig06_histograms_and_totals_are_those_of_the_tables(sources, tmp_path):
     """The stairs are property_histograms' fractions; the N_tot of each legend is the CSV's n_sources."""
     e0s, spans = [0.0, 0.5, 0.9], {"ska": T_SKA, "mpta": T_MPTA}
-    hist = via_csv(property_histograms(sources, e0s), tmp_path)
+    hist = via_csv(property_histograms(sources, e0s), tmp_path / "fig.csv")
     summary = property_summary(sources, e0s, spans).set_index(["array", "e0"])
     fig = plot_source_properties(property_histograms(sources, e0s), spans)
     axes = np.array(fig.axes).reshape(2, -1)
@@ -239,7 +238,7 @@ def test_fig06_histograms_and_totals_are_those_of_the_tables(sources, tmp_path):
 def test_fig07_harmonic_points_are_those_of_its_csv(tmp_path):
     harmonics = harmonic_strain([{"mc": 1e9, "fk": 1e-8, "z": 0.1, "inc": 1.0},
                                  {"mc": 3e9, "fk": 4e-9, "z": 0.3, "inc": 0.4}], [0.0, 0.5, 0.8], T_SKA)
-    csv = via_csv(harmonics, tmp_path)
+    csv = via_csv(harmonics, tmp_path / "fig.csv")
     bg = {"freqs": np.arange(1, 391) / T_SKA, "e0": np.array([0.0]), "hc_mean": np.full((1, 390), 1e-15)}
     curve = {"freqs": np.geomspace(1e-10, 4e-7, 40), "hc": np.geomspace(1e-16, 1e-13, 40), "label": "curve"}
     fig = plot_strain_examples(harmonics, bg, curve)
@@ -252,14 +251,15 @@ def test_fig07_harmonic_points_are_those_of_its_csv(tmp_path):
             np.testing.assert_allclose(ln.get_ydata(), g["hc"], rtol=RTOL)
 
 
-def test_fig08_median_lines_are_those_of_its_csv(tmp_path):
+@pytest.mark.parametrize("array", ["ska", "mpta"])  # Figs 8 and A1
+def test_fig08_a1_median_lines_are_those_of_its_csv(tmp_path, array):
     rng = np.random.default_rng(2)
     m = 600
-    table = pd.DataFrame({"array": "ska", "snr": 5 + rng.exponential(6, m), "e": rng.uniform(0, 0.95, m)})
+    table = pd.DataFrame({"array": array, "snr": 5 + rng.exponential(6, m), "e": rng.uniform(0, 0.95, m)})
     for col, _, _ in ERROR_PANELS:
         table[col] = 10 ** rng.normal(-1, 0.5, m)
-    csv = via_csv(error_medians(table, "ska"), tmp_path, "%.4g")
-    fig = plot_fisher_errors(error_medians(table, "ska"), "ska")
+    csv = via_csv(error_medians(table, array), tmp_path / "fig.csv", "%.4g")
+    fig = plot_fisher_errors(error_medians(table, array), array)
     for ax, (col, _, _) in zip(fig.axes, ERROR_PANELS):
         drawn = ax.get_lines()
         groups = [g[g["n_sources"] >= 5] for _, g in csv.groupby("snr_bin", sort=False)]
@@ -276,7 +276,7 @@ def test_fig09_fig10_pdf_and_cdf_are_those_of_its_csv(sources, tmp_path, quantit
     drifts = drift_values(sources, T_SKA)
     dist = drift_distribution(combine_counts([drift_counts(drifts, s) for s in ("h_above_threshold", "ska_resolved")]))
     part = dist[dist["quantity"].isin(quantities)]
-    csv = via_csv(part, tmp_path)
+    csv = via_csv(part, tmp_path / "fig.csv")
     fig = plot_drift(part, quantities, "tab:blue")
     assert len(fig.axes) == 4  # two panels, each with its CDF axis
     pdf_axes, cdf_axes = fig.axes[:2], fig.axes[2:]
@@ -294,7 +294,7 @@ def test_fig03_median_lines_are_those_of_its_csv(tmp_path, monkeypatch):
     """plot_threshold_study saves and closes its figure: the figure is kept open to read it."""
     summary = pd.DataFrame([{"e0": e0, "h_threshold": h, "median": m * (1 + e0), "p16": m * 0.7, "p84": m * 1.4,
                              "n_catalogues": 5} for e0 in (0.0, 0.5) for h, m in ((1e-17, 40.0), (6e-17, 31.0), (1e-16, 22.0))])
-    csv = via_csv(summary, tmp_path)
+    csv = via_csv(summary, tmp_path / "fig.csv")
     plt = resolve_figures.pyplot()
     monkeypatch.setattr(plt, "close", lambda fig: None)
     resolve_figures.plot_threshold_study(summary, tmp_path / "f.png", tmp_path / "f.pdf", h_default=6e-17, array="ska")
@@ -324,7 +324,7 @@ def test_fig04_nres_and_eccentricity_steps_are_those_of_its_csvs(tmp_path):
                              "populations": "all", "array": group, "e0": e0, "bin": f"e {lo:.1f}..{lo + 0.1:.1f}",
                              "mean_per_population": (k + 1) * (2 + e0) if group != "mpta" else 10.0 - k})
     decomposition = pd.DataFrame(rows)
-    csv, dec = via_csv(table, tmp_path), via_csv(decomposition, tmp_path / "..")
+    csv, dec = via_csv(table, tmp_path / "fig.csv"), via_csv(decomposition, tmp_path / "decomposition.csv")
     fig = resolve_figures.plot_nres_vs_e0(table, NRES, decomposition, "paper")
     top, bottom = fig.axes[:2], fig.axes[2:]
     for ax, array in zip(top, ("mpta", "ska")):
