@@ -132,7 +132,7 @@ def test_matches_a_brute_force_time_domain_fisher(pta):
 
 def per_harmonic_fisher(src, pta, harmonics, noise, subtract_t0, n_nodes=400, rel_step=1e-6):
     """Gamma = sum_n sum_k (2 / noise[k, n]) int_0^T d_i s_n d_j s_n dt, with s_n harmonic n alone of
-    eccentricity.signal.residuals (the series to n minus the series to n - 1), minus its value at t = 0
+    eccpta.signal.residuals (the series to n minus the series to n - 1), minus its value at t = 0
     if ``subtract_t0``; derivatives by central differences in (phi, colatitude), Gauss-Legendre nodes."""
     x, w = np.polynomial.legendre.leggauss(n_nodes)
     t = np.concatenate([[0.0], 0.5 * pta.span * (x + 1)])

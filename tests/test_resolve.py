@@ -142,6 +142,7 @@ def test_pair_levels_are_the_background_psd_at_each_harmonic(rng, psd):
 
 
 def test_resolved_sources_are_listed_in_rank_order(rng):
+    """Resolution.index lists the resolved binaries by decreasing rank_strain (the paper's order)."""
     pop, pta = population(np.random.default_rng(1), 150), array(rng)
     res = resolve_sources(pop, background_of(pop), pta, snr_threshold=5.0, h_threshold=1e-16)
     assert res.index.size >= 3
