@@ -128,6 +128,17 @@ def test_floor_background_is_the_background_of_the_others(rng):
     np.testing.assert_allclose(sh[b], rest.sh_vp[b], rtol=1e-9, atol=1e-12 * bg.sh_vp.max())
 
 
+def test_own_contributions_are_each_binarys_background(rng):
+    """Row j of _own_contributions is the background of binary j alone, at the given nmax_factor."""
+    pop = population(rng, 5)
+    bg = background_of(pop)
+    own_hc2, own_sh = _own_contributions(pop, bg, 3.0)
+    for j, row in pop.iterrows():
+        alone = Background.from_binaries([row.zeta], [row.fk], [row.e], [row.inc], SPAN, CAD, nmax_factor=3.0)
+        np.testing.assert_allclose(own_hc2[j], alone.hc2, rtol=1e-12, atol=0)
+        np.testing.assert_allclose(own_sh[j], alone.sh_vp, rtol=1e-12, atol=0)
+
+
 @pytest.mark.parametrize("psd", ["bin_centre", "variance_preserving"])
 def test_pair_levels_are_the_background_psd_at_each_harmonic(rng, psd):
     """Without own contributions, _pair_levels is Background.psd at each pair's frequency (0 above
