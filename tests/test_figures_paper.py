@@ -179,6 +179,13 @@ def test_drift_values_of_a_table():
     assert DRIFT_EDGES[0] < np.log10(d.to_numpy()).min() and np.any(np.isclose(DRIFT_EDGES, 0.0, rtol=0, atol=1e-12))
 
 
+@pytest.fixture(autouse=True)
+def close_figures():
+    """Each test's figures are closed after it (open figures slow every later test down)."""
+    yield
+    resolve_figures.pyplot().close("all")
+
+
 def via_csv(table, path, float_format="%.6g"):
     """``table`` as the workflow writes it to ``path`` and a reader gets it back."""
     write_csv(path, table, float_format=float_format)
@@ -305,7 +312,6 @@ def test_fig03_median_lines_are_those_of_its_csv(tmp_path, monkeypatch):
         np.testing.assert_allclose(ln.get_xdata(), g["h_threshold"] * shift, rtol=RTOL)
         np.testing.assert_allclose(ln.get_ydata(), g["median"], rtol=RTOL)
     assert len(drawn) == 2
-    plt.close("all")
 
 
 def test_fig04_nres_and_eccentricity_steps_are_those_of_its_csvs(tmp_path):
