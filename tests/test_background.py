@@ -3,10 +3,13 @@ normalisation (I23)."""
 
 import numpy as np
 import pytest
+from helpers import approx
+from scipy.special import jv
 
 from eccpta.constants import DAY, MPC, MSUN, YR, C, G
 from eccpta.signal.background import (
     Background,
+    GTable,
     harmonic_bin,
     harmonic_contributions,
     n_bins,
@@ -27,9 +30,9 @@ def test_bin_counts():
     """I23c: N = floor(T/(2 dt)) - 1 is 390 for SKA (30 yr) and 129 for MPTA (10 yr)."""
     assert n_bins(30 * YR, 14 * DAY) == 390
     assert n_bins(10 * YR, 14 * DAY) == 129
-    assert 1 / (30 * YR) == pytest.approx(1.0563e-9, rel=1e-4)
-    assert 1 / (10 * YR) == pytest.approx(3.1688e-9, rel=1e-4)
-    assert 1 / (2 * 14 * DAY) == pytest.approx(4.1336e-7, rel=1e-4)
+    assert 1 / (30 * YR) == approx(1.0563e-9, rel=1e-4)
+    assert 1 / (10 * YR) == approx(3.1688e-9, rel=1e-4)
+    assert 1 / (2 * 14 * DAY) == approx(4.1336e-7, rel=1e-4)
     bg = Background.empty(30 * YR, 14 * DAY)
     assert bg.hc2.shape == (391,) and bg.n_bins == 390
     np.testing.assert_allclose(bg.bin_centres[[0, 1, 390]], np.array([0.5, 1.5, 390.5]) / (30 * YR))
@@ -89,8 +92,30 @@ def test_one_circular_source_in_one_bin():
     bg = Background.from_binaries([zeta], [fk], [0.0], [inc], span, cad)
     hs = np.sqrt(32 / 5) * (G * mc) ** (5 / 3) * (np.pi * f2) ** (2 / 3) / (C**4 * dl)
     for mode in ("bin_centre", "variance_preserving"):
-        assert bg.psd(f2, mode) / span == pytest.approx(hs**2 / (12 * np.pi**2 * f2**2), rel=1e-12)
+        assert bg.psd(f2, mode) / span == approx(hs**2 / (12 * np.pi**2 * f2**2), rel=1e-12)
     assert np.count_nonzero(bg.hc2) == 1 and harmonic_bin(f2, span) == 40
+
+
+def test_one_eccentric_source_in_every_bin():
+    """S_h of each bin holding one harmonic of one eccentric binary, from docs/equations.md §4, §5a and
+    §5c written out here: h_c,n^2 = 4 (A^2 + B^2)/2 zeta^2 (2 pi f_k)^(4/3) g(n, e) (2/n)^2 n f_k T,
+    S_h = h_c,n^2 / (12 pi^2 f^3) at the bin centre or at f_n (variance-preserving)."""
+    span, cad = 10 * YR, 14 * DAY
+    zeta, fk, e, inc = 2e-12, 3.5 / span, 0.6, 0.8  # harmonic n lands in bin floor(3.5 n): one per bin
+    bg = Background.from_binaries([zeta], [fk], [e], [inc], span, cad)
+    n = np.arange(1, n_max(e) + 1)
+    n = n[n * fk * span < n_bins(span, cad) + 1]
+    x = n * e
+    a_n = jv(n - 2, x) - 2 * jv(n, x) + jv(n + 2, x)
+    b_n = jv(n - 2, x) - 2 * e * jv(n - 1, x) + (2 / n) * jv(n, x) + 2 * e * jv(n + 1, x) - jv(n + 2, x)
+    g = n**4 / 32 * (b_n**2 + (1 - e**2) * a_n**2 + 4 / (3 * n**2) * jv(n, x) ** 2)
+    c = np.cos(inc)
+    hc2 = 4 * ((1 + c**2) ** 2 + 4 * c**2) / 2 * zeta**2 * (2 * np.pi * fk) ** (4 / 3) * g * (2 / n) ** 2 * n * fk * span
+    i = np.floor(n * fk * span).astype(int)
+    assert np.unique(i).size == n.size and np.count_nonzero(bg.hc2) == n.size
+    f_i = (i + 0.5) / span
+    np.testing.assert_allclose(bg.bin_psd("bin_centre")[i], hc2 / (12 * np.pi**2 * f_i**3), rtol=1e-12)
+    np.testing.assert_allclose(bg.bin_psd("variance_preserving")[i], hc2 / (12 * np.pi**2 * (n * fk) ** 3), rtol=1e-12)
 
 
 def test_psd_modes_and_range(rng):
@@ -109,6 +134,23 @@ def test_psd_modes_and_range(rng):
     assert np.all(ratio[live] >= ((i + 0.5) / (i + 1)) ** 3 * (1 - 1e-12))
     with pytest.raises(ValueError, match="background_psd"):
         bg.bin_psd("median")
+
+
+def test_removing_what_is_not_there_leaves_zero():
+    """Background.without clips at 0: removing a binary from an empty background leaves no power."""
+    got = Background.empty(10 * YR, 14 * DAY).without([1e-12], [4e-9], [0.3], [0.5])
+    assert np.all(got.hc2 == 0) and np.all(got.sh_vp == 0)
+
+
+def test_g_table_checks_its_range():
+    """e outside [0, e_max], n outside [1, n_cols] and e_max outside (0, 1) are rejected."""
+    table = GTable(e_max=0.5, du=0.05)
+    with pytest.raises(ValueError, match=r"e must lie in \[0, e_max=0.5\]"):
+        table(2, 0.6)
+    with pytest.raises(ValueError, match=f"n must lie in \\[1, {table.n_cols}\\]"):
+        table(table.n_cols + 1, 0.1)
+    with pytest.raises(ValueError, match="e_max must lie in"):
+        GTable(e_max=0.0)
 
 
 def test_background_validation():

@@ -4,11 +4,15 @@ the degenerate e = 0 and face-on cases (I32-I34)."""
 
 import numpy as np
 import pytest
+from helpers import approx
 
 from eccpta.arrays.pta import PTA
 from eccpta.constants import DAY, YR
 from eccpta.fisher import PARAMETERS, covariance, fisher_errors, fisher_matrix
-from eccpta.signal.background import Background
+from eccpta.fisher.matrix import derivative_step
+from eccpta.settings import CONVENTION_PRESETS
+from eccpta.signal.background import Background, n_bins
+from eccpta.signal.harmonics import n_max
 from eccpta.signal.waveform import residuals
 from eccpta.snr import snr
 
@@ -38,7 +42,7 @@ def test_zeta_element_is_snr_squared(loud, pta, conventions):
     for src in (loud, low):
         gamma, names = fisher_matrix(src, pta, bg, **conventions)
         assert names == PARAMETERS
-        assert gamma[0, 0] * src["zeta"] ** 2 == pytest.approx(snr(src, pta, bg, **conventions) ** 2, rel=1e-9)
+        assert gamma[0, 0] * src["zeta"] ** 2 == approx(snr(src, pta, bg, **conventions) ** 2, rel=1e-9)
 
 
 def test_circular_frequency_error(pta):
@@ -49,7 +53,15 @@ def test_circular_frequency_error(pta):
         sub = gamma[np.ix_([1, 5], [1, 5])]
         sigma_f = np.sqrt(np.linalg.inv(sub)[0, 0])
         expected = np.sqrt(3) / (2 * np.pi * SPAN * snr(src, pta))
-        assert sigma_f == pytest.approx(expected, rel=0.01)
+        assert sigma_f == approx(expected, rel=0.01)
+
+
+def test_derivative_steps():
+    """docs/equations.md §9: zeta, f_k relative; e relative to max(e, 1e-2); angles max(|lambda|, 1) rad."""
+    assert derivative_step("zeta", 3e-10) == approx(3e-15, rel=1e-12)
+    assert derivative_step("fk", -4e-8) == approx(4e-13, rel=1e-12)
+    assert derivative_step("e", 0.4) == approx(4e-6, rel=1e-12) and derivative_step("e", 0.0) == approx(1e-7, rel=1e-12)
+    assert derivative_step("psi", 0.3) == 1e-5 and derivative_step("theta", -2.5, rel_step=1e-3) == approx(2.5e-3, rel=1e-12)
 
 
 def test_diagonal_is_stable_against_the_step(loud, pta):
@@ -118,6 +130,122 @@ def test_matches_a_brute_force_time_domain_fisher(pta):
     assert 0.01 < worst < 0.06 and np.all(np.abs(ratio - 1) < 0.05)
 
 
+def per_harmonic_fisher(src, pta, harmonics, noise, subtract_t0, n_nodes=400, rel_step=1e-6):
+    """Gamma = sum_n sum_k (2 / noise[k, n]) int_0^T d_i s_n d_j s_n dt, with s_n harmonic n alone of
+    eccpta.signal.residuals (the series to n minus the series to n - 1), minus its value at t = 0
+    if ``subtract_t0``; derivatives by central differences in (phi, colatitude), Gauss-Legendre nodes."""
+    x, w = np.polynomial.legendre.leggauss(n_nodes)
+    t = np.concatenate([[0.0], 0.5 * pta.span * (x + 1)])
+    weight = 0.5 * pta.span * w
+
+    def s_n(p, n):
+        q = {k: v for k, v in p.items() if k not in ("phi", "theta")}
+        q.update(ra=p["phi"], dec=np.pi / 2 - p["theta"])
+        s = residuals(t, q, pta.psr_ra, pta.psr_dec, nmax=n)
+        if n > 1:
+            s = s - residuals(t, q, pta.psr_ra, pta.psr_dec, nmax=n - 1)
+        return s[:, 1:] - s[:, :1] if subtract_t0 else s[:, 1:]
+
+    base = {k: v for k, v in src.items() if k not in ("ra", "dec")}
+    base.update(phi=src["ra"], theta=np.pi / 2 - src["dec"])
+    gamma = np.zeros((9, 9))
+    for j, n in enumerate(harmonics):
+        derivs = []
+        for name in PARAMETERS:
+            h = rel_step * (abs(base[name]) if name in ("zeta", "fk", "e") else max(abs(base[name]), 1.0))
+            hi, lo = dict(base), dict(base)
+            hi[name] += h
+            lo[name] -= h
+            derivs.append((s_n(hi, n) - s_n(lo, n)) / (2 * h))
+        d = np.array(derivs)  # (9, n_psr, n_t)
+        gamma += np.einsum("ikt,jkt,t,k->ij", d, d, weight, 2 / noise[:, j])
+    return gamma
+
+
+def _normalised_difference(gamma, ref):
+    return np.max(np.abs(gamma - ref) / np.sqrt(np.outer(np.diag(ref), np.diag(ref))))
+
+
+def test_paper_preset_matches_a_per_harmonic_brute_force_fisher(pta):
+    """Paper preset (s(t0) offset subtracted per harmonic, the harmonic below 1/T counted, noise from
+    bin 0): fisher_matrix equals the per-harmonic brute force to 1e-7 of sqrt(Gamma_ii Gamma_jj)."""
+    src = dict(zeta=2e-10, fk=0.7 / SPAN, e=0.3, inc=1.0, psi=0.7, l0=1.9, gamma=2.4, ra=2.2, dec=0.4)
+    bg = Background.from_binaries([3e-11], [1.2 / SPAN], [0.5], [0.9], SPAN, CAD)
+    n = np.arange(1, n_max(src["e"]) + 1)
+    n = n[np.floor(n * src["fk"] * SPAN) <= n_bins(SPAN, CAD)]  # every emitted harmonic, bin 0 included
+    assert np.floor(src["fk"] * SPAN) == 0  # n = 1 lies below 1/T
+    noise = 2 * CAD * pta.sigma_w[:, None] ** 2 + bg.psd(n * src["fk"])[None, :]
+    ref = per_harmonic_fisher(src, pta, n, noise, subtract_t0=True)
+    gamma = fisher_matrix(src, pta, bg, **CONVENTION_PRESETS["paper"])[0]
+    assert _normalised_difference(gamma, ref) < 1e-7
+
+
+def test_red_noise_variance_preserving_and_aliased_harmonics_match_the_brute_force(rng):
+    """Corrected preset with red noise, a variance-preserving background and the harmonics above the
+    last bin counted (pulsar noise only there): fisher_matrix equals the per-harmonic brute force."""
+    cad = 200 * DAY  # N = 8 bins: harmonics n >= 4 of f_k T = 2.5 lie above them
+    n_psr = 6
+    red = np.where(np.arange(n_psr) % 2 == 0, -14.0, np.nan)
+    pta = PTA(rng.uniform(0, 2 * np.pi, n_psr), np.arcsin(rng.uniform(-1, 1, n_psr)), SPAN, cad, 1e-7,
+              red_log10_A=red, red_gamma=np.where(np.isfinite(red), 4.0, np.nan))
+    src = dict(zeta=2e-10, fk=2.5 / SPAN, e=0.3, inc=1.0, psi=0.7, l0=1.9, gamma=2.4, ra=2.2, dec=0.4)
+    bg = Background.from_binaries([3e-11, 5e-11], [1.3 / SPAN, 3.1 / SPAN], [0.5, 0.2], [0.9, 2.0], SPAN, cad)
+    n = np.arange(1, n_max(src["e"]) + 1)
+    n = n[n * src["fk"] * SPAN >= 1]
+    assert n.max() * src["fk"] * SPAN > n_bins(SPAN, cad) + 1
+    f = n * src["fk"]
+    white = 2 * cad * pta.sigma_w[:, None] ** 2
+    red_psd = np.where(np.isfinite(red)[:, None], 1e-28 / (12 * np.pi**2) * (f * YR) ** -4.0 * YR**3, 0.0)
+    noise = white + red_psd + bg.psd(f, "variance_preserving")[None, :]
+    ref = per_harmonic_fisher(src, pta, n, noise, subtract_t0=False)
+    gamma = fisher_matrix(src, pta, bg, background_psd="variance_preserving", harmonics_above_nyquist=True)[0]
+    assert _normalised_difference(gamma, ref) < 1e-7
+
+
+def test_fisher_without_a_harmonic_in_band_and_near_e_one(pta, loud):
+    """No harmonic in a bin: Gamma = 0; e + delta_e >= 1: the e derivative cannot be taken."""
+    gamma, names = fisher_matrix(dict(loud, fk=0.05 / SPAN, e=0.0), pta)
+    assert names == PARAMETERS and np.array_equal(gamma, np.zeros((9, 9)))
+    for e, rel_step in ((1 - 5e-6, 1e-5), (0.95, 0.1)):
+        with pytest.raises(ValueError, match="no room for the e derivative"):
+            fisher_matrix(dict(loud, e=e), pta, rel_step=rel_step)
+
+
+def _correlated(pair, rho):
+    """A 9 x 9 Fisher matrix: unit diagonal, the two parameters of ``pair`` correlated by rho."""
+    gamma = np.eye(9)
+    i, j = (PARAMETERS.index(p) for p in pair)
+    gamma[i, j] = gamma[j, i] = rho
+    return gamma
+
+
+def test_covariance_finds_the_degeneracies_from_the_matrix():
+    """Away from e = 0 and face-on, a correlation > 1 - 1e-6 with cond > 1e10 flags the degeneracy
+    and fixes gamma; an unmeasured parameter (zero diagonal) is dropped and named; shape (9, 9)."""
+    generic = {"e": 0.5, "inc": 1.0}
+    for pair, flag in ((("l0", "gamma"), "e_degenerate"), (("psi", "gamma"), "face_on")):
+        cov, cond, flags = covariance(_correlated(pair, 1 - 1e-12), generic)
+        assert cov.shape == (9, 9) and cond > 1e10 and any(f.startswith(flag) for f in flags)
+        assert np.isnan(cov[PARAMETERS.index("gamma")]).all()
+        np.testing.assert_allclose(np.diag(cov)[[0, 1, 2]], 1.0, rtol=1e-12)
+    gamma = _correlated(("l0", "gamma"), 1 - 1e-12)
+    gamma[4, 4] = 0.0  # psi unmeasured
+    cov, cond, flags = covariance(gamma, generic)
+    assert flags[0] == "unmeasured:psi" and cond == np.inf and np.isnan(cov[4, 4])
+    assert flags[1].startswith("e_degenerate") and len(flags) == 2
+    with pytest.raises(ValueError, match="must be finite with a non-negative diagonal"):
+        covariance(np.full((9, 9), np.nan), generic)
+
+
+def test_circular_face_on_flags_name_what_was_fixed(loud, pta):
+    res = fisher_errors(dict(loud, e=0.0, inc=0.0), pta)
+    assert res["flags"].split(";") == [
+        "unmeasured:inc", "e_degenerate: gamma fixed, d_l0 is the error on l0 + gamma",
+        "face_on: gamma fixed, d_psi is the error on psi + gamma",
+        "circular_face_on: psi fixed too, d_l0 is the error on l0 + gamma + psi"]
+    assert np.isnan(res["d_psi"]) and np.isfinite(res["d_l0"]) and res["cond"] == np.inf
+
+
 def test_sky_area_is_the_same_in_three_parametrisations(pta):
     """Delta Omega from (phi, colatitude), (phi, latitude) and (phi, cos theta) Fisher matrices (I8)."""
     src = dict(zeta=2e-10, fk=6.2 / SPAN, e=0.3, inc=1.0, psi=0.7, l0=1.9, gamma=2.4, ra=2.2, dec=0.4)
@@ -130,36 +258,41 @@ def test_sky_area_is_the_same_in_three_parametrisations(pta):
         areas[sky] = 2 * np.pi * factor * det * (180 / np.pi) ** 2
     ours = fisher_errors(src, pta)["sky_area_deg2"]
     for area in areas.values():
-        assert area == pytest.approx(ours, rel=0.01)
+        assert area == approx(ours, rel=0.01)
 
 
 def test_errors_scale_with_snr(loud, pta):
     a = fisher_errors(loud, pta)
     b = fisher_errors(dict(loud, zeta=2 * loud["zeta"]), pta)
     assert set(a) == KEYS and a["flags"] == ""
-    assert b["snr"] == pytest.approx(2 * a["snr"], rel=1e-12)
+    assert b["snr"] == approx(2 * a["snr"], rel=1e-12)
     for key in ("d_zeta_rel", "d_fk_rel", "d_e", "d_inc", "d_psi", "d_l0", "d_gamma"):
-        assert b[key] == pytest.approx(a[key] / 2, rel=1e-9)
-    assert b["sky_area_deg2"] == pytest.approx(a["sky_area_deg2"] / 4, rel=1e-9)
+        assert b[key] == approx(a[key] / 2, rel=1e-9)
+    assert b["sky_area_deg2"] == approx(a["sky_area_deg2"] / 4, rel=1e-9)
     assert 1 < a["cond"] < 1e6
 
 
 def test_conditional_errors(loud, pta):
     """Holding parameters known never raises an error; with all eight others known the error of
-    zeta is zeta / SNR (1 / sqrt(Gamma_zz)); the reported conditional errors are those of
-    :func:`covariance` with ``known``; for a circular source gamma is already fixed."""
+    zeta is zeta / SNR (1 / sqrt(Gamma_zz)); the reported conditional errors are the inverse of Gamma
+    without the known parameter's row and column; for a circular source gamma is already fixed."""
     src = dict(loud, e=0.1, inc=0.4)
     res = fisher_errors(src, pta)
     assert 0 < res["d_zeta_rel_inc_known"] < res["d_zeta_rel"]
     assert 0 < res["d_l0_gamma_known"] < res["d_l0"]
     gamma, _ = fisher_matrix(src, pta)
     cov, _, _ = covariance(gamma, src, known=[p for p in PARAMETERS if p != "zeta"])
-    assert np.sqrt(cov[0, 0]) / src["zeta"] == pytest.approx(1 / res["snr"], rel=1e-9)
+    assert np.sqrt(cov[0, 0]) / src["zeta"] == approx(1 / res["snr"], rel=1e-9)
     assert np.isnan(cov[1:, 1:]).all()
-    cov, _, _ = covariance(gamma, src, known=["gamma"])
-    assert res["d_l0_gamma_known"] == pytest.approx(np.sqrt(cov[5, 5]), rel=1e-12)
+    for key, name, known in (("d_l0_gamma_known", "l0", "gamma"), ("d_zeta_rel_inc_known", "zeta", "inc")):
+        keep = [k for k, p in enumerate(PARAMETERS) if p != known]
+        sub = gamma[np.ix_(keep, keep)]
+        d = np.sqrt(np.diag(sub))
+        cov = np.linalg.inv(sub / np.outer(d, d)) / np.outer(d, d)
+        i = keep.index(PARAMETERS.index(name))
+        assert res[key] == approx(np.sqrt(cov[i, i]) / (src["zeta"] if name == "zeta" else 1.0), rel=1e-9)
     circular = fisher_errors(dict(src, e=0.0), pta)
-    assert circular["d_l0_gamma_known"] == pytest.approx(circular["d_l0"], rel=1e-12)
+    assert circular["d_l0_gamma_known"] == approx(circular["d_l0"], rel=1e-12)
 
 
 def test_circular_and_face_on_sources_are_flagged_with_finite_errors(loud, pta):
@@ -181,4 +314,4 @@ def test_circular_and_face_on_sources_are_flagged_with_finite_errors(loud, pta):
     np.testing.assert_allclose(np.sqrt(np.diag(cov))[keep], np.sqrt(np.diag(pinv))[keep], rtol=1e-6)
     # near e = 0 the l0-gamma correlation approaches 1 and cond grows as e^-2 (I32)
     conds = [fisher_errors(dict(loud, e=e), pta)["cond"] for e in (1e-2, 1e-1)]
-    assert conds[0] / conds[1] == pytest.approx(100, rel=0.2)
+    assert conds[0] / conds[1] == approx(100, rel=0.2)

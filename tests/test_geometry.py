@@ -1,7 +1,7 @@
 """Sky convention and antenna patterns: identities I5-I7 and I8b."""
 
 import numpy as np
-import pytest
+from helpers import approx
 
 from eccpta.signal.geometry import antenna_patterns, polarisation_basis, unit_vector
 
@@ -25,15 +25,19 @@ def test_basis_is_orthonormal(rng):
 
 
 def test_printed_u_is_not_orthogonal():
-    """I5: the paper's printed u_x (-sin psi cos theta) breaks orthonormality by O(1)."""
-    worst = 0.0
+    """I5: with the paper's printed u_x (-sin psi cos(lat) where -sin psi sin(phi) belongs) u differs from
+    polarisation_basis's u in x only, by sin psi (sin phi - cos lat), so u.n = that times n_x, O(0.3)."""
+    phi = 0.7
+    dots, expected = [], []
     for lat in np.linspace(-1.5, 1.5, 31):
         for psi in np.linspace(0, np.pi, 31):
-            n, u, v = paper_latitude_vectors(lat, 0.7, psi)
-            u[0] = np.cos(psi) * np.sin(lat) * np.cos(0.7) - np.sin(psi) * np.cos(lat)
-            basis = np.array([n, u, v])
-            worst = max(worst, np.abs(basis @ basis.T - np.eye(3)).max())
-    assert worst > 0.5
+            n, u, _ = polarisation_basis(phi, lat, psi)
+            printed = u.copy()
+            printed[0] = np.cos(psi) * np.sin(lat) * np.cos(phi) - np.sin(psi) * np.cos(lat)
+            dots.append(printed @ n)
+            expected.append(np.sin(psi) * (np.sin(phi) - np.cos(lat)) * np.cos(lat) * np.cos(phi))
+    np.testing.assert_allclose(dots, expected, rtol=0, atol=1e-12)
+    assert np.max(np.abs(dots)) > 0.25
 
 
 def test_colatitude_vectors_equal_corrected_paper_vectors(rng):
@@ -52,9 +56,9 @@ def test_sky_averages_of_patterns(rng):
     fp, fx = antenna_patterns(0.3, 0.2, 0.0, p)  # isotropic pulsars = isotropic sources
     rot = rng.uniform(0, np.pi, m)  # random psi: rotate (F+, Fx) by 2 psi
     fp, fx = fp * np.cos(2 * rot) + fx * np.sin(2 * rot), -fp * np.sin(2 * rot) + fx * np.cos(2 * rot)
-    assert np.mean(fp**2) == pytest.approx(1 / 6, abs=1.5e-3)
-    assert np.mean(fx**2) == pytest.approx(1 / 6, abs=1.5e-3)
-    assert np.mean(fp * fx) == pytest.approx(0, abs=1.5e-3)
+    assert np.mean(fp**2) == approx(1 / 6, abs=1.5e-3)
+    assert np.mean(fx**2) == approx(1 / 6, abs=1.5e-3)
+    assert np.mean(fp * fx) == approx(0, abs=1.5e-3)
 
 
 def test_patterns_rotate_with_psi(rng):

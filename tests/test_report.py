@@ -2,9 +2,9 @@
 
 import numpy as np
 import pandas as pd
-import pytest
+from helpers import approx
 
-from eccpta.report.comparison import PAPER_CLAIMS, comparison_markdown, comparison_summary, comparison_table
+from eccpta.report.comparison import PAPER_CLAIMS, _e0_cause, comparison_markdown, comparison_summary, comparison_table
 from eccpta.report.headline import headline_table, nres_rows, source_rows
 
 T = {"mpta": 10.0, "ska": 30.0, "ska_white": 30.0}
@@ -35,32 +35,32 @@ def test_nres_rows_and_white_excess():
     n = rows[(rows["quantity"] == "n_res") & (rows["conventions"] == "paper") & (rows["populations"] == "all")]
     assert len(n) == 6 and n[(n["array"] == "ska") & (n["e0"] == 0.9)]["value"].item() == 40
     white = rows[(rows["quantity"] == "white_excess") & (rows["conventions"] == "paper") & (rows["populations"] == "all")]
-    assert white[white["e0"] == 0.0]["value"].item() == pytest.approx(39 / 30 - 1)
-    assert white[white["e0"].isna()]["value"].item() == pytest.approx(np.median([39 / 30, 52 / 40]) - 1)
+    assert white[white["e0"] == 0.0]["value"].item() == approx(39 / 30 - 1)
+    assert white[white["e0"].isna()]["value"].item() == approx(np.median([39 / 30, 52 / 40]) - 1)
 
 
 def test_source_rows_fractions_and_medians():
     src = _sources()
     rows = pd.DataFrame(source_rows(src, "paper", "all", T))
     ska_all = rows[(rows["array"] == "ska") & rows["e0"].isna()].set_index("quantity")
-    assert ska_all.loc["frac_snr_below_15", "value"] == pytest.approx(0.75)  # 3 of every 4 SNR values
+    assert ska_all.loc["frac_snr_below_15", "value"] == approx(0.75)  # 3 of every 4 SNR values
     g = src[src["array"] == "ska"]
-    assert ska_all.loc["median_log10_mc", "value"] == pytest.approx(np.log10(np.median(g["mc"])))
-    assert ska_all.loc["frac_e_below_0.6", "value"] == pytest.approx((g["e"] < 0.6).mean())
+    assert ska_all.loc["median_log10_mc", "value"] == approx(np.log10(np.median(g["mc"])))
+    assert ska_all.loc["frac_e_below_0.6", "value"] == approx((g["e"] < 0.6).mean())
     # f_2 T < 1: 0.05 * 30 = 1.5 and 0.2 * 30 = 6 for the SKA (none); 0.05 * 10 = 0.5 for the MPTA (half)
     assert ska_all.loc["frac_f2_below_1_over_T", "value"] == 0.0
     mpta = rows[(rows["array"] == "mpta") & rows["e0"].isna()].set_index("quantity")
-    assert mpta.loc["frac_f2_below_1_over_T", "value"] == pytest.approx(0.5)
+    assert mpta.loc["frac_f2_below_1_over_T", "value"] == approx(0.5)
     # z uniform on [0, 1): the peak is the centre of the fullest 0.05-wide bin
     counts = np.bincount(np.floor(g["z"] / 0.05).astype(int))
-    assert ska_all.loc["peak_z", "value"] == pytest.approx((np.argmax(counts) + 0.5) * 0.05)
+    assert ska_all.loc["peak_z", "value"] == approx((np.argmax(counts) + 0.5) * 0.05)
 
 
 def test_redshift_peak_is_the_fullest_bin():
     from eccpta.report.headline import redshift_peak
 
-    assert redshift_peak([0.01, 0.12, 0.13, 0.14, 0.6]) == pytest.approx(0.125)
-    assert redshift_peak([0.31]) == pytest.approx(0.325)
+    assert redshift_peak([0.01, 0.12, 0.13, 0.14, 0.6]) == approx(0.125)
+    assert redshift_peak([0.31]) == approx(0.325)
 
 
 def _fisher(n=400, seed=2):
@@ -147,3 +147,26 @@ def test_conditional_fisher_errors_and_white_noise_f2_enter_the_causes():
     cause = table.loc["f2_ska", "cause"]
     assert f"white noise only (same populations) gives median log10 f_2 {np.log10(0.1):.3g}" in cause
     assert f"against {ska:.3g} with red noise" in cause
+
+
+def _decomposition(populations):
+    """e0_decomposition rows: the paper preset's SKA and the candidates in two log10 f_k bins."""
+    rows = []
+    for array, conventions, means in (("ska", "paper", {0.0: (3.0, 5.0), 0.9: (5.0, 4.0)}),
+                                      ("candidates", "", {0.0: (100.0, 50.0), 0.9: (110.0, 55.5)})):
+        for e0, values in means.items():
+            for b, v in zip(("log10 f_k/Hz -8.5", "log10 f_k/Hz -8"), values):
+                rows.append({"binning": "fk", "conventions": conventions, "populations": populations, "array": array,
+                             "e0": e0, "bin": b, "mean_per_population": v})
+    rows.append(dict(rows[0], binning="mc", mean_per_population=99.0))  # another binning: ignored
+    return pd.DataFrame(rows)
+
+
+def test_e0_cause_states_the_change_per_frequency_bin():
+    """The change from e0 = 0 to 0.9 of the mean per population, per f_k bin, resolved then candidates."""
+    expected = ("e0 trend: from e0 = 0 to 0.9 the mean number per population changes by log10 f_k bin "
+                "(e0_decomposition.csv): resolved -8.5: +2, -8: -1; candidates -8.5: +10, -8: +5.5")
+    for populations in ("all", "subsample"):
+        assert _e0_cause(_decomposition(populations), "paper", "ska") == expected
+    no_high_e0 = _decomposition("all")
+    assert _e0_cause(no_high_e0[no_high_e0["e0"] == 0.0], "paper", "ska") == ""

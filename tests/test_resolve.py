@@ -4,21 +4,24 @@ monotonicity, empty and single-loud-binary populations."""
 import numpy as np
 import pandas as pd
 import pytest
+from helpers import approx
 
 from eccpta.arrays.pta import PTA
 from eccpta.constants import DAY, YR
 from eccpta.resolve.iterate import (
+    _floor_background,
     _own_contributions,
     _pair_levels,
     floor_snr2,
     resolve_one_at_a_time,
     resolve_sources,
     resolve_sweep,
+    rank_strain,
     resolved_table,
 )
 from eccpta.signal.amplitude import threshold_amplitude
 from eccpta.signal.background import Background
-from eccpta.signal.snr import SourceBatch, snr
+from eccpta.signal.snr import HarmonicTerms, SourceBatch, snr, snr2_per_harmonic
 
 SPAN, CAD = 10 * YR, 14 * DAY
 
@@ -44,16 +47,51 @@ def background_of(pop):
     return Background.from_binaries(pop["zeta"], pop["fk"], pop["e"], pop["inc"], SPAN, CAD)
 
 
+PAPER_ALIASED = {"subtract_t0": True, "harmonics_below_band": True, "harmonics_above_nyquist": True}
+
+
 @pytest.mark.parametrize("seed", [1, 3, 7])
-def test_fast_form_equals_one_at_a_time(seed):
+@pytest.mark.parametrize("psd", ["bin_centre", "variance_preserving"])
+def test_fast_form_equals_one_at_a_time(seed, psd):
+    """The fast form resolves the set of the paper's procedure (Background.without and snr per source)."""
     rng = np.random.default_rng(seed)
     pop, pta = population(rng, 150), array(rng)
     bg = background_of(pop)
-    res = resolve_sources(pop, bg, pta, snr_threshold=5.0, h_threshold=1e-16)
-    reference = resolve_one_at_a_time(pop, bg, pta, snr_threshold=5.0, h_threshold=1e-16)
+    res = resolve_sources(pop, bg, pta, snr_threshold=5.0, h_threshold=1e-16, background_psd=psd)
+    reference = resolve_one_at_a_time(pop, bg, pta, snr_threshold=5.0, h_threshold=1e-16, background_psd=psd)
     assert len(reference) >= 3  # the subtraction matters in these populations
     assert sorted(res.index.tolist()) == reference
     assert np.all(res.snr > 5.0)
+
+
+def test_fast_form_equals_one_at_a_time_with_every_switch_on():
+    """The same with the offset, the harmonics below 1/T and those above the last bin counted, and
+    harmonics to ceil(3 n_peak) instead of ceil(4 n_peak)."""
+    rng = np.random.default_rng(3)
+    pop, pta = population(rng, 150), array(rng)
+    bg = Background.from_binaries(pop["zeta"], pop["fk"], pop["e"], pop["inc"], SPAN, CAD, nmax_factor=3.0)
+    batch = SourceBatch(pop, pta, **PAPER_ALIASED)
+    assert np.any(batch.bins > bg.n_bins) and np.any(batch.bins == 0)
+    res = resolve_sources(pop, bg, pta, snr_threshold=5.0, h_threshold=1e-16, nmax_factor=3.0, **PAPER_ALIASED)
+    reference = resolve_one_at_a_time(pop, bg, pta, snr_threshold=5.0, h_threshold=1e-16, nmax_factor=3.0,
+                                      **PAPER_ALIASED)
+    assert len(reference) >= 3 and sorted(res.index.tolist()) == reference
+
+
+@pytest.mark.parametrize("psd", ["bin_centre", "variance_preserving"])
+def test_final_snr_is_against_the_background_without_every_resolved_source(psd):
+    """Each reported SNR is snr() against the full background minus all resolved sources (itself
+    included once), and the returned background is that background."""
+    rng = np.random.default_rng(1)
+    pop, pta = population(rng, 150), array(rng)
+    bg = background_of(pop)
+    res = resolve_sources(pop, bg, pta, snr_threshold=5.0, h_threshold=1e-16, background_psd=psd)
+    done = pop.iloc[res.index]
+    final = bg.without(done["zeta"], done["fk"], done["e"], done["inc"])
+    assert res.index.size >= 3 and np.all(res.background.hc2 >= 0) and np.all(res.background.sh_vp >= 0)
+    np.testing.assert_allclose(res.background.bin_psd(psd), final.bin_psd(psd), rtol=1e-9, atol=0)
+    expect = [snr(row.to_dict(), pta, final, background_psd=psd) for _, row in done.iterrows()]
+    np.testing.assert_allclose(res.snr, expect, rtol=1e-9)
 
 
 def test_subtraction_resolves_more_than_a_single_pass(rng):
@@ -73,7 +111,53 @@ def test_self_exclusion(rng):
     pta = array(rng)
     res = resolve_sources(pop, background_of(pop), pta, snr_threshold=5.0, h_threshold=1e-17)
     assert res.index.tolist() == [0]
-    assert res.snr[0] == pytest.approx(snr(pop.iloc[0].to_dict(), pta), rel=1e-10)
+    assert res.snr[0] == approx(snr(pop.iloc[0].to_dict(), pta), rel=1e-10)
+
+
+def test_floor_background_is_the_background_of_the_others(rng):
+    """_floor_background (the background without every candidate) equals the background of the
+    remaining binaries in every bin where a candidate's harmonic counts."""
+    pop = population(rng, 120)
+    bg = background_of(pop)
+    loud = np.arange(len(pop)) < 30
+    terms = HarmonicTerms(pop[loud], SPAN, CAD)
+    hc2, sh = _floor_background(terms, bg)
+    rest = background_of(pop[~loud])
+    b = np.unique(terms.bins)
+    np.testing.assert_allclose(hc2[b], rest.hc2[b], rtol=1e-9, atol=1e-12 * bg.hc2.max())
+    np.testing.assert_allclose(sh[b], rest.sh_vp[b], rtol=1e-9, atol=1e-12 * bg.sh_vp.max())
+
+
+def test_own_contributions_are_each_binarys_background(rng):
+    """Row j of _own_contributions is the background of binary j alone, at the given nmax_factor."""
+    pop = population(rng, 5)
+    bg = background_of(pop)
+    own_hc2, own_sh = _own_contributions(pop, bg, 3.0)
+    for j, row in pop.iterrows():
+        alone = Background.from_binaries([row.zeta], [row.fk], [row.e], [row.inc], SPAN, CAD, nmax_factor=3.0)
+        np.testing.assert_allclose(own_hc2[j], alone.hc2, rtol=1e-12, atol=0)
+        np.testing.assert_allclose(own_sh[j], alone.sh_vp, rtol=1e-12, atol=0)
+
+
+@pytest.mark.parametrize("psd", ["bin_centre", "variance_preserving"])
+def test_pair_levels_are_the_background_psd_at_each_harmonic(rng, psd):
+    """Without own contributions, _pair_levels is Background.psd at each pair's frequency (0 above
+    the last bin), the last bin included."""
+    pop = population(rng, 40)
+    last = pop.iloc[:1].assign(fk=129.5 / SPAN / 2, e=0.0)  # its n = 2 lies in bin N = 129
+    pop = pd.concat([last, pop], ignore_index=True)
+    bg = background_of(pop)
+    batch = SourceBatch(pop, array(rng), harmonics_above_nyquist=True)
+    assert np.any(batch.bins == bg.n_bins) and np.any(batch.bins > bg.n_bins)
+    np.testing.assert_allclose(_pair_levels(batch, bg.hc2, bg.sh_vp, psd), bg.psd(batch.f, psd), rtol=1e-12, atol=0)
+
+
+def test_resolved_sources_are_listed_in_rank_order(rng):
+    """Resolution.index lists the resolved binaries by decreasing rank_strain (the paper's order)."""
+    pop, pta = population(np.random.default_rng(1), 150), array(rng)
+    res = resolve_sources(pop, background_of(pop), pta, snr_threshold=5.0, h_threshold=1e-16)
+    assert res.index.size >= 3
+    assert np.all(np.diff(rank_strain(pop.iloc[res.index])) <= 0)
 
 
 def test_lower_background_never_lowers_snr(rng):
@@ -127,7 +211,11 @@ def test_one_loud_binary_is_exactly_what_resolves(rng):
     assert res.index.tolist() == [300]
     table = resolved_table(both, res)
     assert len(table) == 1 and table["f2"].iloc[0] == 2 * both["fk"].iloc[300]
-    np.testing.assert_allclose(res.snr2[0].sum(), table["snr"].iloc[0] ** 2)
+    others = background_of(pop)  # the final background: every binary but the resolved one
+    expect = snr2_per_harmonic(both.iloc[300].to_dict(), pta, others)
+    np.testing.assert_array_equal(res.harmonics[0], expect[0])
+    np.testing.assert_allclose(res.snr2[0], expect[1], rtol=1e-9)
+    assert table["snr"].iloc[0] == approx(np.sqrt(expect[1].sum()), rel=1e-9)
 
 
 def test_threshold_cut_and_validation(rng):
@@ -137,6 +225,8 @@ def test_threshold_cut_and_validation(rng):
     assert res.n_candidates == 0
     with pytest.raises(ValueError, match="snr_threshold"):
         resolve_sources(pop, bg, pta, snr_threshold=0.0, h_threshold=1e-17)
+    with pytest.raises(ValueError, match="background_psd must be one of"):
+        resolve_sources(pop, bg, pta, snr_threshold=5.0, h_threshold=1e-17, background_psd="mean")
     with pytest.raises(ValueError, match="unknown SNR conventions"):
         resolve_sources(pop, bg, pta, snr_threshold=5.0, h_threshold=1e-17, harmonics="all")
     with pytest.raises(ValueError, match="lacks columns"):
@@ -176,7 +266,7 @@ def test_resolved_sources_round_trip(tmp_path, rng):
     np.testing.assert_allclose(back["snr"].to_numpy()[: len(table)], table["snr"])
     for (n, s2), n0, s0, snr_value in zip(split, res.harmonics * 2, res.snr2 * 2, np.tile(res.snr, 2)):
         np.testing.assert_array_equal(n, n0)
-        assert np.sqrt(s2.sum()) == pytest.approx(snr_value)
+        assert np.sqrt(s2.sum()) == approx(snr_value)
 
 
 def test_nres_never_grows_with_the_candidate_threshold():

@@ -3,6 +3,7 @@ brute-force time-domain SNR, the harmonic-set rule, and invariances."""
 
 import numpy as np
 import pytest
+from helpers import approx
 from scipy.integrate import quad
 
 from eccpta.arrays.pta import PTA
@@ -39,7 +40,7 @@ def test_closed_form_matches_quadrature(nft, offset):
     P, Q, x0, span = 1.3, -0.7, 2.1, 1.0
     omega = 2 * np.pi * nft / span
     closed = harmonic_integrals(np.array([P]), np.array([Q]), np.array([x0]), np.array([omega]), span, subtract_t0=offset)[0]
-    assert closed == pytest.approx(quad_integral(P, Q, x0, omega, span, offset), rel=1e-12)
+    assert closed == approx(quad_integral(P, Q, x0, omega, span, offset), rel=1e-12)
 
 
 def test_limits_of_the_integral(rng):
@@ -68,7 +69,7 @@ def test_offset_doubles_the_power_on_average(rng):
     P, Q = R * np.cos(delta), R * np.sin(delta)
     omega = np.full(m, 2 * np.pi * 200.25)
     ratio = harmonic_integrals(P, Q, x0, omega, 1.0, subtract_t0=True) / harmonic_integrals(P, Q, x0, omega, 1.0)
-    assert ratio.mean() == pytest.approx(2.0, abs=0.02)
+    assert ratio.mean() == approx(2.0, abs=0.02)
     assert ratio.min() > 0.99 and ratio.max() < 3.01
 
 
@@ -92,7 +93,7 @@ def test_harmonic_orthogonality(fkt, bound):
 
 @pytest.mark.parametrize("ft", [3.0, 7.3, 20.0])
 def test_white_noise_consistency(ft):
-    """I20: (2/S_w) int s^2 dt = sum_i s(t_i)^2 / sigma^2 for S_w = 2 dt sigma^2 (30 yr, 14 d)."""
+    """I20: (2/S_w) int s^2 dt = sum_i s(t_i)^2 / sigma^2 with S_w = PTA.white_psd (30 yr, 14 d)."""
     src = dict(zeta=1e-12, fk=ft / T30 / 2, e=0.0, inc=0.5, psi=0.2, l0=0.3, gamma=0.9, ra=1.0, dec=0.1)
     sigma = 1e-7
     toas = np.arange(int(T30 / DT)) * DT
@@ -100,7 +101,7 @@ def test_white_noise_consistency(ft):
     t = np.linspace(0, toas[-1] + DT, 100_001)
     s = residuals(t, src, [2.0], [-0.3])[0]
     integral = np.sum((s[1:] ** 2 + s[:-1] ** 2) / 2 * np.diff(t))
-    assert 2 / (2 * DT * sigma**2) * integral == pytest.approx(td, rel=2e-3)
+    assert 2 / PTA([2.0], [-0.3], T30, DT, sigma).white_psd[0] * integral == approx(td, rel=2e-3)
 
 
 @pytest.mark.parametrize("fkt, e", [(5.5, 0.0), (5.5, 0.3), (5.5, 0.7), (19.0, 0.5)])
@@ -116,13 +117,14 @@ def test_harmonic_snr_matches_time_domain(fkt, e, rng):
         n, _ = snr2_per_harmonic(src, pta)
         np.testing.assert_array_equal(n, np.arange(1, n_max(e) + 1))  # every emitted harmonic is in band
         td = np.sqrt(np.sum(residuals(toas, src, ra, dec) ** 2) / 1e-14)
-        assert snr(src, pta) == pytest.approx(td, rel=0.02)
+        assert snr(src, pta) == approx(td, rel=0.02)
 
 
 def test_harmonic_snr_is_not_time_domain_snr_below_one_cycle(rng):
     """For f_k T < 1 the harmonics are not orthogonal over the span: the harmonic sum (with the
     harmonics below 1/T switched on) misestimates the time-domain SNR by up to ~20%, in either
-    direction (docs/equations.md §6, caveat i); by default those harmonics do not count at all."""
+    direction (docs/equations.md §6, caveat i), never by a factor; by default those harmonics do not
+    count at all."""
     ra, dec = rng.uniform(0, 2 * np.pi, 20), np.arcsin(rng.uniform(-1, 1, 20))
     pta = PTA(ra, dec, T30, DT, 1e-7)
     toas = np.arange(int(np.floor(T30 / DT))) * DT
@@ -134,7 +136,7 @@ def test_harmonic_snr_is_not_time_domain_snr_below_one_cycle(rng):
         td = np.sqrt(np.sum(residuals(toas, src, ra, dec) ** 2) / 1e-14)
         devs.append(snr(src, pta, harmonics_below_band=True) / td - 1)
         assert snr(src, pta) < snr(src, pta, harmonics_below_band=True)
-    assert np.max(np.abs(devs)) > 0.05
+    assert min(devs) < -0.05 and max(devs) > 0.05 and np.max(np.abs(devs)) < 0.3
 
 
 def test_sky_averaged_snr_normalisation(rng):
@@ -150,7 +152,7 @@ def test_sky_averaged_snr_normalisation(rng):
     n = np.arange(1, 18)
     n = n[(n * fk * T30 >= 1) & (n * fk * T30 < pta.n_bins + 1)]
     expected = np.sum(T30 * mean_square_strain(1e-12, fk, e, n) / (12 * np.pi**2 * (n * fk) ** 2 * pta.white_psd[0]))
-    assert np.mean(vals) == pytest.approx(expected, rel=0.05)
+    assert np.mean(vals) == approx(expected, rel=0.05)
 
 
 def test_harmonic_set_rule():
@@ -173,8 +175,8 @@ def test_invariances_and_scaling(source, white_pta):
     base = snr(source, white_pta)
     assert base > 0
     for key, shift in (("psi", np.pi), ("gamma", np.pi), ("l0", 2 * np.pi)):
-        assert snr(dict(source, **{key: source[key] + shift}), white_pta) == pytest.approx(base, rel=1e-10)
-    assert snr(dict(source, zeta=3 * source["zeta"]), white_pta) == pytest.approx(3 * base, rel=1e-12)
+        assert snr(dict(source, **{key: source[key] + shift}), white_pta) == approx(base, rel=1e-10)
+    assert snr(dict(source, zeta=3 * source["zeta"]), white_pta) == approx(3 * base, rel=1e-12)
 
 
 def test_background_lowers_snr_and_must_match_the_array(source, white_pta):
@@ -194,18 +196,27 @@ def test_offset_switch_raises_snr(source, white_pta):
     assert snr(src, white_pta, subtract_t0=True) > snr(src, white_pta)
 
 
-@pytest.mark.parametrize("nft, surviving", [(0.5, 0.008), (1.0, 0.234), (2.0, 0.895), (5.0, 0.987)])
-def test_timing_fit_absorbs_harmonics_below_one_cycle(nft, surviving, rng):
-    """I21: fraction of int s_n^2 left after a least-squares quadratic (1, t, t^2) fit,
-    averaged over phase: why harmonics with n f_k T < 1 are excluded by default."""
-    t = np.linspace(0, 1, 4001)
-    design = np.vander(t, 3)
-    fractions = []
-    for phase in rng.uniform(0, 2 * np.pi, 400):
-        s = np.sin(2 * np.pi * nft * t + phase)
-        resid = s - design @ np.linalg.lstsq(design, s, rcond=None)[0]
-        fractions.append(np.sum(resid**2) / np.sum(s**2))
-    assert np.mean(fractions) == pytest.approx(surviving, abs=0.01)
+@pytest.mark.parametrize("nft", [0.5, 1.0, 2.0, 5.0])
+def test_timing_fit_absorbs_harmonics_below_one_cycle(nft, rng):
+    """I21: a least-squares quadratic (1, t, t^2) timing fit leaves of a circular source's residual
+    (f_2 T = nft) the SNR^2 of the harmonic sum times 1 - sum_k c_k^2 / int s^2, c_k its projections on
+    the first three Legendre polynomials (Gauss-Legendre); below one cycle that is ~1 %, which is why
+    such harmonics do not count by default."""
+    pta = _one_pulsar(T30)
+    toas = np.arange(int(T30 / DT)) * DT
+    design = np.vander(toas / T30, 3)
+    x, w = np.polynomial.legendre.leggauss(64)
+    legendre = np.array([np.sqrt(2 * k + 1) * np.polynomial.legendre.Legendre.basis(k)(x) for k in range(3)])
+    for _ in range(3):
+        src = dict(zeta=1e-12, fk=nft / (2 * T30), e=0.0, inc=rng.uniform(0, np.pi), psi=rng.uniform(0, np.pi),
+                   l0=rng.uniform(0, 2 * np.pi), gamma=rng.uniform(0, 2 * np.pi), ra=rng.uniform(0, 2 * np.pi), dec=0.2)
+        s = residuals(toas, src, pta.psr_ra, pta.psr_dec)[0]
+        post_fit = np.sum((s - design @ np.linalg.lstsq(design, s, rcond=None)[0]) ** 2) / pta.sigma_w[0] ** 2
+        s_gl = residuals(T30 * (x + 1) / 2, src, pta.psr_ra, pta.psr_dec)[0]
+        fraction = 1 - np.sum((legendre @ (w / 2 * s_gl)) ** 2) / np.sum(w / 2 * s_gl**2)
+        assert post_fit == approx(snr(src, pta, harmonics_below_band=True) ** 2 * fraction, rel=0.03)
+        assert (snr(src, pta) > 0) == (nft >= 1)
+        assert fraction < 0.02 if nft < 1 else fraction > 0.05
 
 
 def test_batch_equals_single_source_snr(rng):
@@ -225,6 +236,25 @@ def test_batch_equals_single_source_snr(rng):
         batch = SourceBatch(sources, pta, **kwargs)
         single = [snr({k: v[j] for k, v in sources.items()}, pta, **kwargs) ** 2 for j in range(m)]
         np.testing.assert_allclose(batch.snr2(), single, rtol=1e-10)
+
+
+def test_snr2_bound_is_attained_by_a_face_on_circular_source():
+    """Face-on and circular, over whole cycles, I_n = lambda |F|^2 exactly (circular polarisation), and
+    |F|^2 = (1 + n.p)^2 / 4: with one white level the bound is the SNR^2 itself (times 1 + 1e-9)."""
+    pta = PTA([0.3, 2.0, 4.1], [0.5, -0.2, 1.0], T30, DT, 1e-7)
+    src = {k: [v] for k, v in dict(zeta=1e-12, fk=10 / T30, e=0.0, inc=0.0, psi=0.4, l0=1.0, gamma=0.3,
+                                    ra=1.0, dec=0.2).items()}
+    batch = SourceBatch(src, pta)
+    assert batch.snr2_bound(pta)[0] == approx(batch.snr2()[0] * (1 + 1e-9), rel=1e-9)
+
+
+def test_two_source_batch_equals_single_source_snr(rng):
+    """Two sources of different e (a batch of one takes another path to its Bessel terms)."""
+    pta = PTA(rng.uniform(0, 2 * np.pi, 8), np.arcsin(rng.uniform(-1, 1, 8)), T30, DT, 1e-7)
+    sources = {k: v[:2] for k, v in _random_sources(rng, 2).items()}
+    sources["e"] = np.array([0.2, 0.7])
+    single = [snr({k: v[j] for k, v in sources.items()}, pta) ** 2 for j in range(2)]
+    np.testing.assert_allclose(SourceBatch(sources, pta).snr2(), single, rtol=1e-12)
 
 
 def test_batch_subset_keeps_the_selected_sources(rng):

@@ -7,6 +7,7 @@ import numpy as np
 import pandas as pd
 import pytest
 from hasasia.sensitivity import get_Tf
+from helpers import approx
 
 from eccpta.arrays.pta import PTA
 from eccpta.constants import DAY, YR
@@ -21,11 +22,6 @@ from eccpta.signal.timing_snr import TimingBatch, signal_harmonics
 from eccpta.signal.waveform import residuals
 
 SPAN, CAD = 10 * YR, 14 * DAY
-
-
-def approx(expected, rel):
-    """pytest.approx with no absolute floor (the quantities are ~1e-30 to 1e3)."""
-    return pytest.approx(expected, rel=rel, abs=0.0)
 
 
 def small_pta(red=True, n=5, seed=3):
