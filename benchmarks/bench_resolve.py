@@ -36,12 +36,18 @@ from eccpta.settings import (
 )
 
 
-def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+def population_parser(description):
+    """An argument parser for the draws chunk files, their config and a random ``--sample`` of them."""
+    parser = argparse.ArgumentParser(description=description, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("chunks", nargs="+", help="draws chunk files (results/populations/draws/*.h5)")
     parser.add_argument("--config", default="config/config.yaml", help="config the chunks were made with")
     parser.add_argument("--sample", type=int, default=0, help="time this many random populations (0: all)")
     parser.add_argument("--seed", type=int, default=1, help="seed of --sample")
+    return parser
+
+
+def main(argv=None):
+    parser = population_parser(__doc__)
     parser.add_argument("--reference", action="store_true", help="also time the one-at-a-time reference")
     parser.add_argument("--literal", type=int, default=0, metavar="K",
                         help="also time a literal per-pulsar, per-harmonic one-at-a-time resolution on K populations")

@@ -13,7 +13,6 @@ timing-preset Fisher errors of up to K resolved SKA and K MPTA sources.
 
 from __future__ import annotations
 
-import argparse
 import os
 import time
 
@@ -21,7 +20,7 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import numpy as np  # noqa: E402
 import yaml  # noqa: E402
-from bench_resolve import select  # noqa: E402 (benchmarks/ is on sys.path when run as a script)
+from bench_resolve import population_parser, select  # noqa: E402 (benchmarks/ is on sys.path as a script)
 
 from eccpta.arrays.pta import ARRAY_NAMES, array_from_config  # noqa: E402
 from eccpta.fisher import fisher_errors  # noqa: E402
@@ -33,11 +32,7 @@ from eccpta.settings import draw_settings, resolve_settings, signal_settings, sn
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("chunks", nargs="+", help="draws chunk files (results/populations/draws/*.h5)")
-    parser.add_argument("--config", default="config/config.yaml", help="config the chunks were made with")
-    parser.add_argument("--sample", type=int, default=0, help="this many random populations (0: all)")
-    parser.add_argument("--seed", type=int, default=1, help="seed of --sample")
+    parser = population_parser(__doc__)
     parser.add_argument("--check", action="store_true", help="also resolve without the harmonic bound and compare")
     parser.add_argument("--fisher", type=int, default=0, metavar="K", help="time the Fisher errors of K sources per array")
     args = parser.parse_args(argv)

@@ -124,14 +124,18 @@ def _bin_levels(hc2, sh_vp, mode, span, own=None):
     return np.clip(level, 0.0, None)
 
 
-class _HarmonicSNR:
-    """SNR^2 of candidates against a background from the harmonic closed form (:class:`SourceBatch`)."""
+class _Evaluator:
+    """SNR^2 of a batch of candidates against a background (hc2, sh_vp) in a background-PSD mode."""
 
     def __init__(self, batch, mode):
         self.batch, self.mode = batch, mode
 
     def subset(self, keep):
-        return _HarmonicSNR(self.batch.subset(keep), self.mode)
+        return type(self)(self.batch.subset(keep), self.mode)
+
+
+class _HarmonicSNR(_Evaluator):
+    """The harmonic closed form (:class:`SourceBatch`)."""
 
     def snr2(self, hc2, sh_vp, own=None):
         """SNR^2 of every candidate, shape (m,) (``own``: remove each one's own contribution)."""
@@ -145,14 +149,8 @@ class _HarmonicSNR:
                 [pairs[self.batch.source == j] for j in rows])
 
 
-class _TimingSNR:
-    """SNR^2 of candidates against a background, exact with a timing model (:class:`TimingBatch`)."""
-
-    def __init__(self, batch, mode):
-        self.batch, self.mode = batch, mode
-
-    def subset(self, keep):
-        return _TimingSNR(self.batch.subset(keep), self.mode)
+class _TimingSNR(_Evaluator):
+    """The exact SNR with a timing model (:class:`TimingBatch`)."""
 
     def snr2(self, hc2, sh_vp, own=None):
         span = self.batch.grid.span
