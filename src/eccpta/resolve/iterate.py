@@ -119,9 +119,14 @@ def _bin_levels(hc2, sh_vp, mode, span, own=None):
     contribution ``own = (own_hc2, own_sh)`` (shape (m, N + 1) each) removed."""
     if mode == "bin_centre":
         level = hc2[1:] - own[0][:, 1:] if own is not None else hc2[1:]
-        return np.clip(level, 0.0, None) / (12 * np.pi**2 * ((np.arange(1, hc2.size) + 0.5) / span) ** 3)
+        return _centre_psd(level, np.arange(1, hc2.size), span)
     level = sh_vp[1:] - own[1][:, 1:] if own is not None else sh_vp[1:]
     return np.clip(level, 0.0, None)
+
+
+def _centre_psd(hc2, bins, span):
+    """S_h = h_c^2 / (12 pi^2 f^3) at the centres f = (i + 1/2)/T of ``bins`` i (h_c^2 clipped at 0)."""
+    return np.clip(hc2, 0.0, None) / (12 * np.pi**2 * ((bins + 0.5) / span) ** 3)
 
 
 class _Evaluator:
@@ -162,7 +167,7 @@ class _TimingSNR(_Evaluator):
         source, bins = np.nonzero(part[:, 1:] > 0)
         bins = bins + 1
         if self.mode == "bin_centre":
-            level = np.clip(hc2[bins] - part[source, bins], 0.0, None) / (12 * np.pi**2 * ((bins + 0.5) / span) ** 3)
+            level = _centre_psd(hc2[bins] - part[source, bins], bins, span)
         else:
             level = np.clip(sh_vp[bins] - part[source, bins], 0.0, None)
         return self.batch.snr2_excluding(common, source, bins, level)

@@ -22,6 +22,7 @@ from ..validation import check_sources
 from .background import n_bins
 from .geometry import antenna_patterns
 from .harmonic_terms import HarmonicTerms, white_classes
+from .harmonics import n_max
 from .timing import timing_grid
 
 __all__ = ["signal_harmonics", "dirichlet_transform", "TimingBatch"]
@@ -30,8 +31,6 @@ __all__ = ["signal_harmonics", "dirichlet_transform", "TimingBatch"]
 def signal_harmonics(fk, e, span, cadence, *, nmax_factor=4.0, harmonics_above_nyquist=False):
     """The number n_top of harmonics in the exact signal of a source: they are always n = 1..n_top
     (every harmonic below the last bin counts)."""
-    from .harmonics import n_max
-
     n = np.arange(1, n_max(e, nmax_factor) + 1)
     if harmonics_above_nyquist:
         return int(n.size)
