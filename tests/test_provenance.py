@@ -46,6 +46,23 @@ def test_provenance_record():
     json.dumps(rec)  # serialisable
 
 
+def test_provenance_names_every_dependency_version():
+    from importlib import metadata
+
+    import astropy
+    import h5py
+    import pandas
+
+    deps = provenance()["dependencies"]
+    assert {"astropy", "hasasia", "pandas", "h5py", "snakemake", "numpy", "scipy"} <= set(deps)
+    assert deps["astropy"] == astropy.__version__ and deps["h5py"] == h5py.__version__
+    assert deps["pandas"] == pandas.__version__ and deps["snakemake"] == metadata.version("snakemake")
+    assert "pytest" not in deps  # an optional (test) dependency is not a dependency of the study
+    installed = provenance(environment=True)["installed"]
+    assert installed["eccpta"] == __version__ and installed["pytest"] == metadata.version("pytest")
+    assert "installed" not in provenance()
+
+
 def test_atomic_output_keeps_the_old_file_on_failure(tmp_path):
     target = tmp_path / "sub" / "out.txt"
     with atomic_output(target) as tmp:

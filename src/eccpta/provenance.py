@@ -1,7 +1,8 @@
 """Provenance records and atomic file output.
 
 Every result file carries where it came from: the eccpta version, the git commit of the
-working tree it was made in, the versions of the numerical libraries, and the config.
+working tree it was made in, the versions of eccpta's direct dependencies, and the config; the
+run's ``provenance.json`` also lists every distribution installed in the environment.
 Outputs are written to a temporary file in the target folder and renamed into place, so an
 interrupted job never leaves a truncated file behind.
 """
@@ -12,7 +13,10 @@ import contextlib
 import hashlib
 import json
 import os
+import re
 import subprocess
+from functools import cache
+from importlib import metadata
 from pathlib import Path
 
 import numpy as np
@@ -42,14 +46,33 @@ def config_digest(config) -> str:
     return hashlib.sha256(json.dumps(config, sort_keys=True, default=str).encode()).hexdigest()
 
 
-def provenance(config=None, **extra) -> dict:
-    """A JSON-serialisable provenance record (versions, git commit, config and its digest)."""
+@cache
+def dependency_versions() -> dict:
+    """{name: version} of eccpta's direct (non-optional) dependencies as installed."""
+    names = (re.match(r"[A-Za-z0-9_.-]+", req).group(0) for req in metadata.requires("eccpta") or ()
+             if "extra ==" not in req)
+    return {name: metadata.version(name) for name in sorted(names, key=str.lower)}
+
+
+def installed_versions() -> dict:
+    """{name: version} of every distribution installed in the running environment."""
+    found = {dist.metadata["Name"]: dist.version for dist in metadata.distributions()}
+    return dict(sorted(found.items(), key=lambda item: item[0].lower()))
+
+
+def provenance(config=None, *, environment=False, **extra) -> dict:
+    """A JSON-serialisable provenance record: versions, git commit, config and its digest.
+
+    ``environment=True`` adds ``installed``, the version of every installed distribution."""
     record = {
         "eccpta_version": __version__,
         "git_commit": git_commit(),
         "numpy_version": np.__version__,
         "scipy_version": scipy.__version__,
+        "dependencies": dependency_versions(),
     }
+    if environment:
+        record["installed"] = installed_versions()
     if config is not None:
         record["config"] = config
         record["config_sha256"] = config_digest(config)

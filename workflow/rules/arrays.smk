@@ -6,11 +6,11 @@
 rule arrays_ska_pool:
     """Pool of SKA-detectable simulated MSPs (seeded chunks; eccpta.arrays.msp_population.build_pool)."""
     output:
-        pool=RESULTS + "/arrays/ska_pool.h5",
+        pool=results("arrays/ska_pool.h5"),
     log:
-        RESULTS + "/logs/arrays/ska_pool.log",
+        results("logs/arrays/ska_pool.log"),
     benchmark:
-        RESULTS + "/benchmarks/arrays_ska_pool/pool.tsv"
+        results("benchmarks/arrays_ska_pool/pool.tsv")
     params:
         seed=config["seed"],
         arrays={"ska_pool": config["arrays"]["ska_pool"]},
@@ -23,13 +23,13 @@ rule arrays_catalogue_comparison:
     input:
         pool=rules.arrays_ska_pool.output.pool,
     output:
-        json=RESULTS + "/arrays/catalogue_comparison.json",
-        png=report(RESULTS + "/figures/fig_catalogue_comparison.png", caption="../report/catalogue_comparison.rst", category="Arrays"),
-        pdf=RESULTS + "/figures/fig_catalogue_comparison.pdf",
+        json=results("arrays/catalogue_comparison.json"),
+        png=report(results("figures/fig_catalogue_comparison.png"), caption="../report/catalogue_comparison.rst", category="Arrays"),
+        pdf=results("figures/fig_catalogue_comparison.pdf"),
     log:
-        RESULTS + "/logs/arrays/catalogue_comparison.log",
+        results("logs/arrays/catalogue_comparison.log"),
     benchmark:
-        RESULTS + "/benchmarks/arrays_catalogue_comparison/comparison.tsv"
+        results("benchmarks/arrays_catalogue_comparison/comparison.tsv")
     params:
         seed=config["seed"],
         arrays={"comparison": config["arrays"]["comparison"]},
@@ -43,11 +43,11 @@ rule arrays_sensitivity:
         # the SKA draw needs the pool; the MPTA needs only the shipped table
         pool=lambda wc: rules.arrays_ska_pool.output.pool if wc.array == "ska" else [],
     output:
-        h5=RESULTS + "/arrays/sensitivity_{array}.h5",
+        h5=results("arrays/sensitivity_{array}.h5"),
     log:
-        RESULTS + "/logs/arrays/sensitivity_{array}.log",
+        results("logs/arrays/sensitivity_{array}.log"),
     benchmark:
-        RESULTS + "/benchmarks/arrays_sensitivity/{array}.tsv"
+        results("benchmarks/arrays_sensitivity/{array}.tsv")
     wildcard_constraints:
         array="mpta|ska",
     params:
@@ -62,12 +62,12 @@ rule arrays_fig1:
     """Fig. 1: Mollweide sky map (equatorial) of the MPTA pulsars, the SKA pool and one SKA draw."""
     input:
         pool=rules.arrays_ska_pool.output.pool,
-        ska=RESULTS + "/arrays/sensitivity_ska.h5",
+        ska=results("arrays/sensitivity_ska.h5"),
     output:
-        png=report(RESULTS + "/figures/fig01_sky.png", caption="../report/fig1.rst", category="Arrays"),
-        pdf=RESULTS + "/figures/fig01_sky.pdf",
+        png=report(results("figures/fig01_sky.png"), caption="../report/fig01.rst", category="Arrays"),
+        pdf=results("figures/fig01_sky.pdf"),
     log:
-        RESULTS + "/logs/arrays/fig1.log",
+        results("logs/arrays/fig1.log"),
     script:
         "../scripts/arrays_fig1.py"
 
@@ -75,15 +75,15 @@ rule arrays_fig1:
 rule arrays_fig2:
     """Fig. 2: sensitivity curves with 1/T lines (+ the mean background when configured)."""
     input:
-        mpta=RESULTS + "/arrays/sensitivity_mpta.h5",
-        ska=RESULTS + "/arrays/sensitivity_ska.h5",
+        mpta=results("arrays/sensitivity_mpta.h5"),
+        ska=results("arrays/sensitivity_ska.h5"),
         # the mean background per e0 of the populations (arrays.fig2.background)
-        background=[RESULTS + "/populations/summary/mean_background.h5"] if config["arrays"]["fig2"]["background"] else [],
+        background=[results("populations/summary/mean_background.h5")] if config["arrays"]["fig2"]["background"] else [],
     output:
-        png=report(RESULTS + "/figures/fig02_sensitivity.png", caption="../report/fig2.rst", category="Arrays"),
-        pdf=RESULTS + "/figures/fig02_sensitivity.pdf",
+        png=report(results("figures/fig02_sensitivity.png"), caption="../report/fig02.rst", category="Arrays"),
+        pdf=results("figures/fig02_sensitivity.pdf"),
     log:
-        RESULTS + "/logs/arrays/fig2.log",
+        results("logs/arrays/fig2.log"),
     params:
         arrays={"fig2": config["arrays"]["fig2"]},
     script:
@@ -95,8 +95,8 @@ ALL_TARGETS.extend(
         rules.arrays_ska_pool.output.pool,
         rules.arrays_catalogue_comparison.output.json,
         rules.arrays_catalogue_comparison.output.png,
-        RESULTS + "/arrays/sensitivity_mpta.h5",
-        RESULTS + "/arrays/sensitivity_ska.h5",
+        results("arrays/sensitivity_mpta.h5"),
+        results("arrays/sensitivity_ska.h5"),
         rules.arrays_fig1.output.png,
         rules.arrays_fig2.output.png,
     ]

@@ -6,7 +6,16 @@ from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
 from eccpta.config_checks import cross_key_errors, unknown_keys
-from eccpta.settings import population_models_settings, resolve_settings, results_models_csv, signal_settings
+from eccpta.figures.sources import nearest_values
+from eccpta.population.draws import chunk_models
+from eccpta.population.store import label
+from eccpta.settings import (
+    population_models_settings,
+    populations_settings,
+    resolve_settings,
+    results_models_csv,
+    signal_settings,
+)
 
 # The top-level schema lists the sections (no unknown keys allowed); each section has its own
 # schema, workflow/schemas/<section>.schema.yaml, which also fills in the defaults.
@@ -29,12 +38,16 @@ for _section in _SECTIONS:
         validate(config[_section], schema=f"../schemas/{_section}.schema.yaml")
     except WorkflowError as _err:
         raise WorkflowError(f"Invalid config section '{_section}':\n{_err}") from None
-# the checks of each section the schemas cannot express (eccpta.settings; the populations section's
-# run in populations.smk), then the constraints across sections
-for _section, _check in (("signal", signal_settings), ("population_models", population_models_settings),
-                         ("resolve", resolve_settings)):
+# the checks of each section the schemas cannot express (eccpta.settings), then the constraints
+# across sections
+for _section, _check in (
+    ("signal", lambda: signal_settings(config)),
+    ("population_models", lambda: population_models_settings(config["population_models"])),
+    ("populations", lambda: populations_settings(config["populations"])),
+    ("resolve", lambda: resolve_settings(config)),
+):
     try:
-        _check(config if _section != "population_models" else config[_section])
+        _check()
     except ValueError as _err:
         raise WorkflowError(f"Invalid config section '{_section}': {_err}") from None
 _cross = cross_key_errors(config)
@@ -44,3 +57,55 @@ if _cross:
 # Every output lies under results_dir; the model table defaults to the one built there.
 RESULTS = config["results_dir"].rstrip("/")
 config["populations"]["models_csv"] = results_models_csv(config)
+
+# Values derived from the config that several rule files use.
+POP = populations_settings(config["populations"])
+#: model chunks: the population-model ids of each draws job
+POP_CHUNKS = chunk_models({"populations": POP}, config["population_models"]["n_models"])
+CHUNKS = range(len(POP_CHUNKS))
+#: wildcard label -> value of the e0 and C grids
+E0 = {label(v): float(v) for v in POP["e0_values"]}
+CN = {label(v): float(v) for v in POP["C_values"]}
+#: the convention presets resolved: the headline preset (signal.conventions) on every population, each
+#: preset of resolve.subsample.conventions on the subsample (resolve.subsample.draws of every distribution)
+HEADLINE = config["signal"]["conventions"]
+PRESETS = [HEADLINE] + [c for c in config["resolve"]["subsample"]["conventions"] if c != HEADLINE]
+SPAN_YR = {a: config["arrays"][a]["span_yr"] for a in ("mpta", "ska")}
+#: the configured e0 nearest to the paper's 0, 0.5 and 0.9 (Figs 5 and 6)
+FIG_E0 = nearest_values(POP["e0_values"])
+
+
+def results(path):
+    """``path`` under the run's results_dir (wildcards in braces pass through)."""
+    return f"{RESULTS}/{path}"
+
+
+# One path helper per output kind that several rules read.
+def draws_file(pchunk, C, e0, ext="h5"):
+    """The draws file of model chunk pchunk at (C, e0) (wildcard labels)."""
+    return f"{RESULTS}/populations/draws/chunk~{pchunk}_C~{C}_e0~{e0}.{ext}"
+
+
+def all_draws_files(ext="h5"):
+    """Every draws file of the run: each model chunk, C and e0."""
+    return [draws_file(k, c, e, ext) for k in CHUNKS for c in CN for e in E0]
+
+
+def chunk_draws_files(wc):
+    """The draws files of wildcards (pchunk, C), every e0: the input of one resolve or Fisher job."""
+    return [draws_file(wc.pchunk, wc.C, e) for e in E0]
+
+
+def resolved_files(preset):
+    """The resolved-source catalogues of a convention preset, every model chunk and C."""
+    return [f"{RESULTS}/resolve/{preset}/chunk~{k}_C~{c}.h5" for k in CHUNKS for c in CN]
+
+
+def fisher_files(preset):
+    """The Fisher-error tables of a convention preset, every model chunk and C."""
+    return [f"{RESULTS}/fisher/{preset}/fisher_chunk~{k}_C~{c}.csv" for k in CHUNKS for c in CN]
+
+
+def per_preset(kind, files):
+    """Named inputs {kind_<preset>: files(preset)} of every resolved preset (see `unpack`)."""
+    return {f"{kind}_{p}": files(p) for p in PRESETS}

@@ -5,16 +5,14 @@
 
 rule fisher_chunk:
     input:
-        draws=lambda wc: [
-            f"{RESULTS}/populations/draws/chunk~{wc.pchunk}_C~{wc.C}_e0~{e}.h5" for e in _E0
-        ],
+        draws=chunk_draws_files,
         pool=rules.arrays_ska_pool.output.pool,
     output:
-        csv=RESULTS + "/fisher/{conventions}/fisher_chunk~{pchunk}_C~{C}.csv",
+        csv=results("fisher/{conventions}/fisher_chunk~{pchunk}_C~{C}.csv"),
     log:
-        RESULTS + "/logs/fisher/{conventions}/chunk~{pchunk}_C~{C}.log",
+        results("logs/fisher/{conventions}/chunk~{pchunk}_C~{C}.log"),
     benchmark:
-        RESULTS + "/benchmarks/fisher_chunk/{conventions}/chunk~{pchunk}_C~{C}.tsv"
+        results("benchmarks/fisher_chunk/{conventions}/chunk~{pchunk}_C~{C}.tsv")
     params:
         sections=_RESOLVE_SECTIONS,
     script:
@@ -26,17 +24,13 @@ _FISHER_FIGURES = {"ska": "fig08_fisher_ska", "mpta": "figA1_fisher_mpta"}
 
 rule fisher_figures:
     input:
-        csv=lambda wc: [
-            f"{RESULTS}/fisher/{wc.conventions}/fisher_chunk~{k}_C~{c}.csv"
-            for k in range(len(_POP_CHUNKS))
-            for c in _CN
-        ],
+        csv=lambda wc: fisher_files(wc.conventions),
     output:
-        table=RESULTS + "/fisher/{conventions}/{figure}_medians.csv",
-        png=report(RESULTS + "/figures/{conventions}/{figure}.png", caption="../report/fisher.rst", category="Parameter estimation"),
-        pdf=RESULTS + "/figures/{conventions}/{figure}.pdf",
+        table=results("fisher/{conventions}/{figure}_medians.csv"),
+        png=report(results("figures/{conventions}/{figure}.png"), caption="../report/fisher.rst", category="Parameter estimation"),
+        pdf=results("figures/{conventions}/{figure}.pdf"),
     log:
-        RESULTS + "/logs/fisher/{conventions}/{figure}.log",
+        results("logs/fisher/{conventions}/{figure}.log"),
     wildcard_constraints:
         figure="fig08_fisher_ska|figA1_fisher_mpta",
     params:
@@ -47,5 +41,5 @@ rule fisher_figures:
 
 
 ALL_TARGETS.extend(
-    expand(RESULTS + "/figures/{conventions}/{figure}.png", conventions=_PRESETS, figure=_FISHER_FIGURES.values())
+    expand(results("figures/{conventions}/{figure}.png"), conventions=PRESETS, figure=_FISHER_FIGURES.values())
 )

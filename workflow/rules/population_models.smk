@@ -1,15 +1,15 @@
-# MBHB population-model library (paper Sect. 4.1; issue 4; docs/population_models.md):
+# MBHB population-model library (paper Sect. 4.1; docs/population_models.md):
 # all candidate combinations of GSMF x pair fraction x merger timescale x MBH-bulge relation,
 # their GWB amplitude A_yr, and the n_models selected in the A_yr range.
 
 
 rule population_models:
     output:
-        candidates=RESULTS + "/model_library/candidates.csv",
-        models=RESULTS + "/model_library/models.csv",
-        provenance=RESULTS + "/model_library/models.provenance.json",
+        candidates=results("model_library/candidates.csv"),
+        models=results("model_library/models.csv"),
+        provenance=results("model_library/models.provenance.json"),
     log:
-        RESULTS + "/logs/population_models.log",
+        results("logs/population_models.log"),
     params:
         section=config["population_models"],
     script:

@@ -3,9 +3,9 @@
 
 rule provenance:
     output:
-        RESULTS + "/provenance.json",
+        results("provenance.json"),
     log:
-        RESULTS + "/logs/provenance.log",
+        results("logs/provenance.log"),
     params:
         config=config,
     script:

@@ -4,33 +4,26 @@
 
 rule report_comparison:
     input:
+        unpack(lambda wc: per_preset("resolved", resolved_files)),
+        unpack(lambda wc: per_preset("fisher", fisher_files)),
+        unpack(
+            lambda wc: per_preset(
+                "drift", lambda p: [results(f"figures/{p}/{f}.csv") for f in ("fig09_frequency_drift", "fig10_precession")]
+            )
+        ),
         presets=rules.resolve_presets.output.table,
-        resolved=[
-            f"{RESULTS}/resolve/{p}/chunk~{k}_C~{c}.h5"
-            for p in _PRESETS
-            for k in range(len(_POP_CHUNKS))
-            for c in _CN
-        ],
-        fisher=[
-            f"{RESULTS}/fisher/{p}/fisher_chunk~{k}_C~{c}.csv"
-            for p in _PRESETS
-            for k in range(len(_POP_CHUNKS))
-            for c in _CN
-        ],
-        drift=expand(RESULTS + "/figures/{conventions}/{figure}.csv", conventions=_PRESETS,
-                     figure=("fig09_frequency_drift", "fig10_precession")),
         conventions=rules.resolve_convention_study.output.summary,
         decomposition=rules.resolve_e0_decomposition.output.table,
     output:
-        headline=RESULTS + "/tables/headline.csv",
-        table=RESULTS + "/report/comparison.csv",
-        markdown=report(RESULTS + "/report/comparison.md", caption="../report/comparison.rst", category="Comparison with the paper"),
+        headline=results("tables/headline.csv"),
+        table=results("report/comparison.csv"),
+        markdown=report(results("report/comparison.md"), caption="../report/comparison.rst", category="Comparison with the paper"),
     log:
-        RESULTS + "/logs/report/comparison.log",
+        results("logs/report/comparison.log"),
     params:
-        presets=_PRESETS,
+        presets=PRESETS,
         subsample_draws=config["resolve"]["subsample"]["draws"],
-        span_yr={a: config["arrays"][a]["span_yr"] for a in ("mpta", "ska")},
+        span_yr=SPAN_YR,
     script:
         "../scripts/report_comparison.py"
 

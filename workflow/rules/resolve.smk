@@ -14,12 +14,7 @@ _RESOLVE_SECTIONS = {
 }
 _STUDY_SECTIONS = {**_RESOLVE_SECTIONS, "resolve": config["resolve"]}
 
-
-# The convention presets resolved: the headline preset (signal.conventions) on every population,
-# each preset of resolve.subsample.conventions on the subsample (resolve.subsample.draws of every
-# distribution); outputs side by side in results/resolve/<preset>/.
-_HEADLINE = config["signal"]["conventions"]
-_PRESETS = [_HEADLINE] + [c for c in config["resolve"]["subsample"]["conventions"] if c != _HEADLINE]
+# The presets (common.smk PRESETS) write side by side in results/resolve/<preset>/.
 
 
 wildcard_constraints:
@@ -28,21 +23,19 @@ wildcard_constraints:
 
 rule resolve_chunk:
     input:
-        draws=lambda wc: [
-            f"{RESULTS}/populations/draws/chunk~{wc.pchunk}_C~{wc.C}_e0~{e}.h5" for e in _E0
-        ],
+        draws=chunk_draws_files,
         pool=rules.arrays_ska_pool.output.pool,
     output:
-        h5=RESULTS + "/resolve/{conventions}/chunk~{pchunk}_C~{C}.h5",
-        csv=RESULTS + "/resolve/{conventions}/nres_chunk~{pchunk}_C~{C}.csv",
+        h5=results("resolve/{conventions}/chunk~{pchunk}_C~{C}.h5"),
+        csv=results("resolve/{conventions}/nres_chunk~{pchunk}_C~{C}.csv"),
     log:
-        RESULTS + "/logs/resolve/{conventions}/chunk~{pchunk}_C~{C}.log",
+        results("logs/resolve/{conventions}/chunk~{pchunk}_C~{C}.log"),
     benchmark:
-        RESULTS + "/benchmarks/resolve_chunk/{conventions}/chunk~{pchunk}_C~{C}.tsv"
+        results("benchmarks/resolve_chunk/{conventions}/chunk~{pchunk}_C~{C}.tsv")
     params:
         sections=_RESOLVE_SECTIONS,
         # the headline preset: every population (or resolve.draws); the others: the subsample
-        draws=lambda wc: config["resolve"]["draws"] if wc.conventions == _HEADLINE else config["resolve"]["subsample"]["draws"],
+        draws=lambda wc: config["resolve"]["draws"] if wc.conventions == HEADLINE else config["resolve"]["subsample"]["draws"],
     script:
         "../scripts/resolve_chunk.py"
 
@@ -51,14 +44,14 @@ rule resolve_summary:
     input:
         csv=lambda wc: [
             f"{RESULTS}/resolve/{wc.conventions}/nres_chunk~{k}_C~{c}.csv"
-            for k in range(len(_POP_CHUNKS))
-            for c in _CN
+            for k in CHUNKS
+            for c in CN
         ],
     output:
-        nres=RESULTS + "/resolve/{conventions}/nres.csv",
-        summary=RESULTS + "/resolve/{conventions}/nres_summary.csv",
+        nres=results("resolve/{conventions}/nres.csv"),
+        summary=results("resolve/{conventions}/nres_summary.csv"),
     log:
-        RESULTS + "/logs/resolve/{conventions}/summary.log",
+        results("logs/resolve/{conventions}/summary.log"),
     script:
         "../scripts/resolve_summary.py"
 
@@ -67,16 +60,16 @@ rule resolve_presets:
     """N_res per array and e0 in every preset, on all populations and on the subsample, beside
     the paper (table and Fig. 4 with the eccentricity distributions)."""
     input:
-        nres=expand(RESULTS + "/resolve/{conventions}/nres.csv", conventions=_PRESETS),
-        decomposition=RESULTS + "/resolve/e0_decomposition.csv",
+        nres=expand(results("resolve/{conventions}/nres.csv"), conventions=PRESETS),
+        decomposition=results("resolve/e0_decomposition.csv"),
     output:
-        table=RESULTS + "/resolve/nres_presets.csv",
-        png=report(RESULTS + "/figures/fig04_nres_vs_e0.png", caption="../report/fig04.rst", category="Resolved sources"),
-        pdf=RESULTS + "/figures/fig04_nres_vs_e0.pdf",
+        table=results("resolve/nres_presets.csv"),
+        png=report(results("figures/fig04_nres_vs_e0.png"), caption="../report/fig04.rst", category="Resolved sources"),
+        pdf=results("figures/fig04_nres_vs_e0.pdf"),
     log:
-        RESULTS + "/logs/resolve/presets.log",
+        results("logs/resolve/presets.log"),
     params:
-        presets=_PRESETS,
+        presets=PRESETS,
         subsample_draws=config["resolve"]["subsample"]["draws"],
     script:
         "../scripts/resolve_presets.py"
@@ -85,19 +78,14 @@ rule resolve_presets:
 rule resolve_e0_decomposition:
     """Candidates and resolved sources per population in bins of f_k and Mc (the e0 trend)."""
     input:
-        draws=[f"{RESULTS}/populations/draws/chunk~{k}_C~{c}_e0~{e}.h5" for k, c, e in _DRAW_JOBS],
-        resolved=[
-            f"{RESULTS}/resolve/{p}/chunk~{k}_C~{c}.h5"
-            for p in _PRESETS
-            for k in range(len(_POP_CHUNKS))
-            for c in _CN
-        ],
+        unpack(lambda wc: per_preset("resolved", resolved_files)),
+        draws=all_draws_files(),
     output:
-        table=RESULTS + "/resolve/e0_decomposition.csv",
+        table=results("resolve/e0_decomposition.csv"),
     log:
-        RESULTS + "/logs/resolve/e0_decomposition.log",
+        results("logs/resolve/e0_decomposition.log"),
     params:
-        presets=_PRESETS,
+        presets=PRESETS,
         h_threshold=config["resolve"]["h_threshold"],
         subsample_draws=config["resolve"]["subsample"]["draws"],
     script:
@@ -106,18 +94,18 @@ rule resolve_e0_decomposition:
 
 ALL_TARGETS.extend(
     [rules.resolve_e0_decomposition.output.table]
-    + expand(RESULTS + "/resolve/{conventions}/nres_summary.csv", conventions=_PRESETS)
+    + expand(results("resolve/{conventions}/nres_summary.csv"), conventions=PRESETS)
     + [rules.resolve_presets.output.table, rules.resolve_presets.output.png]
 )
 
 
 # The h_th study (paper Fig. 3) on the deep-stored populations, and the convention study.
 _DEEP_DRAWS = [
-    f"{RESULTS}/populations/draws/chunk~{k}_C~{_label(c)}_e0~{_label(e)}.h5"
-    for k in range(len(_POP_CHUNKS))
+    draws_file(k, label(c), label(e))
+    for k in CHUNKS
     for c in config["populations"]["deep_C_values"]
     for e in config["populations"]["deep_e0_values"]
-    if _label(c) in _CN and _label(e) in _E0
+    if label(c) in CN and label(e) in E0
 ]
 
 
@@ -126,12 +114,12 @@ rule resolve_threshold_study:
         draws=_DEEP_DRAWS,
         pool=rules.arrays_ska_pool.output.pool,
     output:
-        table=RESULTS + "/resolve/threshold_study.csv",
-        summary=RESULTS + "/resolve/threshold_summary.csv",
-        png=report(RESULTS + "/figures/fig03_threshold.png", caption="../report/fig3.rst", category="Resolved sources"),
-        pdf=RESULTS + "/figures/fig03_threshold.pdf",
+        table=results("resolve/threshold_study.csv"),
+        summary=results("resolve/threshold_summary.csv"),
+        png=report(results("figures/fig03_threshold.png"), caption="../report/fig03.rst", category="Resolved sources"),
+        pdf=results("figures/fig03_threshold.pdf"),
     log:
-        RESULTS + "/logs/resolve/threshold_study.log",
+        results("logs/resolve/threshold_study.log"),
     params:
         sections=_STUDY_SECTIONS,
     script:
@@ -140,16 +128,13 @@ rule resolve_threshold_study:
 
 rule resolve_convention_study:
     input:
-        draws=[
-            f"{RESULTS}/populations/draws/chunk~{k}_C~{c}_e0~{e}.h5"
-            for k, c, e in _DRAW_JOBS
-        ],
+        draws=all_draws_files(),
         pool=rules.arrays_ska_pool.output.pool,
     output:
-        table=RESULTS + "/resolve/convention_study.csv",
-        summary=RESULTS + "/resolve/convention_summary.csv",
+        table=results("resolve/convention_study.csv"),
+        summary=results("resolve/convention_summary.csv"),
     log:
-        RESULTS + "/logs/resolve/convention_study.log",
+        results("logs/resolve/convention_study.log"),
     params:
         sections=_STUDY_SECTIONS,
     script:

@@ -1,8 +1,8 @@
-"""Write the run's provenance record (versions, git commit, validated config)."""
+"""Write the run's provenance record (every installed version, git commit, validated config)."""
 
 import sys
 
 from eccpta.provenance import provenance, write_json
 
 sys.stderr = open(snakemake.log[0], "w")  # noqa: F821 (snakemake object)
-write_json(snakemake.output[0], provenance(config=snakemake.params.config))  # noqa: F821
+write_json(snakemake.output[0], provenance(config=snakemake.params.config, environment=True))  # noqa: F821

@@ -14,14 +14,15 @@ from eccpta.resolve.catalogue import read_resolved  # noqa: E402
 
 sm = snakemake  # noqa: F821
 presets = sm.params.presets
-sources = {p: pd.concat([read_resolved(f)[0] for f in sm.input.resolved if f"/resolve/{p}/" in f], ignore_index=True)
-           for p in presets}
-fisher = {p: pd.concat([pd.read_csv(f, keep_default_na=False, na_values=[""]) for f in sm.input.fisher
-                        if f"/fisher/{p}/" in f], ignore_index=True) for p in presets}
+sources = {p: pd.concat([read_resolved(f)[0] for f in sm.input[f"resolved_{p}"]], ignore_index=True) for p in presets}
+fisher = {p: pd.concat([pd.read_csv(f, keep_default_na=False, na_values=[""]) for f in sm.input[f"fisher_{p}"]],
+                       ignore_index=True) for p in presets}
 spans = {a: float(t) * YR for a, t in sm.params.span_yr.items()}
 spans["ska_white"] = spans["ska"]
-drift = {p: pd.concat([pd.read_csv(f) for f in sm.input.drift if f"/figures/{p}/" in f], ignore_index=True)
-         for p in presets}
+drift = {p: pd.concat([pd.read_csv(f) for f in sm.input[f"drift_{p}"]], ignore_index=True) for p in presets}
+drift_files = [f for p in presets for f in sm.input[f"drift_{p}"]]
+n_resolved = sum(len(sm.input[f"resolved_{p}"]) for p in presets)
+n_fisher = sum(len(sm.input[f"fisher_{p}"]) for p in presets)
 headline = headline_table(pd.read_csv(sm.input.presets), sources, fisher, spans, sm.params.subsample_draws, drift)
 write_csv(sm.output.headline, headline, float_format="%.6g")
 conventions = pd.read_csv(sm.input.conventions)
@@ -29,9 +30,9 @@ context = {"headline_preset": presets[0], "conventions": conventions,
            "decomposition": pd.read_csv(sm.input.decomposition), "fisher": fisher[presets[0]]}
 table = comparison_table(headline, context, presets)
 write_csv(sm.output.table, table)
-cited = [sm.output.headline, sm.input.presets, sm.input.conventions, sm.input.decomposition, *sm.input.drift,
-         f"{len(sm.input.resolved)} resolved catalogues (resolve/<preset>/chunk~*.h5)",
-         f"{len(sm.input.fisher)} Fisher tables (fisher/<preset>/fisher_chunk~*.csv)"]
+cited = [sm.output.headline, sm.input.presets, sm.input.conventions, sm.input.decomposition, *drift_files,
+         f"{n_resolved} resolved catalogues (resolve/<preset>/chunk~*.h5)",
+         f"{n_fisher} Fisher tables (fisher/<preset>/fisher_chunk~*.csv)"]
 with atomic_output(sm.output.markdown) as tmp:
     tmp.write_text(comparison_markdown(table, headline_preset=presets[0], sources=cited,
                                        summary=comparison_summary(headline, presets, conventions)))

@@ -12,10 +12,8 @@ from eccpta.resolve.catalogue import read_resolved  # noqa: E402
 from eccpta.resolve.decomposition import e0_decomposition  # noqa: E402
 
 sm = snakemake  # noqa: F821
-resolved = {}
-for preset in sm.params.presets:
-    parts = [read_resolved(path)[0] for path in sm.input.resolved if f"/{preset}/" in path]
-    resolved[preset] = pd.concat(parts, ignore_index=True)
+resolved = {preset: pd.concat([read_resolved(path)[0] for path in sm.input[f"resolved_{preset}"]], ignore_index=True)
+            for preset in sm.params.presets}
 table = e0_decomposition(sm.input.draws, resolved, h_threshold=sm.params.h_threshold,
                          subsample_draws=sm.params.subsample_draws)
 write_csv(sm.output.table, table, float_format="%.6g")
