@@ -1,4 +1,4 @@
-"""Benchmark: all candidate population models and their A_yr (issue 4 budget: <= 5 minutes).
+"""Benchmark: all candidate population models and their A_yr (budget: <= 5 minutes).
 
 Usage:  /work/venv/bin/python benchmarks/bench_model_library.py [config.yaml]
 (default config/config.yaml; its population_models section is used).  Prints wall times.

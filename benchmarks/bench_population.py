@@ -1,4 +1,4 @@
-"""Benchmark: distributions, population draws and their binned backgrounds (issue 5).
+"""Benchmark: distributions, population draws and their binned backgrounds.
 
 Usage:  /work/venv/bin/python benchmarks/bench_population.py [config.yaml] [n_repeat]
         /work/venv/bin/python benchmarks/bench_population.py --all-distributions [config.yaml]

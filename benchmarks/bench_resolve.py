@@ -1,4 +1,4 @@
-"""Speed of the resolve-and-subtract step on stored populations (issue 6 target: median
+"""Speed of the resolve-and-subtract step on stored populations (target: median
 <= 0.1 s per population per array).
 
     python benchmarks/bench_resolve.py results/populations/draws/chunk~*.h5 --sample 300 [--reference]

@@ -1,6 +1,6 @@
 """Speed of the signal core: residuals and SNR, against literal loops on the same inputs.
 
-Targets (issue 2): residuals of one e = 0.9 source (205 harmonics) on 200 pulsars x 783 TOAs
+Targets: residuals of one e = 0.9 source (205 harmonics) on 200 pulsars x 783 TOAs
 <= 5 ms; SNR of one source on 200 pulsars with a background <= 1 ms.
 
     python benchmarks/bench_signal.py [--repeat 200]

@@ -3,6 +3,9 @@
 
 # Directory of every output of this config (config/quick.yaml writes to results/quick/).
 results_dir: results
+# Directory of the results gallery that `snakemake --cores 2 gallery` writes after a finished run
+# (results.md and its figures; docs/ holds the full run's).
+gallery_dir: docs
 
 # Base seed. Every random draw comes from numpy.random.SeedSequence([seed, ...ids]) keyed by
 # what it draws (pool, array draw, population), so results never depend on job order.

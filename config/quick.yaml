@@ -4,6 +4,7 @@
 
 # Its own result tree: a quick look never overwrites the full run's results/.
 results_dir: results/quick
+gallery_dir: results/quick/gallery
 
 # Population-model library: coarser grids (the selection logic still runs on all candidates).
 population_models:

@@ -4,6 +4,7 @@
 
 # Its own result tree.
 results_dir: results/tiny
+gallery_dir: results/tiny/gallery
 
 arrays:
   ska:

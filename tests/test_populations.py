@@ -1,4 +1,4 @@
-"""Distributions and Monte-Carlo populations (issue 5): config defaults, the volume factor, the
+"""Distributions and Monte-Carlo populations: config defaults, the volume factor, the
 g(n, e) table and the fast background against the exact one, power conservation over harmonics,
 the h_c ~ f^(-2/3) slope of a circular GW-driven population, unbiased Poisson draws,
 reproducibility and bit-identical rechunking (of the populations and of their resolution)."""

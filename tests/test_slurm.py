@@ -170,7 +170,7 @@ def test_tiny_config_on_slurm_matches_local_run(cluster, tmp_path, capsys):
 
 @pytest.mark.parametrize("route", ["sbatch_variables", "site_profile"])
 def test_account_and_partition_from_the_environment(cluster, tmp_path, route):
-    """What reaches sbatch from the environment (README, "Running on a cluster"), on one job:
+    """What reaches sbatch from the environment (docs/cluster.md, "Account and partition"), on one job:
     SBATCH_ACCOUNT does (the plugin passes no -A of its own), SBATCH_PARTITION does not (the plugin
     passes the cluster's default partition); a site profile named by $SNAKEMAKE_PROFILE sets both,
     its values may name environment variables."""

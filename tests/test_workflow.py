@@ -3,6 +3,7 @@ an end-to-end run of the tiny config (config/quick.yaml + config/tiny.yaml) in a
 
 import json
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -166,6 +167,22 @@ def test_report_html_holds_every_figure_and_the_comparison(tiny_run, tmp_path):
     missing = [p.stem for p in figures if p.stem not in text]
     assert not missing, missing
     assert "comparison.md" in text and "Fig. 4. Top: number of resolved binaries" in text
+
+
+def test_gallery_builds_from_a_finished_run(tiny_run, tmp_path):
+    """`snakemake gallery` (README) writes the page with every figure of the run, each PNG at most
+    300 kB, the N_res table and the comparison summary, and names the run's commit."""
+    wd = tmp_path / "wd"
+    shutil.copytree(tiny_run, wd, symlinks=True)
+    run(["--cores", "2", "gallery", *TINY], cwd=wd)
+    gallery = wd / "results" / "tiny" / "gallery"
+    page = (gallery / "results.md").read_text()
+    pngs = sorted((gallery / "results").glob("*.png"))
+    assert len(pngs) == len(re.findall(r"^!\[", page, re.M)) >= 16
+    assert all(p.stat().st_size <= 300_000 and f"results/{p.name}" in page for p in pngs)
+    provenance = json.loads((wd / "results" / "tiny" / "provenance.json").read_text())
+    assert f"`{provenance['git_commit']}`" in page and "`config/tiny.yaml`" in page
+    assert "| paper (all) | 0 |" in page and "- **published** (Truant et al.)" in page
 
 
 def test_corrupted_or_truncated_draws_file_stops_the_job_naming_it(tiny_run, tmp_path):

@@ -1,5 +1,8 @@
 # The headline table (every preset, array and e0) and the comparison with the paper
-# (docs/figures.md): results_dir/tables/headline.csv, results_dir/report/comparison.{md,csv}.
+# (docs/figures.md): results_dir/tables/headline.csv, results_dir/report/comparison.{md,csv}; the gallery.
+import os
+
+from eccpta.report.gallery import GALLERY_FIGURES
 
 
 rule report_comparison:
@@ -29,3 +32,35 @@ rule report_comparison:
 
 
 ALL_TARGETS.extend([rules.report_comparison.output.headline, rules.report_comparison.output.markdown])
+
+
+# The results gallery (not part of `all`): `snakemake --cores 2 gallery` after a finished run writes
+# gallery_dir/results.md with the run's figures (PNGs of at most 300 kB) under gallery_dir/results/.
+_GALLERY = config["gallery_dir"].rstrip("/")
+_GALLERY_FIGURES = [
+    (stem.format(preset=p), title.format(preset=p))
+    for stem, title in GALLERY_FIGURES
+    for p in (PRESETS if "{preset}" in stem else [None])
+]
+
+
+rule gallery:
+    input:
+        figures=[results(f"figures/{stem}.png") for stem, _ in _GALLERY_FIGURES],
+        headline=rules.report_comparison.output.headline,
+        comparison=rules.report_comparison.output.markdown,
+        provenance=rules.provenance.output[0],
+    output:
+        page=f"{_GALLERY}/results.md",
+        figures=[f"{_GALLERY}/results/{stem.replace('/', '_')}.png" for stem, _ in _GALLERY_FIGURES],
+    log:
+        results("logs/report/gallery.log"),
+    params:
+        titles=[title for _, title in _GALLERY_FIGURES],
+        e0=[min(E0.values()), max(E0.values())],
+        # the config files of the run: config/config.yaml and any --configfile merged on top of it
+        config_name=" with ".join(
+            f"`{f}`" for f in sorted((os.path.relpath(f) for f in workflow.configfiles), key=lambda f: f != "config/config.yaml")
+        ),
+    script:
+        "../scripts/report_gallery.py"

@@ -11,6 +11,12 @@ properties:
     pattern: "^[^{}]*$"
     default: results
     description: Directory of every output of the run (a quick look does not overwrite a full run).
+  gallery_dir:
+    type: string
+    minLength: 1
+    pattern: "^[^{}]*$"
+    default: docs
+    description: Directory of the results gallery (results.md and its PNGs) that the rule gallery writes.
   seed:
     type: integer
     minimum: 0

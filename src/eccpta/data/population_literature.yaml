@@ -436,7 +436,7 @@ sesana2006_scattering:
   J_mass_ejection_table2: "available in SHM06 Table 2 (not needed here)"
 
 # ---------------------------------------------------------------------------------------------
-# eccpta additions (issue 4).  Everything above is a verbatim copy of
+# eccpta additions.  Everything above is a verbatim copy of
 # ../shared/data/population_literature.yaml.  This block only (i) restates, as numbers, values
 # that the entries above quote in comments or free text, and (ii) records which flagged
 # substitute fills each slot the paper names.  No value here is new: every number is a copy of

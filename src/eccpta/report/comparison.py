@@ -314,7 +314,7 @@ def comparison_markdown(table, *, headline_preset, sources, summary=()):
         *summary,
         "",
         "In the table, *published* is the paper's value and *ours: X preset* our value in convention preset X "
-        "(README, Conventions). Verdicts compare the published value with ours (N_res: the published median "
+        "(docs/conventions.md). Verdicts compare the published value with ours (N_res: the published median "
         "inside our 16-84% and ours inside the published 68% interval; ≈ values: within the stated tolerance, "
         "fractions also within twice their binomial error). "
         f"Difference: ours in the `{headline_preset}` preset minus the published value. Every number comes from the "
