@@ -12,6 +12,8 @@ NRES = {
     ("ska", 0.0): (30, 20, 41),
     ("ska", 0.9): (40, 25, 55),
 }
+#: the candidate threshold amplitude h_th the paper uses throughout (Sect. 4.3, from its Fig. 3)
+H_THRESHOLD = 6e-17
 #: the SKA with white noise only resolves ~30% more than with red noise (Sect. 5.1)
 WHITE_EXCESS = 0.30
 #: 90% of the SKA detections have SNR < 15 (Sect. 5.1)

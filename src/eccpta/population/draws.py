@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from .. import paper
 from ..constants import YR
 from ..settings import draw_settings
 from .distribution import (
@@ -129,15 +130,15 @@ def population_record(pop: pd.DataFrame, bgs: dict, study: dict, faint=None, fai
 
     ``pop`` holds the drawn binaries; ``faint`` (:meth:`Distribution.faint_counts`) and
     ``faint_mean_e`` (:meth:`Distribution.faint_mean_e`) add the faint binaries that were not drawn.
-    ``n_h_6e-17`` counts the drawn binaries with h >= 6e-17 (all the population's when its storage
-    cut is <= 6e-17, the default)."""
+    ``n_h_paper_threshold`` counts the drawn binaries with h >= the paper's h_th
+    (:data:`eccpta.paper.H_THRESHOLD`; all the population's when its storage cut is at most that, the default)."""
     faint = faint or {"n": 0}
     n_ind = int(len(pop))
     rec = {"n_binaries": n_ind + faint["n"], "n_individual": n_ind}
     for name, a in study["arrays"].items():
         lo, hi = band_limits(a)
         rec[f"n_band_{name}"] = int(((pop["fk"] >= lo) & (pop["fk"] < hi)).sum()) + faint.get(f"n_band_{name}", 0)
-    rec["n_h_6e-17"] = int((pop["h"] >= 6e-17).sum())
+    rec["n_h_paper_threshold"] = int((pop["h"] >= paper.H_THRESHOLD).sum())
     e_sum = float(pop["e"].sum()) + (faint["n"] * faint_mean_e if faint["n"] else 0.0)
     rec["mean_e"] = e_sum / rec["n_binaries"] if rec["n_binaries"] else float("nan")
     for name, bg in bgs.items():
@@ -146,13 +147,13 @@ def population_record(pop: pd.DataFrame, bgs: dict, study: dict, faint=None, fai
 
 
 def distribution_record(dist: Distribution, study: dict) -> dict:
-    """Expected counts of a distribution (total, per array band, above the storage cut and 6e-17)."""
+    """Expected counts of a distribution (total, per array band, above the storage cut and the paper's h_th)."""
     rec = {"expected_binaries": dist.total}
     for name, a in study["arrays"].items():
         rec[f"expected_band_{name}"] = dist.expected_in(*band_limits(a))
     rec["expected_individual"] = dist.total - dist.total_faint
     rec["expected_stored"] = dist.expected_above(study["populations"]["storage_h_min"])
-    rec["expected_h_6e-17"] = dist.expected_above(6e-17)
+    rec["expected_h_paper_threshold"] = dist.expected_above(paper.H_THRESHOLD)
     return rec
 
 

@@ -24,7 +24,7 @@ import numpy as np
 
 from ..settings import SNR_CONVENTIONS
 from ..signal.amplitude import hc2_harmonic
-from ..signal.background import PSD_MODES, Background, harmonic_contributions
+from ..signal.background import PSD_MODES, Background, harmonic_contributions, residual_psd
 from ..signal.snr import HarmonicTerms, SourceBatch
 from ..signal.timing import check_timing_model, timing_grid
 from ..signal.timing_snr import TimingBatch
@@ -70,7 +70,7 @@ def _own_contributions(table, background, nmax_factor):
     ):
         flat = binary * size + b
         own_hc2 += np.bincount(flat, weights=h, minlength=cells)
-        own_sh += np.bincount(flat, weights=h / (12 * np.pi**2 * f**3), minlength=cells)
+        own_sh += np.bincount(flat, weights=residual_psd(h, f), minlength=cells)
     return own_hc2.reshape(-1, size), own_sh.reshape(-1, size)
 
 
@@ -96,7 +96,7 @@ def _floor_background(terms, background):
     inside = terms.bins < size
     b, h, f = terms.bins[inside], terms.hc2[inside], terms.f[inside]
     return (np.clip(background.hc2 - np.bincount(b, weights=h, minlength=size), 0.0, None),
-            np.clip(background.sh_vp - np.bincount(b, weights=h / (12 * np.pi**2 * f**3), minlength=size), 0.0, None))
+            np.clip(background.sh_vp - np.bincount(b, weights=residual_psd(h, f), minlength=size), 0.0, None))
 
 
 def _pair_levels(batch, hc2, sh_vp, mode, own=None):
@@ -108,7 +108,7 @@ def _pair_levels(batch, hc2, sh_vp, mode, own=None):
     b = np.minimum(batch.bins, size - 1)
     if mode == "bin_centre":
         level = hc2[b] - (own[0][batch.source, b] if own is not None else 0.0)
-        level = np.clip(level, 0.0, None) / (12 * np.pi**2 * ((b + 0.5) / batch.span) ** 3)
+        level = _centre_psd(level, b, batch.span)
     else:
         level = np.clip(sh_vp[b] - (own[1][batch.source, b] if own is not None else 0.0), 0.0, None)
     return np.where(inside, level, 0.0)
@@ -126,7 +126,7 @@ def _bin_levels(hc2, sh_vp, mode, span, own=None):
 
 def _centre_psd(hc2, bins, span):
     """S_h = h_c^2 / (12 pi^2 f^3) at the centres f = (i + 1/2)/T of ``bins`` i (h_c^2 clipped at 0)."""
-    return np.clip(hc2, 0.0, None) / (12 * np.pi**2 * ((bins + 0.5) / span) ** 3)
+    return residual_psd(np.clip(hc2, 0.0, None), (bins + 0.5) / span)
 
 
 class _Evaluator:

@@ -77,6 +77,12 @@ def harmonic_contributions(zeta, fk, e, inc, span, cadence, *, nmax_factor=4.0, 
         lo = hi
 
 
+def residual_psd(hc2, f):
+    """S(f) = h_c^2(f) / (12 pi^2 f^3): the one-sided PSD of the timing residual [s^2/Hz] of a GW
+    background (or harmonic) of characteristic strain squared ``hc2`` at frequency ``f`` [Hz]."""
+    return hc2 / (12 * np.pi**2 * f**3)
+
+
 @dataclass(frozen=True)
 class Background:
     """A binned background: h_c^2 and the variance-preserving S_h of bins i = 0..N.
@@ -110,7 +116,7 @@ class Background:
         hc2, sh = bg.hc2.copy(), bg.sh_vp.copy()
         for _, b, h, f in harmonic_contributions(zeta, fk, e, inc, span, cadence, nmax_factor=nmax_factor):
             hc2 += np.bincount(b, weights=h, minlength=hc2.size)
-            sh += np.bincount(b, weights=h / (12 * np.pi**2 * f**3), minlength=sh.size)
+            sh += np.bincount(b, weights=residual_psd(h, f), minlength=sh.size)
         return cls(bg.span, bg.cadence, hc2, sh)
 
     @property
@@ -130,13 +136,13 @@ class Background:
             zeta, fk, e, inc, self.span, self.cadence, nmax_factor=nmax_factor
         ):
             hc2 -= np.bincount(b, weights=h, minlength=hc2.size)
-            sh -= np.bincount(b, weights=h / (12 * np.pi**2 * f**3), minlength=sh.size)
+            sh -= np.bincount(b, weights=residual_psd(h, f), minlength=sh.size)
         return Background(self.span, self.cadence, np.clip(hc2, 0, None), np.clip(sh, 0, None))
 
     def bin_psd(self, mode="bin_centre"):
         """S_h of each bin [s^2/Hz], shape (N + 1,); ``mode`` is one of :data:`PSD_MODES`."""
         if mode == "bin_centre":
-            return self.hc2 / (12 * np.pi**2 * self.bin_centres**3)
+            return residual_psd(self.hc2, self.bin_centres)
         if mode == "variance_preserving":
             return self.sh_vp
         raise ValueError(f"background_psd must be one of {PSD_MODES}, got {mode!r}")
@@ -316,7 +322,7 @@ def binned_backgrounds(zeta, fk, e, inc, spans, cadence, *, g_table, nmax_factor
                       + wb * (g_table._cum4[r0 + nc + n_b] - g_table._cum4[r0 + nc + n_a - 1]))
                 a = amp[binary] * span
                 hc2 += np.bincount(i, weights=a * s1, minlength=top)
-                sh += np.bincount(i, weights=a * s4 / (12 * np.pi**2 * fk[binary] ** 3), minlength=top)
+                sh += np.bincount(i, weights=residual_psd(a * s4, fk[binary]), minlength=top)
                 lo = hi
             if np.any(exact):
                 # the exact path takes inc; rescale to the requested orientation factor
@@ -325,6 +331,6 @@ def binned_backgrounds(zeta, fk, e, inc, spans, cadence, *, g_table, nmax_factor
                                                          cadence, nmax_factor=nmax_factor):
                     h = h * scale[k]
                     hc2 += np.bincount(b, weights=h, minlength=top)
-                    sh += np.bincount(b, weights=h / (12 * np.pi**2 * f**3), minlength=top)
+                    sh += np.bincount(b, weights=residual_psd(h, f), minlength=top)
         out.append(Background(span, float(cadence), hc2, sh))
     return out
