@@ -24,7 +24,11 @@ rule arrays_catalogue_comparison:
         pool=rules.arrays_ska_pool.output.pool,
     output:
         json=results("arrays/catalogue_comparison.json"),
-        png=report(results("figures/fig_catalogue_comparison.png"), caption="../report/catalogue_comparison.rst", category="Arrays"),
+        png=report(
+            results("figures/fig_catalogue_comparison.png"),
+            caption="../report/catalogue_comparison.rst",
+            category="Arrays",
+        ),
         pdf=results("figures/fig_catalogue_comparison.pdf"),
     log:
         results("logs/arrays/catalogue_comparison.log"),

@@ -24,7 +24,9 @@ from eccpta.settings import (
 _SECTIONS = ("signal", "arrays", "population_models", "populations", "resolve")
 _SCHEMAS = Path(workflow.basedir) / "workflow" / "schemas"
 _unknown = unknown_keys(
-    config, {"properties": {k: {} for k in yaml.safe_load((_SCHEMAS / "config.schema.yaml").read_text())["properties"]}}, ""
+    config,
+    {"properties": {k: {} for k in yaml.safe_load((_SCHEMAS / "config.schema.yaml").read_text())["properties"]}},
+    "",
 )
 for _section in _SECTIONS:
     _unknown += unknown_keys(

@@ -9,8 +9,11 @@ rule figures_snr_distribution:
         resolved=lambda wc: resolved_files(wc.conventions),
     output:
         csv=results("figures/{conventions}/fig05_snr_distribution.csv"),
-        png=report(results("figures/{conventions}/fig05_snr_distribution.png"), caption="../report/fig05.rst",
-                   category="Resolved sources"),
+        png=report(
+            results("figures/{conventions}/fig05_snr_distribution.png"),
+            caption="../report/fig05.rst",
+            category="Resolved sources",
+        ),
         pdf=results("figures/{conventions}/fig05_snr_distribution.pdf"),
     log:
         results("logs/figures/{conventions}/fig05_snr_distribution.log"),
@@ -27,8 +30,11 @@ rule figures_source_properties:
         resolved=lambda wc: resolved_files(wc.conventions),
     output:
         csv=results("figures/{conventions}/fig06_source_properties.csv"),
-        png=report(results("figures/{conventions}/fig06_source_properties.png"), caption="../report/fig06.rst",
-                   category="Resolved sources"),
+        png=report(
+            results("figures/{conventions}/fig06_source_properties.png"),
+            caption="../report/fig06.rst",
+            category="Resolved sources",
+        ),
         pdf=results("figures/{conventions}/fig06_source_properties.pdf"),
     log:
         results("logs/figures/{conventions}/fig06_source_properties.log"),
@@ -81,12 +87,18 @@ rule figures_drift:
         resolved=lambda wc: resolved_files(wc.conventions),
     output:
         fig09_csv=results("figures/{conventions}/fig09_frequency_drift.csv"),
-        fig09_png=report(results("figures/{conventions}/fig09_frequency_drift.png"), caption="../report/fig09.rst",
-                         category="Binary evolution"),
+        fig09_png=report(
+            results("figures/{conventions}/fig09_frequency_drift.png"),
+            caption="../report/fig09.rst",
+            category="Binary evolution",
+        ),
         fig09_pdf=results("figures/{conventions}/fig09_frequency_drift.pdf"),
         fig10_csv=results("figures/{conventions}/fig10_precession.csv"),
-        fig10_png=report(results("figures/{conventions}/fig10_precession.png"), caption="../report/fig10.rst",
-                         category="Binary evolution"),
+        fig10_png=report(
+            results("figures/{conventions}/fig10_precession.png"),
+            caption="../report/fig10.rst",
+            category="Binary evolution",
+        ),
         fig10_pdf=results("figures/{conventions}/fig10_precession.pdf"),
     log:
         results("logs/figures/{conventions}/drift.log"),

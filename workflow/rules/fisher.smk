@@ -27,7 +27,11 @@ rule fisher_figures:
         csv=lambda wc: fisher_files(wc.conventions),
     output:
         table=results("fisher/{conventions}/{figure}_medians.csv"),
-        png=report(results("figures/{conventions}/{figure}.png"), caption="../report/fisher.rst", category="Parameter estimation"),
+        png=report(
+            results("figures/{conventions}/{figure}.png"),
+            caption="../report/fisher.rst",
+            category="Parameter estimation",
+        ),
         pdf=results("figures/{conventions}/{figure}.pdf"),
     log:
         results("logs/fisher/{conventions}/{figure}.log"),

@@ -11,7 +11,8 @@ rule report_comparison:
         unpack(lambda wc: per_preset("fisher", fisher_files)),
         unpack(
             lambda wc: per_preset(
-                "drift", lambda p: [results(f"figures/{p}/{f}.csv") for f in ("fig09_frequency_drift", "fig10_precession")]
+                "drift",
+                lambda p: [results(f"figures/{p}/{f}.csv") for f in ("fig09_frequency_drift", "fig10_precession")],
             )
         ),
         presets=rules.resolve_presets.output.table,
@@ -20,7 +21,9 @@ rule report_comparison:
     output:
         headline=results("tables/headline.csv"),
         table=results("report/comparison.csv"),
-        markdown=report(results("report/comparison.md"), caption="../report/comparison.rst", category="Comparison with the paper"),
+        markdown=report(
+            results("report/comparison.md"), caption="../report/comparison.rst", category="Comparison with the paper"
+        ),
     log:
         results("logs/report/comparison.log"),
     params:
@@ -52,7 +55,7 @@ rule gallery:
         provenance=rules.provenance.output[0],
     output:
         page=f"{_GALLERY}/results.md",
-        figures=[f"{_GALLERY}/results/{stem.replace('/', '_')}.png" for stem, _ in _GALLERY_FIGURES],
+        figures=[f"{_GALLERY}/results/{'_'.join(Path(stem).parts)}.png" for stem, _ in _GALLERY_FIGURES],
     log:
         results("logs/report/gallery.log"),
     params:
@@ -60,7 +63,10 @@ rule gallery:
         e0=[min(E0.values()), max(E0.values())],
         # the config files of the run: config/config.yaml and any --configfile merged on top of it
         config_name=" with ".join(
-            f"`{f}`" for f in sorted((os.path.relpath(f) for f in workflow.configfiles), key=lambda f: f != "config/config.yaml")
+            f"`{f}`"
+            for f in sorted(
+                (os.path.relpath(f) for f in workflow.configfiles), key=lambda f: f != "config/config.yaml"
+            )
         ),
     script:
         "../scripts/report_gallery.py"

@@ -35,18 +35,16 @@ rule resolve_chunk:
     params:
         sections=_RESOLVE_SECTIONS,
         # the headline preset: every population (or resolve.draws); the others: the subsample
-        draws=lambda wc: config["resolve"]["draws"] if wc.conventions == HEADLINE else config["resolve"]["subsample"]["draws"],
+        draws=lambda wc: (
+            config["resolve"]["draws"] if wc.conventions == HEADLINE else config["resolve"]["subsample"]["draws"]
+        ),
     script:
         "../scripts/resolve_chunk.py"
 
 
 rule resolve_summary:
     input:
-        csv=lambda wc: [
-            f"{RESULTS}/resolve/{wc.conventions}/nres_chunk~{k}_C~{c}.csv"
-            for k in CHUNKS
-            for c in CN
-        ],
+        csv=lambda wc: [f"{RESULTS}/resolve/{wc.conventions}/nres_chunk~{k}_C~{c}.csv" for k in CHUNKS for c in CN],
     output:
         nres=results("resolve/{conventions}/nres.csv"),
         summary=results("resolve/{conventions}/nres_summary.csv"),
