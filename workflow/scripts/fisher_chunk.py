@@ -12,11 +12,13 @@ import pandas as pd  # noqa: E402
 from eccpta.arrays.msp_population import MSPPool  # noqa: E402
 from eccpta.fisher.study import fisher_chunk  # noqa: E402
 from eccpta.provenance import write_csv  # noqa: E402
+from eccpta.settings import StudySettings  # noqa: E402
 
 sm = snakemake  # noqa: F821
+settings = StudySettings.parse(sm.params.sections, conventions=sm.wildcards.conventions)
 pool = MSPPool.from_hdf5(sm.input.pool)
 t0 = time.perf_counter()
-table = pd.concat([fisher_chunk(path, sm.params.sections, conventions=sm.wildcards.conventions, pool=pool)
+table = pd.concat([fisher_chunk(path, settings, pool=pool)
                    for path in sm.input.draws], ignore_index=True)
 dt = time.perf_counter() - t0
 print(f"{len(sm.input.draws)} draws files: {len(table)} resolved sources, {dt:.1f} s "

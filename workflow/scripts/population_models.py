@@ -4,12 +4,13 @@ import sys
 
 from eccpta.population.model_library import build_library, table_csv
 from eccpta.provenance import atomic_output, provenance, write_json
+from eccpta.settings import population_models_settings
 
 sys.stderr = open(snakemake.log[0], "w")  # noqa: F821 (snakemake object)
 
 section = snakemake.params.section  # noqa: F821
 out = snakemake.output  # noqa: F821
-candidates, models, summary = build_library(section)
+candidates, models, summary = build_library(population_models_settings(section))
 with atomic_output(out.candidates) as tmp:
     tmp.write_text(table_csv(candidates))
 with atomic_output(out.models) as tmp:

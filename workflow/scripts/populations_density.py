@@ -10,14 +10,13 @@ from eccpta.population.distribution import model_density
 from eccpta.population.draws import load_models
 from eccpta.population.store import save_densities
 from eccpta.provenance import provenance
-from eccpta.settings import draw_settings
+from eccpta.settings import StudySettings
 
 sys.stderr = open(snakemake.log[0], "w")  # noqa: F821 (snakemake object)
 
 sm = snakemake  # noqa: F821
-study = draw_settings(sm.params.sections)
-study["populations"]["models_csv"] = sm.input.models
-models = load_models(study)
+study = StudySettings.parse(sm.params.sections).draws
+models = load_models(sm.input.models)
 ids = list(sm.params.models)
 missing = [i for i in ids if i not in models.index]
 if missing:

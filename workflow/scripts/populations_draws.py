@@ -8,12 +8,12 @@ import pandas as pd
 from eccpta.population.draws import draw_chunk
 from eccpta.population.store import load_tracks, read_densities
 from eccpta.provenance import provenance, write_csv
-from eccpta.settings import draw_settings
+from eccpta.settings import StudySettings
 
 sys.stderr = open(snakemake.log[0], "w")  # noqa: F821 (snakemake object)
 
 sm = snakemake  # noqa: F821
-study = draw_settings(sm.params.sections)
+study = StudySettings.parse(sm.params.sections).draws
 ids, keys, dens = read_densities(sm.input.density)
 tracks = load_tracks(sm.input.tracks)
 record = provenance(config=sm.params.sections, e0=sm.params.e0, C=sm.params.C, models=ids,

@@ -7,12 +7,12 @@ import time
 from eccpta.population.distribution import model_tracks
 from eccpta.population.store import save_tracks
 from eccpta.provenance import provenance
-from eccpta.settings import draw_settings
+from eccpta.settings import StudySettings
 
 sys.stderr = open(snakemake.log[0], "w")  # noqa: F821 (snakemake object)
 
 sm = snakemake  # noqa: F821
-study = draw_settings(sm.params.sections)
+study = StudySettings.parse(sm.params.sections).draws
 t0 = time.perf_counter()
 tracks = model_tracks(sm.params.C, sm.params.e0, study)
 record = provenance(config=sm.params.sections, C=sm.params.C, e0=sm.params.e0)

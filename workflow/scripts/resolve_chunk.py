@@ -13,14 +13,15 @@ from eccpta.arrays.msp_population import MSPPool  # noqa: E402
 from eccpta.provenance import provenance, write_csv  # noqa: E402
 from eccpta.resolve.catalogue import write_resolved  # noqa: E402
 from eccpta.resolve.study import resolve_chunk  # noqa: E402
+from eccpta.settings import StudySettings  # noqa: E402
 
 sm = snakemake  # noqa: F821
+settings = StudySettings.parse(sm.params.sections, conventions=sm.wildcards.conventions)
 pool = MSPPool.from_hdf5(sm.input.pool)
 parts = []
 for path in sm.input.draws:
     t0 = time.perf_counter()
-    parts.append(resolve_chunk(path, sm.params.sections, conventions=sm.wildcards.conventions,
-                               draws=sm.params.draws, pool=pool))
+    parts.append(resolve_chunk(path, settings, draws=sm.params.draws, pool=pool))
     print(f"{path}: {len(parts[-1][0])} (population, array) pairs, {len(parts[-1][1])} resolved, "
           f"{time.perf_counter() - t0:.1f} s", file=sys.stderr, flush=True)
 nres = pd.concat([p[0] for p in parts], ignore_index=True)

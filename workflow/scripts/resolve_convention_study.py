@@ -7,12 +7,12 @@ sys.stderr = open(snakemake.log[0], "w")  # noqa: F821 (snakemake object)
 from eccpta.arrays.msp_population import MSPPool  # noqa: E402
 from eccpta.provenance import write_csv  # noqa: E402
 from eccpta.resolve.studies import convention_study, convention_summary  # noqa: E402
-from eccpta.settings import resolve_settings  # noqa: E402
+from eccpta.settings import StudySettings  # noqa: E402
 
 sm = snakemake  # noqa: F821
-cfg = sm.params.sections
-settings = resolve_settings(cfg)["convention_study"]
-table = convention_study(sm.input.draws, cfg, n_populations=settings["n_populations"], arrays=settings["arrays"],
+settings = StudySettings.parse(sm.params.sections)
+study = settings.resolve.convention_study
+table = convention_study(sm.input.draws, settings, n_populations=study.n_populations, arrays=study.arrays,
                          pool=MSPPool.from_hdf5(sm.input.pool))
 summary = convention_summary(table)
 print(summary.to_string(index=False), file=sys.stderr)

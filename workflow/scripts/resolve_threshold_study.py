@@ -8,16 +8,16 @@ from eccpta.arrays.msp_population import MSPPool  # noqa: E402
 from eccpta.figures.resolve import plot_threshold_study  # noqa: E402
 from eccpta.provenance import atomic_output, write_csv  # noqa: E402
 from eccpta.resolve.studies import threshold_study, threshold_summary  # noqa: E402
-from eccpta.settings import resolve_settings  # noqa: E402
+from eccpta.settings import StudySettings  # noqa: E402
 
 sm = snakemake  # noqa: F821
-cfg = sm.params.sections
-settings = resolve_settings(cfg)["threshold_study"]
-table = threshold_study(sm.input.draws, cfg, h_thresholds=settings["h_thresholds"], n_per_e0=settings["n_per_e0"],
-                        array=settings["array"], pool=MSPPool.from_hdf5(sm.input.pool))
+settings = StudySettings.parse(sm.params.sections)
+study = settings.resolve.threshold_study
+table = threshold_study(sm.input.draws, settings, h_thresholds=study.h_thresholds, n_per_e0=study.n_per_e0,
+                        array=study.array, pool=MSPPool.from_hdf5(sm.input.pool))
 summary = threshold_summary(table)
 print(summary.to_string(index=False), file=sys.stderr)
 write_csv(sm.output.table, table, float_format="%.10g")
 write_csv(sm.output.summary, summary, float_format="%.6g")
 with atomic_output(sm.output.png) as png, atomic_output(sm.output.pdf) as pdf:
-    plot_threshold_study(summary, png, pdf, h_default=resolve_settings(cfg)["h_threshold"], array=settings["array"])
+    plot_threshold_study(summary, png, pdf, h_default=settings.resolve.h_threshold, array=study.array)

@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..constants import F_YR, YR
+from ..schema import schema_defaults
 from ..signal.geometry import unit_vector
 from ..validation import require_finite, require_positive
 
@@ -204,22 +205,11 @@ class PTA:
 # ============================================================================ the two arrays
 # MPTA (paper Sect. 4.2 i) and SKA (Sect. 4.2 ii). Choices and substitutes: docs/arrays.md.
 
-#: Defaults of the two arrays; workflow/schemas/arrays.schema.yaml carries the same values
-#: (tests/test_arrays.py checks that they agree).
-MPTA_DEFAULTS = {"span_yr": 10.0, "cadence_days": 14.0, "white_noise": "tres", "epoch_average": True}
-SKA_DEFAULTS = {
-    "n_psr": 200,
-    "span_yr": 30.0,
-    "cadence_days": 14.0,
-    "sigma_w_ns": 100.0,
-    "red_fraction": 0.3,
-    "red_log10_A_min": -15.0,
-    "red_log10_A_max": -14.0,
-    "red_fit_gamma_min": 3.0,
-}
-#: Defaults of the SKA pulsar pool (arrays.ska_pool in the config); the base seed is the
-#: config's top-level ``seed`` (config/config.yaml).
-SKA_POOL_DEFAULTS = {"size": 100_000, "chunk": 200_000, "base_seed": 20240917}
+#: Defaults of the two arrays and the SKA pool: those of the schema (eccpta/schemas/arrays.schema.yaml);
+#: the pool's base seed is the config's top-level ``seed``.
+MPTA_DEFAULTS = schema_defaults("arrays")["mpta"]
+SKA_DEFAULTS = schema_defaults("arrays")["ska"]
+SKA_POOL_DEFAULTS = {**schema_defaults("arrays")["ska_pool"], "base_seed": schema_defaults("config")["seed"]}
 #: SeedSequence key of an SKA draw: SeedSequence([*seed, SKA_DRAW_SEED_KEY])
 SKA_DRAW_SEED_KEY = 314_002
 #: white-noise options of :func:`mpta`

@@ -12,11 +12,9 @@ from __future__ import annotations
 import pandas as pd
 
 from ..arrays.msp_population import MSPPool
-from ..arrays.pta import array_from_config
 from ..population.distribution import population_seed
 from ..population.store import COLUMNS, DrawsFile
 from ..resolve.study import ARRAY_BACKGROUND, resolve_in_array
-from ..settings import draw_settings, resolve_settings, signal_settings, snr_conventions
 from .errors import CONDITIONAL, fisher_errors
 
 __all__ = ["ERROR_COLUMNS", "fisher_chunk"]
@@ -26,17 +24,15 @@ ERROR_COLUMNS = ("d_zeta_rel", "d_fk_rel", "d_e", "d_inc", "d_psi", "d_l0", "d_g
                  "flags", *CONDITIONAL)
 
 
-def fisher_chunk(draws_h5, config, *, conventions=None, draws=None, arrays=("ska", "mpta"), pool=None):
+def fisher_chunk(draws_h5, settings, *, draws=None, arrays=("ska", "mpta"), pool=None):
     """Fisher errors of the resolved sources of the subsample populations of a draws chunk file.
 
     Parameters
     ----------
     draws_h5 : path
         Draws chunk file (:class:`eccpta.population.store.DrawsFile`).
-    config : dict
-        Full config.
-    conventions : {"paper", "corrected"}, optional
-        Convention preset; default the config's ``signal.conventions``.
+    settings : eccpta.settings.StudySettings
+        The study's settings (the conventions: ``settings.signal``).
     draws : sequence of int, optional
         Draw numbers to treat; default ``resolve.subsample.draws``.
     arrays : sequence of str
@@ -50,11 +46,8 @@ def fisher_chunk(draws_h5, config, *, conventions=None, draws=None, arrays=("ska
         (of the resolve step), ``snr_fisher`` (sqrt(Gamma_zz) zeta, the same number) and
         :data:`ERROR_COLUMNS`.
     """
-    study = draw_settings(config)
-    signal = signal_settings(config, conventions)
-    options = {"background_psd": signal["background_psd"], "nmax_factor": float(signal["nmax_factor"]),
-               **snr_conventions(signal)}
-    keep = {int(d) for d in (resolve_settings(config)["subsample"]["draws"] if draws is None else draws)}
+    study, options = settings.draws, settings.signal.snr_options
+    keep = {int(d) for d in (settings.resolve.subsample.draws if draws is None else draws)}
     if pool is not None and not isinstance(pool, MSPPool):
         pool = MSPPool.from_hdf5(pool)
     chunk = DrawsFile(draws_h5)
@@ -66,8 +59,8 @@ def fisher_chunk(draws_h5, config, *, conventions=None, draws=None, arrays=("ska
         pop = chunk.binaries(k)
         seed = population_seed(study, model, chunk.e0, chunk.C, draw).entropy
         for array in arrays:
-            pta = array_from_config(array, config.get("arrays"), seed=seed, pool=pool)
-            res = resolve_in_array(pop, chunk.background(ARRAY_BACKGROUND[array], k), array, pta, config, conventions)
+            pta = settings.arrays.array(array, seed=seed, pool=pool)
+            res = resolve_in_array(pop, chunk.background(ARRAY_BACKGROUND[array], k), array, pta, settings)
             for j, s in zip(res.index, res.snr):
                 source = pop.iloc[j]
                 err = fisher_errors(source.to_dict(), pta, res.background, **options)

@@ -54,6 +54,7 @@ from ..signal.amplitude import (
 from ..signal.background import Background, GTable, binned_backgrounds
 from .evolution import Tracks, chirp_mass, evolve
 from .merger_rate import MergerRateDensity
+from .parameters import DrawSettings
 from .store import COLUMNS
 
 #: parts of a population that :meth:`Distribution.sample` can draw
@@ -119,17 +120,17 @@ class CellGrid:
         return (self.z.size, self.lm.size, self.q.size, self.lnf.size)
 
 
-def cell_grid(study: dict) -> CellGrid:
-    """The cell grid of a :func:`eccpta.settings.draw_settings` dict."""
-    p = study["populations"]
-    z_max = study["population_models"]["z_max"]
-    n_m = int(round((p["log10_m_max"] - p["log10_m_min"]) / p["d_log10_m"]))
-    n_f = int(np.ceil(np.log(p["fk_max"] / p["fk_min"]) / p["d_ln_f"] - 1e-9))
+def cell_grid(study: DrawSettings) -> CellGrid:
+    """The cell grid of a study's population settings."""
+    p = study.populations
+    z_max = study.population_models.z_max
+    n_m = int(round((p.log10_m_max - p.log10_m_min) / p.d_log10_m))
+    n_f = int(np.ceil(np.log(p.fk_max / p.fk_min) / p.d_ln_f - 1e-9))
     return CellGrid(
-        np.linspace(0.0, z_max, int(p["n_z"]) + 1),
-        np.linspace(p["log10_m_min"], p["log10_m_min"] + n_m * p["d_log10_m"], n_m + 1),
-        np.geomspace(p["q_min"], 1.0, int(p["n_q"]) + 1),
-        np.log(p["fk_min"]) + p["d_ln_f"] * np.arange(n_f + 1),
+        np.linspace(0.0, z_max, int(p.n_z) + 1),
+        np.linspace(p.log10_m_min, p.log10_m_min + n_m * p.d_log10_m, n_m + 1),
+        np.geomspace(p.q_min, 1.0, int(p.n_q) + 1),
+        np.log(p.fk_min) + p.d_ln_f * np.arange(n_f + 1),
     )
 
 
@@ -139,7 +140,7 @@ def _track_f_range(study, grid):
     return float(np.exp(grid.lnf_edges[0]) / 4), float(np.exp(grid.lnf_edges[-1]) * (1 + z_max) * 4)
 
 
-def model_tracks(C, e0, study: dict) -> Tracks:
+def model_tracks(C, e0, study: DrawSettings) -> Tracks:
     """Tracks of (C, e0) on the (log10 M, q) cell centres of ``study`` (arrays (n_f, n_m, n_q)).
 
     The integration starts below every binary's pairing frequency (at 1e-14 Hz or lower); the
@@ -149,15 +150,15 @@ def model_tracks(C, e0, study: dict) -> Tracks:
     lo, hi = _track_f_range(study, grid)
     # the track grid must start below the pairing frequency of every binary: start far lower
     full = evolve(10.0 ** grid.lm[:, None], grid.q[None, :], float(C), float(e0),
-                  f_min=min(lo, 1e-14), f_max=hi, step=study["populations"]["track_step"])
+                  f_min=min(lo, 1e-14), f_max=hi, step=study.populations.track_step)
     keep = slice(max(int(np.searchsorted(full.ln_f, np.log(lo))) - 1, 0), None)
     return Tracks(ln_f=full.ln_f[keep], e=full.e[keep], residence=full.residence[keep])
 
 
-def model_density(model_key: str, study: dict) -> np.ndarray:
+def model_density(model_key: str, study: DrawSettings) -> np.ndarray:
     """d3n/(dz dlog10 M dq) [Mpc^-3] of a model at the cell centres, shape (n_z, n_m, n_q)."""
     grid = cell_grid(study)
-    dens = MergerRateDensity(model_key, study["population_models"])
+    dens = MergerRateDensity(model_key, study.population_models)
     z, lm, q = np.meshgrid(grid.z, grid.lm, grid.q, indexing="ij")
     return dens(z, lm, q)
 
@@ -172,8 +173,8 @@ def _distance_table(H0, Om0, Ob0, z_max):
 
 def _volume_factor(study, z):
     """4 pi c D_L^2 / (1 + z) [Mpc^3/s] at redshifts z."""
-    c = study["population_models"]["cosmology"]
-    zt, dl = _distance_table(c["H0"], c["Om0"], c["Ob0"], float(study["population_models"]["z_max"]))
+    c = study.population_models.cosmology
+    zt, dl = _distance_table(c.H0, c.Om0, c.Ob0, float(study.population_models.z_max))
     d = np.interp(z, zt, dl)
     return 4 * np.pi * (C_LIGHT / MPC) * d**2 / (1 + z)
 
@@ -181,8 +182,8 @@ def _volume_factor(study, z):
 def luminosity_distance_mpc(study, z):
     """D_L [Mpc] at redshifts 0 <= z <= z_max (linear on a uniform 4097-node table; relative error
     < 1e-6 for z > 1e-3)."""
-    c = study["population_models"]["cosmology"]
-    zt, dl = _distance_table(c["H0"], c["Om0"], c["Ob0"], float(study["population_models"]["z_max"]))
+    c = study.population_models.cosmology
+    zt, dl = _distance_table(c.H0, c.Om0, c.Ob0, float(study.population_models.z_max))
     x = np.clip(np.asarray(z, dtype=float) / zt[-1], 0.0, 1.0) * (zt.size - 1)
     k = np.minimum(x.astype(np.int64), zt.size - 2)
     w = x - k
@@ -198,8 +199,7 @@ class Distribution:
         d3n/(dz dlog10 M dq) [Mpc^-3] at the cell centres (:func:`model_density`).
     tracks : Tracks
         Tracks of (C, e0) on the (log10 M, q) cell centres (:func:`model_tracks`).
-    study : dict
-        :func:`eccpta.settings.draw_settings` output.
+    study : DrawSettings
     h_individual : float, optional
         Tier boundary (see the module docstring); default ``populations.storage_h_min``.
 
@@ -215,7 +215,7 @@ class Distribution:
         The individual cells.
     """
 
-    def __init__(self, density, tracks: Tracks, study: dict, h_individual=None):
+    def __init__(self, density, tracks: Tracks, study: DrawSettings, h_individual=None):
         self.study = study
         self.grid = g = cell_grid(study)
         density = np.asarray(density, dtype=float)
@@ -227,7 +227,7 @@ class Distribution:
             raise ValueError(f"tracks must be on the (log10 M, q) grid {g.shape[1:3]}, got {tracks.e.shape[1:]}")
         self.tracks = tracks
         # z: integral of the volume factor over each cell, and the CDF within the cell
-        n_sub = int(study["populations"]["n_z_sub"])
+        n_sub = int(study.populations.n_z_sub)
         t = np.linspace(0.0, 1.0, n_sub + 1)
         zs = g.z_edges[:-1, None] + np.diff(g.z_edges)[:, None] * t[None, :]
         v = _volume_factor(study, zs)
@@ -256,7 +256,7 @@ class Distribution:
         self.counts = counts
         self.total = float(counts.sum())
         # tiers: individual cells can hold a binary with h >= h_individual
-        self.h_individual = float(study["populations"]["storage_h_min"] if h_individual is None else h_individual)
+        self.h_individual = float(study.populations.storage_h_min if h_individual is None else h_individual)
         self.individual = self.max_threshold_amplitude() >= self.h_individual
         flat = counts.ravel()
         tiers = self.individual.ravel()
@@ -304,7 +304,7 @@ class Distribution:
         dl = luminosity_distance_mpc(self.study, g.z_edges[:-1]) * MPC
         with np.errstate(divide="ignore"):
             zeta = amplitude_parameter(mc[None], g.z_edges[1:, None, None], dl[:, None, None])
-        coef = THRESHOLD_DEFINITIONS[self.study["signal"]["threshold_definition"]]
+        coef = THRESHOLD_DEFINITIONS[self.study.threshold_definition]
         return coef * zeta[..., None] * np.exp(g.lnf_edges[1:]) ** (2 / 3)
 
     def faint_counts(self, seed) -> dict:
@@ -324,7 +324,7 @@ class Distribution:
         per_f = np.where(self.individual, 0.0, self.counts).sum(axis=(0, 1, 2))
         f = np.exp(self.grid.lnf)
         out = {}
-        for name, a in self.study["arrays"].items():
+        for name, a in self.study.arrays.items():
             lo, hi = band_limits(a)
             out[name] = min(float(per_f[(f >= lo) & (f < hi)].sum()) / self.total_faint, 1.0) if self.total_faint else 0.0
         return out
@@ -408,15 +408,15 @@ class Distribution:
         dl = luminosity_distance_mpc(self.study, g.z) * MPC
         zeta = amplitude_parameter(mc[None], g.z[:, None, None], dl[:, None, None])
         h = threshold_amplitude(zeta[..., None], np.exp(g.lnf)[None, None, None, :],
-                                self.study["signal"]["threshold_definition"])
+                                self.study.threshold_definition)
         return float(self.counts[h >= h_min].sum())
 
 
 def population_seed(study, model, e0, C, draw) -> np.random.SeedSequence:
     """SeedSequence([seed, model, e0_index, C_index, draw]) of a population."""
-    p = study["populations"]
-    e0s = [float(v) for v in p["e0_values"]]
-    cs = [float(v) for v in p["C_values"]]
+    p = study.populations
+    e0s = [float(v) for v in p.e0_values]
+    cs = [float(v) for v in p.C_values]
     if float(e0) not in e0s:
         raise ValueError(f"e0 must be one of populations.e0_values {e0s}, got {e0!r}")
     if float(C) not in cs:
@@ -425,7 +425,7 @@ def population_seed(study, model, e0, C, draw) -> np.random.SeedSequence:
         raise ValueError(f"model must be a model id >= 0, got {model!r}")
     if int(draw) != draw or draw < 0:
         raise ValueError(f"draw must be an integer >= 0, got {draw!r}")
-    return np.random.SeedSequence([int(study["seed"]), int(model), e0s.index(float(e0)),
+    return np.random.SeedSequence([int(study.seed), int(model), e0s.index(float(e0)),
                                    cs.index(float(C)), int(draw)])
 
 
@@ -504,7 +504,7 @@ def sample_population(dist: Distribution, rng, part="individual") -> pd.DataFram
     mc = chirp_mass(10.0**lm, q)
     dl = luminosity_distance_mpc(dist.study, z) * MPC
     zeta = amplitude_parameter(mc, z, dl)
-    h = threshold_amplitude(zeta, fk, dist.study["signal"]["threshold_definition"]) if n else np.zeros(0)
+    h = threshold_amplitude(zeta, fk, dist.study.threshold_definition) if n else np.zeros(0)
     return pd.DataFrame({
         "mc": mc, "q": q, "z": z, "fk": fk, "e": e, "zeta": zeta,
         "inc": np.arccos(1 - 2 * ang[0]), "psi": np.pi * ang[1], "l0": 2 * np.pi * ang[2],
@@ -519,31 +519,31 @@ def _g_table(e_max, du, nmax_factor):
 
 def g_table_for(study):
     """The (cached) g(n, e) table of a study config."""
-    p = study["populations"]
-    return _g_table(float(p["g_table_e_max"]), float(p["g_table_du"]), float(study["signal"]["nmax_factor"]))
+    p = study.populations
+    return _g_table(float(p.g_table_e_max), float(p.g_table_du), float(study.nmax_factor))
 
 
 def _backgrounds(zeta, fk, e, inc, study, orientation=None) -> dict:
-    """Binned backgrounds ``{array: Background}`` of binaries for the spans of ``study["arrays"]``."""
-    arrays = study["arrays"]
+    """Binned backgrounds ``{array: Background}`` of binaries for the spans of ``study.arrays``."""
+    arrays = study.arrays
     out = {}
-    for cad in sorted({a["cadence"] for a in arrays.values()}):
-        names = [k for k, a in arrays.items() if a["cadence"] == cad]
-        bgs = binned_backgrounds(zeta, fk, e, inc, [arrays[k]["span"] for k in names], cad,
-                                 g_table=g_table_for(study), nmax_factor=study["signal"]["nmax_factor"],
+    for cad in sorted({a.cadence for a in arrays.values()}):
+        names = [k for k, a in arrays.items() if a.cadence == cad]
+        bgs = binned_backgrounds(zeta, fk, e, inc, [arrays[k].span for k in names], cad,
+                                 g_table=g_table_for(study), nmax_factor=study.nmax_factor,
                                  orientation=orientation)
         out.update(zip(names, bgs))
     return out
 
 
-def population_backgrounds(pop: pd.DataFrame, study: dict, faint=None) -> dict:
+def population_backgrounds(pop: pd.DataFrame, study: DrawSettings, faint=None) -> dict:
     """Binned backgrounds of the binaries of a population for the MPTA and SKA spans.
 
     Parameters
     ----------
     pop : DataFrame
         Binaries (columns zeta, fk, e, inc).
-    study : dict
+    study : DrawSettings
     faint : dict, optional
         Backgrounds to add, e.g. :attr:`Distribution.faint_backgrounds` when ``pop`` holds only the
         individual cells' binaries (the workflow's populations).
@@ -551,7 +551,7 @@ def population_backgrounds(pop: pd.DataFrame, study: dict, faint=None) -> dict:
     Returns
     -------
     dict
-        ``{"mpta": Background, "ska": Background}`` (one entry per array of ``study["arrays"]``).
+        ``{"mpta": Background, "ska": Background}`` (one entry per array of ``study.arrays``).
     """
     cols = [pop[c].to_numpy() for c in ("zeta", "fk", "e", "inc")]
     out = _backgrounds(*cols, study)
@@ -561,5 +561,5 @@ def population_backgrounds(pop: pd.DataFrame, study: dict, faint=None) -> dict:
 
 
 def band_limits(array):
-    """[1/T, 1/(2 dt)) [Hz] of an array dict (span, cadence [s])."""
-    return 1.0 / array["span"], 1.0 / (2 * array["cadence"])
+    """[1/T, 1/(2 dt)) [Hz] of an :class:`ArrayTiming` (span, cadence [s])."""
+    return 1.0 / array.span, 1.0 / (2 * array.cadence)

@@ -11,7 +11,6 @@ individual cells one by one and adds the faint cells' expected background
 from __future__ import annotations
 
 import functools
-import json
 import time
 from pathlib import Path
 
@@ -19,13 +18,13 @@ import numpy as np
 import pandas as pd
 
 from ..constants import YR
-from ..settings import draw_settings
 from .distribution import (
     Distribution,
     band_limits,
     population_backgrounds,
     population_seed,
 )
+from .parameters import DrawSettings
 from .store import BINARY_DTYPE, COLUMNS, write_draws
 
 __all__ = [
@@ -41,24 +40,20 @@ __all__ = [
 ]
 
 
-def _config_key(config) -> str:
-    return json.dumps(config or {}, sort_keys=True, default=str)
-
-
 @functools.lru_cache(maxsize=4)
-def _cached_distribution(model, e0, C, h_cut, key):
-    study = draw_settings(json.loads(key))
-    models = load_models(study)
+def _cached_distribution(model, e0, C, h_cut, study):
+    models = load_models(study.populations.models_csv)
     if model >= len(models):
-        raise ValueError(f"model must be < {len(models)} (rows of {study['populations']['models_csv']}), got {model}")
+        raise ValueError(f"model must be < {len(models)} (rows of {study.populations.models_csv}), got {model}")
     return Distribution.build(models.loc[model, "model_key"], e0, C, study, h_individual=h_cut,
                               density_scale=models.loc[model, "density_scale"])
 
 
-def load_models(study) -> pd.DataFrame:
-    """models.csv of the population-model library (index = model id; ``density_scale``, the
-    calibration factor of each model's merger-rate density, is 1 where the table has none)."""
-    path = Path(study["populations"]["models_csv"])
+def load_models(path) -> pd.DataFrame:
+    """models.csv of the population-model library at ``path`` (``populations.models_csv``; index =
+    model id; ``density_scale``, the calibration factor of each model's merger-rate density, is 1
+    where the table has none)."""
+    path = Path(path)
     if not path.exists():
         raise ValueError(f"populations.models_csv {str(path)!r} does not exist; build it with "
                          f"`snakemake --cores 2 {path}`")
@@ -68,7 +63,7 @@ def load_models(study) -> pd.DataFrame:
     return models
 
 
-def draw_population(model, e0, C, draw, *, config=None) -> pd.DataFrame:
+def draw_population(model, e0, C, draw, *, study=None) -> pd.DataFrame:
     """Every binary of population (model, e0, C, draw), before any cut.
 
     Parameters
@@ -81,9 +76,9 @@ def draw_population(model, e0, C, draw, *, config=None) -> pd.DataFrame:
         Stellar-density normalisation, one of ``populations.C_values``.
     draw : int
         Monte-Carlo draw number (>= 0).
-    config : dict, optional
-        Full config (sections ``seed``, ``populations``, ``population_models``, ``signal``,
-        ``arrays``); the package defaults (= config/config.yaml) otherwise.
+    study : DrawSettings, optional
+        The study's draw settings (``eccpta.settings.StudySettings.draws``); the defaults
+        (= config/config.yaml) otherwise.
 
     Returns
     -------
@@ -92,18 +87,19 @@ def draw_population(model, e0, C, draw, *, config=None) -> pd.DataFrame:
         :func:`eccpta.population.distribution.sample_population`). The same arguments always give
         the same binaries.
     """
-    seed = population_seed(draw_settings(config), model, e0, C, draw)
-    return population_distribution(model, e0, C, draw, config=config).sample(seed)
+    study = study or DrawSettings.default()
+    seed = population_seed(study, model, e0, C, draw)
+    return population_distribution(model, e0, C, draw, study=study).sample(seed)
 
 
-def population_distribution(model, e0, C, draw, *, config=None) -> Distribution:
+def population_distribution(model, e0, C, draw, *, study=None) -> Distribution:
     """The (cached) :class:`Distribution` of (model, e0, C) with the tiers of population ``draw``
     (individual cells: those that can reach the population's :func:`storage_cut`); arguments as
     :func:`draw_population`."""
-    study = draw_settings(config)
+    study = study or DrawSettings.default()
     population_seed(study, model, e0, C, draw)  # validates the identifiers
     cut = storage_cut(study, e0, C, draw)
-    return _cached_distribution(int(model), float(e0), float(C), cut, _config_key(config))
+    return _cached_distribution(int(model), float(e0), float(C), cut, study)
 
 
 def a_yr_from_background(bg, f_max) -> float:
@@ -118,13 +114,14 @@ def a_yr_from_background(bg, f_max) -> float:
 
 def chunk_models(study, n_models_default) -> list:
     """Model ids of each model chunk (``populations.models`` or all ``n_models_default``), split
-    into ``n_model_chunks`` contiguous chunks (empty chunks dropped)."""
+    into ``n_model_chunks`` contiguous chunks (empty chunks dropped); ``study`` is
+    ``{"populations": eccpta.settings.populations_settings(...)}`` (the workflow's rule files)."""
     p = study["populations"]
     ids = list(p["models"]) if p["models"] is not None else list(range(int(n_models_default)))
     return [list(map(int, c)) for c in np.array_split(np.asarray(ids, dtype=int), int(p["n_model_chunks"])) if c.size]
 
 
-def population_record(pop: pd.DataFrame, bgs: dict, study: dict, faint=None, faint_mean_e=float("nan")) -> dict:
+def population_record(pop: pd.DataFrame, bgs: dict, study: DrawSettings, faint=None, faint_mean_e=float("nan")) -> dict:
     """Counts and amplitudes of one population (no timings: records are reproducible).
 
     ``pop`` holds the drawn binaries; ``faint`` (:meth:`Distribution.faint_counts`) and
@@ -134,24 +131,24 @@ def population_record(pop: pd.DataFrame, bgs: dict, study: dict, faint=None, fai
     faint = faint or {"n": 0}
     n_ind = int(len(pop))
     rec = {"n_binaries": n_ind + faint["n"], "n_individual": n_ind}
-    for name, a in study["arrays"].items():
+    for name, a in study.arrays.items():
         lo, hi = band_limits(a)
         rec[f"n_band_{name}"] = int(((pop["fk"] >= lo) & (pop["fk"] < hi)).sum()) + faint.get(f"n_band_{name}", 0)
     rec["n_h_6e-17"] = int((pop["h"] >= 6e-17).sum())
     e_sum = float(pop["e"].sum()) + (faint["n"] * faint_mean_e if faint["n"] else 0.0)
     rec["mean_e"] = e_sum / rec["n_binaries"] if rec["n_binaries"] else float("nan")
     for name, bg in bgs.items():
-        rec[f"A_yr_{name}"] = a_yr_from_background(bg, study["populations"]["a_yr_f_max"])
+        rec[f"A_yr_{name}"] = a_yr_from_background(bg, study.populations.a_yr_f_max)
     return rec
 
 
-def distribution_record(dist: Distribution, study: dict) -> dict:
+def distribution_record(dist: Distribution, study: DrawSettings) -> dict:
     """Expected counts of a distribution (total, per array band, above the storage cut and 6e-17)."""
     rec = {"expected_binaries": dist.total}
-    for name, a in study["arrays"].items():
+    for name, a in study.arrays.items():
         rec[f"expected_band_{name}"] = dist.expected_in(*band_limits(a))
     rec["expected_individual"] = dist.total - dist.total_faint
-    rec["expected_stored"] = dist.expected_above(study["populations"]["storage_h_min"])
+    rec["expected_stored"] = dist.expected_above(study.populations.storage_h_min)
     rec["expected_h_6e-17"] = dist.expected_above(6e-17)
     return rec
 
@@ -160,10 +157,10 @@ def storage_cut(study, e0, C, draw) -> float:
     """Threshold-amplitude cut of the binaries stored for a population: ``deep_h_min`` for the
     threshold-study subset (draw in ``deep_draws``, e0 in ``deep_e0_values``, C in
     ``deep_C_values``), ``storage_h_min`` otherwise."""
-    p = study["populations"]
-    deep = (int(draw) in p["deep_draws"] and float(e0) in map(float, p["deep_e0_values"])
-            and float(C) in map(float, p["deep_C_values"]))
-    return float(min(p["deep_h_min"], p["storage_h_min"]) if deep else p["storage_h_min"])
+    p = study.populations
+    deep = (int(draw) in p.deep_draws and float(e0) in map(float, p.deep_e0_values)
+            and float(C) in map(float, p.deep_C_values))
+    return float(min(p.deep_h_min, p.storage_h_min) if deep else p.storage_h_min)
 
 
 def draw_chunk(h5_path, model_ids, model_keys, densities, tracks, e0, C, study, provenance_record, log=None):
@@ -184,7 +181,7 @@ def draw_chunk(h5_path, model_ids, model_keys, densities, tracks, e0, C, study, 
     tracks : Tracks
         Tracks of (C, e0) (:func:`eccpta.population.distribution.model_tracks`).
     e0, C : float
-    study : dict
+    study : DrawSettings
     provenance_record : dict
     log : file, optional
         Progress and timings are written here.
@@ -194,21 +191,21 @@ def draw_chunk(h5_path, model_ids, model_keys, densities, tracks, e0, C, study, 
     dist_rows, pop_rows : list of dict
         One row per distribution and per population.
     """
-    p = study["populations"]
-    edges = np.linspace(0.0, 1.0, int(p["n_e_hist"]) + 1)
+    p = study.populations
+    edges = np.linspace(0.0, 1.0, int(p.n_e_hist) + 1)
     dist_rows, pop_rows, stored, e_hist = [], [], [], []
-    bg_rows = {name: ([], []) for name in study["arrays"]}
+    bg_rows = {name: ([], []) for name in study.arrays}
     start = 0
     for mid, key, dens in zip(model_ids, model_keys, densities):
         t0 = time.perf_counter()
         dists = {}  # one per storage cut (tier boundary)
-        for cut in sorted({storage_cut(study, e0, C, d) for d in range(int(p["n_draws"]))}, reverse=True):
+        for cut in sorted({storage_cut(study, e0, C, d) for d in range(int(p.n_draws))}, reverse=True):
             dists[cut] = Distribution(dens, tracks, study, h_individual=cut)
         faint_hist = {cut: d.faint_e_hist(edges) for cut, d in dists.items()}  # also builds the faint cells
         t_dist = time.perf_counter() - t0
         base = {"model": int(mid), "model_key": key, "e0": float(e0), "C": float(C)}
         dist_rows.append({**base, **distribution_record(dists[max(dists)], study)})
-        for draw in range(int(p["n_draws"])):
+        for draw in range(int(p.n_draws)):
             seed = population_seed(study, mid, e0, C, draw)
             cut = storage_cut(study, e0, C, draw)
             dist = dists[cut]
@@ -237,5 +234,5 @@ def draw_chunk(h5_path, model_ids, model_keys, densities, tracks, e0, C, study, 
                       f"{t2 - t1:.3f} s, backgrounds {t3 - t2:.3f} s", file=log, flush=True)
     table = pd.DataFrame(pop_rows).drop(columns=["model_key", "e0", "C"])
     write_draws(h5_path, e0=e0, C=C, model_ids=model_ids, table=table, binaries=stored, e_hist=e_hist,
-                e_hist_edges=edges, backgrounds=bg_rows, arrays=study["arrays"], provenance_record=provenance_record)
+                e_hist_edges=edges, backgrounds=bg_rows, arrays=study.arrays, provenance_record=provenance_record)
     return dist_rows, pop_rows

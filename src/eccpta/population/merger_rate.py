@@ -32,7 +32,6 @@ import numpy as np
 from scipy.ndimage import map_coordinates
 
 from ..cosmology import dt_dz_gyr, make_cosmology
-from ..settings import population_models_settings
 from .galaxies import (
     GALAXY_TYPES,
     LN10,
@@ -42,6 +41,7 @@ from .galaxies import (
     pair_fraction_library,
 )
 from .mbh_relations import mbh_mass_kernel, mbh_relation_library
+from .parameters import PopulationModelsSettings
 
 __all__ = [
     "Grids",
@@ -80,16 +80,16 @@ class Grids:
     q_min: float
 
 
-def make_grids(cfg: dict, q_min: float) -> Grids:
-    """Build the grids of a resolved config for pair counts with minimum ratio ``q_min``."""
+def make_grids(cfg: PopulationModelsSettings, q_min: float) -> Grids:
+    """Build the grids of the library settings for pair counts with minimum ratio ``q_min``."""
     if not (0 < q_min < 1):
         raise ValueError(f"q_min must lie in (0, 1), got {q_min!r}")
-    ze = np.linspace(0.0, cfg["z_max"], int(cfg["n_z"]) + 1)
-    xe = np.linspace(cfg["log10_mstar_min"], cfg["log10_mstar_max"], int(cfg["n_log10_mstar"]) + 1)
-    qe = np.geomspace(q_min, 1.0, int(cfg["n_q_star"]) + 1)
-    dy = float(cfg["d_log10_mbh"])
-    ny = int(round((cfg["log10_mbh_max"] - cfg["log10_mbh_min"]) / dy)) + 1
-    y = cfg["log10_mbh_min"] + dy * np.arange(ny)
+    ze = np.linspace(0.0, cfg.z_max, int(cfg.n_z) + 1)
+    xe = np.linspace(cfg.log10_mstar_min, cfg.log10_mstar_max, int(cfg.n_log10_mstar) + 1)
+    qe = np.geomspace(q_min, 1.0, int(cfg.n_q_star) + 1)
+    dy = float(cfg.d_log10_mbh)
+    ny = int(round((cfg.log10_mbh_max - cfg.log10_mbh_min) / dy)) + 1
+    y = cfg.log10_mbh_min + dy * np.arange(ny)
     return Grids(0.5 * (ze[1:] + ze[:-1]), np.diff(ze), 0.5 * (xe[1:] + xe[:-1]), np.diff(xe),
                  np.sqrt(qe[1:] * qe[:-1]), np.diff(qe), y, dy, float(q_min))
 
@@ -186,8 +186,8 @@ def galaxy_merger_rate(model, z, log10_mstar, q_star, galaxy_type: str = "total"
     per : {'mstar', 'log10_mstar'}
         'mstar': d3n_G/(dz dM* dq*) [Mpc^-3 Msun^-1] (the paper's form);
         'log10_mstar': d3n_G/(dz dlog10 M* dq*) [Mpc^-3].
-    config : dict, optional
-        ``population_models`` section (defaults otherwise).
+    config : PopulationModelsSettings, optional
+        The ``population_models`` settings (defaults otherwise).
 
     Returns
     -------
@@ -195,23 +195,23 @@ def galaxy_merger_rate(model, z, log10_mstar, q_star, galaxy_type: str = "total"
         Shape S.
     """
     model = _as_model(model)
-    cfg = population_models_settings(config)
+    cfg = config or PopulationModelsSettings.parse()
     if per not in ("mstar", "log10_mstar"):
         raise ValueError(f"per must be 'mstar' or 'log10_mstar', got {per!r}")
     gsmf, pair, tau, _ = model.ingredients
     z, lm, q = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (z, log10_mstar, q_star)))
-    if np.any(z >= cfg["z_max"]) or np.any(z < 0):
-        raise ValueError(f"z must lie in [0, z_max={cfg['z_max']})")
-    cosmo = make_cosmology(**cfg["cosmology"])
-    rate = (gsmf.phi(lm, z, galaxy_type, model.gsmf_variant, cfg["gsmf_systematic_dex"])
+    if np.any(z >= cfg.z_max) or np.any(z < 0):
+        raise ValueError(f"z must lie in [0, z_max={cfg.z_max})")
+    cosmo = make_cosmology(cfg.cosmology.H0, cfg.cosmology.Om0, cfg.cosmology.Ob0)
+    rate = (gsmf.phi(lm, z, galaxy_type, model.gsmf_variant, cfg.gsmf_systematic_dex)
             * pair.differential(z, q) / tau.tau_gyr(z, lm, q) * dt_dz_gyr(z, cosmo))
-    rate = np.where(lm >= cfg["log10_mstar_min"], rate, 0.0)
+    rate = np.where(lm >= cfg.log10_mstar_min, rate, 0.0)
     if per == "mstar":
         rate = rate / (10.0**lm * LN10)
     return rate
 
 
-def galaxy_merger_rate_grid(model, grids: Grids, cfg: dict, galaxy_type: str, z=None):
+def galaxy_merger_rate_grid(model, grids: Grids, cfg: PopulationModelsSettings, galaxy_type: str, z=None):
     """d3n_G/(dz dlog10 M* dq*) [Mpc^-3] on (z, grids.x, grids.q), shape (Nz, Nx, Nq).
 
     ``z`` (1-D) defaults to the cell centres ``grids.z``.
@@ -219,33 +219,26 @@ def galaxy_merger_rate_grid(model, grids: Grids, cfg: dict, galaxy_type: str, z=
     model = _as_model(model)
     gsmf, pair, tau, _ = model.ingredients
     z = grids.z if z is None else np.asarray(z, dtype=float)
-    cosmo = make_cosmology(**cfg["cosmology"])
+    cosmo = make_cosmology(cfg.cosmology.H0, cfg.cosmology.Om0, cfg.cosmology.Ob0)
     phi = gsmf.phi(grids.x[None, :], z[:, None], galaxy_type, model.gsmf_variant,
-                   cfg["gsmf_systematic_dex"])  # (Nz, Nx)
+                   cfg.gsmf_systematic_dex)  # (Nz, Nx)
     F = pair.differential(z[:, None], grids.q[None, :])  # (Nz, Nq)
     t = tau.tau_gyr(z[:, None, None], grids.x[None, :, None], grids.q[None, None, :])
     return phi[:, :, None] * F[:, None, :] / t * dt_dz_gyr(z, cosmo)[:, None, None]
 
 
 @functools.lru_cache(maxsize=64)
-def _mass_kernels(relation_key: str, galaxy_type: str, cfg_key: tuple, q_min: float):
+def _mass_kernels(relation_key: str, galaxy_type: str, cfg: PopulationModelsSettings, q_min: float):
     """Kernels of log10 M_BH for primaries gA (Nx, Ny) and companions gB (Nx, Nq, Ny)."""
-    cfg = dict(cfg_key)
-    cfg["cosmology"] = dict(cfg["cosmology"])
     g = make_grids(cfg, q_min)
     rel = mbh_relation_library()[relation_key]
-    n_fb = int(cfg["n_bulge_fraction_nodes"])
+    n_fb = int(cfg.n_bulge_fraction_nodes)
     ga = mbh_mass_kernel(rel, g.y, g.x, galaxy_type, n_fb)
     gb = mbh_mass_kernel(rel, g.y, g.x[:, None] + np.log10(g.q)[None, :], galaxy_type, n_fb)
     return ga, gb
 
 
-def _cfg_key(cfg: dict) -> tuple:
-    return tuple(sorted((k, tuple(sorted(v.items())) if isinstance(v, dict) else
-                         (tuple(v) if isinstance(v, list) else v)) for k, v in cfg.items()))
-
-
-def mass_kernels(relation_key: str, galaxy_type: str, cfg: dict, q_min: float):
+def mass_kernels(relation_key: str, galaxy_type: str, cfg: PopulationModelsSettings, q_min: float):
     """Cached MBH mass kernels (see :func:`eccpta.population.mbh_relations.mbh_mass_kernel`).
 
     Returns
@@ -257,7 +250,7 @@ def mass_kernels(relation_key: str, galaxy_type: str, cfg: dict, q_min: float):
     """
     if galaxy_type not in GALAXY_TYPES:
         raise ValueError(f"galaxy_type must be 'early' or 'late', got {galaxy_type!r}")
-    return _mass_kernels(relation_key, galaxy_type, _cfg_key(cfg), float(q_min))
+    return _mass_kernels(relation_key, galaxy_type, cfg, float(q_min))
 
 
 class MergerRateDensity:
@@ -266,8 +259,8 @@ class MergerRateDensity:
     Parameters
     ----------
     model : PopulationModel, str or dict
-    config : dict, optional
-        ``population_models`` section (or a full config); defaults otherwise.
+    config : PopulationModelsSettings, optional
+        The ``population_models`` settings (defaults otherwise).
 
     Notes
     -----
@@ -276,7 +269,7 @@ class MergerRateDensity:
 
     def __init__(self, model, config=None):
         self.model = _as_model(model)
-        self.config = population_models_settings(config)
+        self.config = config or PopulationModelsSettings.parse()
         _, pair, _, self.relation = self.model.ingredients
         self.grids = make_grids(self.config, pair.q_min)
 
@@ -296,8 +289,8 @@ class MergerRateDensity:
         z = np.atleast_1d(np.asarray(z, dtype=float))
         if z.ndim != 1:
             raise ValueError("z must be 1-D")
-        if np.any(z < 0) or np.any(z >= self.config["z_max"]):
-            raise ValueError(f"z must lie in [0, z_max={self.config['z_max']})")
+        if np.any(z < 0) or np.any(z >= self.config.z_max):
+            raise ValueError(f"z must lie in [0, z_max={self.config.z_max})")
         g = self.grids
         out = np.zeros((z.size, g.y.size, g.y.size))
         for t in GALAXY_TYPES:

@@ -22,6 +22,7 @@ the set is completed with the candidates nearest to the range (distance in dex),
 from __future__ import annotations
 
 import csv
+import dataclasses
 import io
 import itertools
 
@@ -29,7 +30,6 @@ import numpy as np
 
 from ..constants import F_YR, MPC, MSUN, C, G
 from ..cosmology import dt_dz_gyr, make_cosmology
-from ..settings import population_models_settings
 from .galaxies import (
     GALAXY_TYPES,
     VARIANTS,
@@ -39,6 +39,7 @@ from .galaxies import (
 )
 from .mbh_relations import mbh_relation_library
 from .merger_rate import PopulationModel, make_grids, mass_kernels
+from .parameters import PopulationModelsSettings
 
 __all__ = [
     "HC2_PREFACTOR",
@@ -116,7 +117,7 @@ def gwb_amplitude_from_pair_density(z, z_weights, y_grid, n_ab, f_hz: float = F_
     return float(a_yr_from_moment(np.sum(w * per_z * (1.0 + z) ** (-1.0 / 3.0)), f_hz))
 
 
-def chirp_moment_kernel(relation_key: str, galaxy_type: str, cfg: dict, q_min: float):
+def chirp_moment_kernel(relation_key: str, galaxy_type: str, cfg: PopulationModelsSettings, q_min: float):
     """E[Mc^(5/3) | M*, q*] [Msun^(5/3)] on the (x, q) grid, shape (Nx, Nq).
 
     The expectation is over both MBHs' bulge fractions and intrinsic scatter, with the same
@@ -143,17 +144,17 @@ def candidate_a_yr(candidates, config=None) -> np.ndarray:
     Parameters
     ----------
     candidates : sequence of PopulationModel
-    config : dict, optional
-        ``population_models`` section.
+    config : PopulationModelsSettings, optional
+        The ``population_models`` settings (defaults otherwise).
 
     Returns
     -------
     numpy.ndarray
         Shape (len(candidates),).
     """
-    cfg = population_models_settings(config)
-    cosmo = make_cosmology(**cfg["cosmology"])
-    sys_dex = cfg["gsmf_systematic_dex"]
+    cfg = config or PopulationModelsSettings.parse()
+    cosmo = make_cosmology(cfg.cosmology.H0, cfg.cosmology.Om0, cfg.cosmology.Ob0)
+    sys_dex = cfg.gsmf_systematic_dex
     phi_cache, g_cache, kern_cache = {}, {}, {}
     out = np.empty(len(candidates))
     for i, m in enumerate(candidates):
@@ -320,7 +321,8 @@ def _describe(m: PopulationModel) -> dict:
 
 
 def build_library(config=None):
-    """Enumerate candidates, compute their A_yr, select the models.
+    """Enumerate candidates, compute their A_yr, select the models (``config``: the
+    PopulationModelsSettings, defaults otherwise).
 
     Returns
     -------
@@ -334,15 +336,15 @@ def build_library(config=None):
     summary : dict
         Counts and A_yr percentiles of candidates and selected models.
     """
-    cfg = population_models_settings(config)
+    cfg = config or PopulationModelsSettings.parse()
     cands = enumerate_candidates()
     a = candidate_a_yr(cands, cfg)
     la = np.log10(a)
-    lo, hi = cfg["log10_a_yr_range"]
-    if cfg["selection"] == "band":
-        sel, info = select_models(la, (lo, hi), cfg["n_models"], cfg["complete_if_short"])
+    lo, hi = cfg.log10_a_yr_range
+    if cfg.selection == "band":
+        sel, info = select_models(la, (lo, hi), cfg.n_models, cfg.complete_if_short)
     else:
-        sel, info = select_most_likely(la, cfg["measured_a_yr"], cfg["n_models"])
+        sel, info = select_most_likely(la, dataclasses.asdict(cfg.measured_a_yr), cfg.n_models)
     selected = set(sel.tolist())
     rows = []
     for i, (m, ai) in enumerate(zip(cands, a)):
@@ -350,7 +352,7 @@ def build_library(config=None):
                "log10_A_yr": f"{la[i]:.5f}", "in_range": bool(lo <= la[i] <= hi),
                "selected": i in selected}
         rows.append(row)
-    scales = calibration_scales(la[sel], cfg["measured_a_yr"]) if cfg["calibration"] == "measured" else np.ones(sel.size)
+    scales = calibration_scales(la[sel], dataclasses.asdict(cfg.measured_a_yr)) if cfg.calibration == "measured" else np.ones(sel.size)
     models = []
     for j, (i, k) in enumerate(zip(sel, scales)):
         r = dict(rows[i])
@@ -367,7 +369,7 @@ def build_library(config=None):
         return {"n": int(v.size), "min": float(v.min()), "max": float(v.max()),
                 **{f"p{p}": float(np.percentile(v, p)) for p in pct}}
 
-    summary = {"n_candidates": len(cands), **info, "selection": cfg["selection"], "calibration": cfg["calibration"],
+    summary = {"n_candidates": len(cands), **info, "selection": cfg.selection, "calibration": cfg.calibration,
                "log10_a_yr_range": [lo, hi], "candidates_A_yr": stats(a), "selected_A_yr_built": stats(a[sel]),
                "selected_A_yr": stats(a_drawn), "density_scale": stats(scales)}
     return rows, models, summary

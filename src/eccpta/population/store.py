@@ -114,7 +114,7 @@ def write_draws(path, *, e0, C, model_ids, table, binaries, e_hist, e_hist_edges
     backgrounds : dict
         ``{array: (hc2 rows, sh_vp rows)}``, one row of N + 1 bins per population.
     arrays : dict
-        ``{array: {"span": s, "cadence": s}}``.
+        ``{array: ArrayTiming}`` (span, cadence [s]).
     provenance_record : dict
     """
     rec_dtype = [(c, "S64" if c == "seed_entropy" else ("f8" if table[c].dtype.kind == "f" else "i8"))
@@ -135,10 +135,10 @@ def write_draws(path, *, e0, C, model_ids, table, binaries, e_hist, e_hist_edges
             create_dataset(h5, "e_hist", np.asarray(e_hist, dtype=float).reshape(-1, edges.size - 1))
             for name, a in arrays.items():
                 grp = h5.create_group(f"bg/{name}")
-                grp.attrs["span"] = a["span"]
-                grp.attrs["cadence"] = a["cadence"]
-                size = n_bins(a["span"], a["cadence"]) + 1
-                create_dataset(grp, "f_centres", (np.arange(size) + 0.5) / a["span"])
+                grp.attrs["span"] = a.span
+                grp.attrs["cadence"] = a.cadence
+                size = n_bins(a.span, a.cadence) + 1
+                create_dataset(grp, "f_centres", (np.arange(size) + 0.5) / a.span)
                 create_dataset(grp, "hc2", np.asarray(backgrounds[name][0]).reshape(-1, size))
                 create_dataset(grp, "sh_vp", np.asarray(backgrounds[name][1]).reshape(-1, size))
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from ..figures.sources import source_statistics
+from ..resolve.statistics import source_statistics
 
 __all__ = ["HEADLINE_COLUMNS", "nres_rows", "source_rows", "fisher_rows", "drift_rows", "headline_table"]
 
@@ -70,7 +70,7 @@ def redshift_peak(z):
 def source_rows(sources, preset, pops, spans):
     """Statistics of the resolved sources of one preset, per array and e0 (and over all e0):
     the fraction with SNR < 15, medians of log10 Mc, z, log10 f_2 and e, the fraction with
-    e < 0.6 and the fraction with f_2 < 1/T (:func:`eccpta.figures.sources.source_statistics`), and
+    e < 0.6 and the fraction with f_2 < 1/T (:func:`eccpta.resolve.statistics.source_statistics`), and
     the peak of the redshift distribution (:func:`redshift_peak`).
 
     Parameters

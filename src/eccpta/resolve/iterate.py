@@ -22,10 +22,9 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from ..settings import SNR_CONVENTIONS
 from ..signal.amplitude import hc2_harmonic
 from ..signal.background import PSD_MODES, Background, harmonic_contributions
-from ..signal.snr import HarmonicTerms, SourceBatch
+from ..signal.snr import SNR_CONVENTIONS, HarmonicTerms, SourceBatch
 from ..signal.timing import check_timing_model, timing_grid
 from ..signal.timing_snr import TimingBatch
 from ..validation import SOURCE_KEYS, require_positive

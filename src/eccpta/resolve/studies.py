@@ -15,10 +15,8 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from ..arrays.pta import array_from_config
 from ..population.distribution import population_seed
 from ..population.store import DrawsFile
-from ..settings import draw_settings, resolve_settings, signal_settings, snr_conventions
 from .iterate import resolve_sources, resolve_sweep
 from .study import ARRAY_BACKGROUND
 
@@ -57,13 +55,6 @@ def _population(path, row, array_name):
     return f.binaries(row), f.background(ARRAY_BACKGROUND[array_name], row)
 
 
-def _signal(config, conventions=None, **changes):
-    """SNR conventions, nmax_factor and background PSD mode of config ``signal`` with ``changes``
-    (``conventions``: the preset, default the config's)."""
-    sig = signal_settings({"signal": {**(config.get("signal") or {}), **changes}}, conventions)
-    return snr_conventions(sig), float(sig["nmax_factor"]), sig["background_psd"]
-
-
 def choose_catalogues(table, n_per_e0, seed):
     """A seeded random choice of up to ``n_per_e0`` populations per e0 (rows of ``table``)."""
     rng = np.random.default_rng(np.random.SeedSequence([int(seed), 606]))
@@ -74,7 +65,7 @@ def choose_catalogues(table, n_per_e0, seed):
     return pd.concat(picks, ignore_index=True) if picks else table.iloc[:0]
 
 
-def threshold_study(paths, config, *, h_thresholds, n_per_e0, array="ska_white", pool=None):
+def threshold_study(paths, settings, *, h_thresholds, n_per_e0, array="ska_white", pool=None):
     """N_res against the candidate threshold h_th on a seeded choice of deep-stored catalogues.
 
     Parameters
@@ -82,8 +73,7 @@ def threshold_study(paths, config, *, h_thresholds, n_per_e0, array="ska_white",
     paths : sequence of path
         Draws chunk files (:class:`eccpta.population.store.DrawsFile`); only populations stored with
         h_cut <= min(h_thresholds) are eligible.
-    config : dict
-        Full config (seed, signal, arrays, populations, resolve).
+    settings : eccpta.settings.StudySettings
     h_thresholds : sequence of float
         Candidate thresholds.
     n_per_e0 : int
@@ -99,17 +89,15 @@ def threshold_study(paths, config, *, h_thresholds, n_per_e0, array="ska_white",
     h_thresholds = np.sort(np.asarray(h_thresholds, dtype=float))
     table = _stored_populations(paths)
     table = table[table["h_cut"] <= h_thresholds[0] * (1 + 1e-12)]
-    chosen = choose_catalogues(table, n_per_e0, config.get("seed", 0))
-    settings = resolve_settings(config)
-    conventions, nmax_factor, psd = _signal(config)
-    study = draw_settings(config)
+    chosen = choose_catalogues(table, n_per_e0, settings.seed)
+    study, snr_threshold = settings.draws, settings.resolve.threshold(array)
     rows = []
     for cat in chosen.itertuples(index=False):
         pop, bg = _population(cat.path, cat.row, array)
         seed = population_seed(study, cat.model, cat.e0, cat.C, cat.draw).entropy
-        pta = array_from_config(array, config.get("arrays"), seed=seed, pool=pool)
-        sweep = resolve_sweep(pop, bg, pta, snr_threshold=settings["snr_threshold"][array], h_thresholds=h_thresholds,
-                              background_psd=psd, nmax_factor=nmax_factor, **conventions)
+        pta = settings.arrays.array(array, seed=seed, pool=pool)
+        sweep = resolve_sweep(pop, bg, pta, snr_threshold=snr_threshold, h_thresholds=h_thresholds,
+                              **settings.signal.snr_options)
         for h_th, res in zip(h_thresholds, sweep):
             rows.append({"model": cat.model, "e0": cat.e0, "C": cat.C, "draw": cat.draw, "h_threshold": h_th,
                          "n_res": int(res.index.size), "n_candidates": res.n_candidates})
@@ -125,8 +113,9 @@ def threshold_summary(study_table):
     return out.rename(columns={"count": "n_catalogues"})
 
 
-def convention_study(paths, config, *, n_populations, arrays=("mpta", "ska"), pool=None):
-    """N_res of a seeded sample of populations under each of :data:`CONVENTION_VARIANTS`.
+def convention_study(paths, settings, *, n_populations, arrays=("mpta", "ska"), pool=None):
+    """N_res of a seeded sample of populations under each of :data:`CONVENTION_VARIANTS`
+    (``settings``: the :class:`eccpta.settings.StudySettings`; the variants change its ``signal``).
 
     Returns
     -------
@@ -134,23 +123,20 @@ def convention_study(paths, config, *, n_populations, arrays=("mpta", "ska"), po
         One row per (population, array, convention): model, e0, C, draw, array, convention, n_res.
     """
     table = _stored_populations(paths)
-    rng = np.random.default_rng(np.random.SeedSequence([int(config.get("seed", 0)), 607]))
+    rng = np.random.default_rng(np.random.SeedSequence([settings.seed, 607]))
     take = min(int(n_populations), len(table))
     chosen = table.iloc[np.sort(rng.choice(len(table), size=take, replace=False))] if take else table
-    settings = resolve_settings(config)
-    study = draw_settings(config)
+    study = settings.draws
+    variants = {name: settings.signal.variant(**change).snr_options for name, change in CONVENTION_VARIANTS.items()}
     rows = []
     for cat in chosen.itertuples(index=False):
         seed = population_seed(study, cat.model, cat.e0, cat.C, cat.draw).entropy
         for array in arrays:
             pop, bg = _population(cat.path, cat.row, array)
-            pta = array_from_config(array, config.get("arrays"), seed=seed, pool=pool)
-            for name, change in CONVENTION_VARIANTS.items():
-                conventions, nmax_factor, psd = _signal(config, **{"subtract_t0": None, "harmonics_below_band": None,
-                                                                   "timing_model": None, **change})
-                res = resolve_sources(pop, bg, pta, snr_threshold=settings["snr_threshold"][array],
-                                      h_threshold=settings["h_threshold"], background_psd=psd,
-                                      nmax_factor=nmax_factor, **conventions)
+            pta = settings.arrays.array(array, seed=seed, pool=pool)
+            for name, options in variants.items():
+                res = resolve_sources(pop, bg, pta, snr_threshold=settings.resolve.threshold(array),
+                                      h_threshold=settings.resolve.h_threshold, **options)
                 rows.append({"model": cat.model, "e0": cat.e0, "C": cat.C, "draw": cat.draw, "array": array,
                              "convention": name, "n_res": int(res.index.size)})
     return pd.DataFrame(rows)

@@ -2,8 +2,8 @@
 population of a draws chunk file, and the N_res summary beside the paper's headline numbers.
 
 The arrays are ``mpta`` (SNR > 3), ``ska`` (SNR > 5) and ``ska_white`` (the SKA pulsars with white
-noise only); thresholds and conventions come from the config's ``resolve`` and ``signal`` sections
-(:mod:`eccpta.settings`).
+noise only); thresholds and conventions come from the study's settings
+(:class:`eccpta.settings.StudySettings`).
 """
 
 from __future__ import annotations
@@ -12,12 +12,12 @@ import numpy as np
 import pandas as pd
 
 from ..arrays.msp_population import MSPPool
-from ..arrays.pta import ARRAY_NAMES, array_from_config
+from ..arrays.pta import ARRAY_NAMES
 from ..paper import NRES
 from ..population.distribution import population_backgrounds, population_seed
 from ..population.draws import population_distribution
 from ..population.store import DrawsFile
-from ..settings import draw_settings, resolve_settings, signal_settings, snr_conventions
+from ..settings import StudySettings
 from ..signal.background import Background
 from .iterate import resolve_sources, resolved_table
 
@@ -28,19 +28,14 @@ __all__ = ["ARRAY_BACKGROUND", "resolve_in_array",
 ARRAY_BACKGROUND = {"mpta": "mpta", "ska": "ska", "ska_white": "ska"}
 
 
-def resolve_in_array(binaries, background, array, pta, config=None, conventions=None):
-    """Resolve one population in one named array with the config's thresholds and conventions
-    (``conventions``: a preset instead of the config's ``signal.conventions``)."""
-    settings = resolve_settings(config)
-    signal = signal_settings(config, conventions)
-    return resolve_sources(
-        binaries, background, pta, snr_threshold=settings["snr_threshold"][array],
-        h_threshold=settings["h_threshold"], background_psd=signal["background_psd"],
-        nmax_factor=float(signal["nmax_factor"]), **snr_conventions(signal),
-    )
+def resolve_in_array(binaries, background, array, pta, settings):
+    """Resolve one population in one named array with the thresholds and conventions of
+    ``settings`` (:class:`eccpta.settings.StudySettings`)."""
+    return resolve_sources(binaries, background, pta, snr_threshold=settings.resolve.threshold(array),
+                           h_threshold=settings.resolve.h_threshold, **settings.signal.snr_options)
 
 
-def resolve_population(model, e0, C, draw, array, *, config=None, conventions=None, pool=None):
+def resolve_population(model, e0, C, draw, array, *, settings=None, pool=None):
     """The resolved binaries of population (model, e0, C, draw) in ``array``.
 
     Parameters
@@ -50,10 +45,8 @@ def resolve_population(model, e0, C, draw, array, *, config=None, conventions=No
     array : {"mpta", "ska", "ska_white"}
         The SKA pulsars are drawn with the population's seed entropy, so "ska" and "ska_white"
         share their pulsars and every population has its own draw.
-    config : dict, optional
-        Full config; package defaults otherwise.
-    conventions : {"paper", "corrected"}, optional
-        Convention preset; default the config's ``signal.conventions``.
+    settings : StudySettings, optional
+        The study's settings (:meth:`StudySettings.parse` of a config); the defaults otherwise.
     pool : MSPPool or path, optional
         SKA pool (default: the library's default pool).
 
@@ -64,18 +57,18 @@ def resolve_population(model, e0, C, draw, array, *, config=None, conventions=No
         as the workflow's (the faint binaries, which cannot be candidates, enter as their expected
         background: eccpta.population.distribution).
     """
-    study = draw_settings(config)
-    dist = population_distribution(model, e0, C, draw, config=config)
+    settings = settings or StudySettings.parse()
+    study = settings.draws
+    dist = population_distribution(model, e0, C, draw, study=study)
     seed = population_seed(study, model, e0, C, draw)
     # as the workflow: the individual cells' binaries plus the faint cells' expected background
     pop = dist.sample(seed, part="individual")
     background = population_backgrounds(pop, study, faint=dist.faint_backgrounds)[ARRAY_BACKGROUND[array]]
-    seed = seed.entropy
-    pta = array_from_config(array, (config or {}).get("arrays"), seed=seed, pool=pool)
-    return resolved_table(pop, resolve_in_array(pop, background, array, pta, config, conventions))
+    pta = settings.arrays.array(array, seed=seed.entropy, pool=pool)
+    return resolved_table(pop, resolve_in_array(pop, background, array, pta, settings))
 
 
-def resolve_chunk(draws_h5, config, *, conventions=None, draws=None, pool=None):
+def resolve_chunk(draws_h5, settings, *, draws=None, pool=None):
     """Resolve every population of a draws chunk file (:class:`eccpta.population.store.DrawsFile`) in every array.
 
     Parameters
@@ -83,10 +76,8 @@ def resolve_chunk(draws_h5, config, *, conventions=None, draws=None, pool=None):
     draws_h5 : path
         Chunk file: stored binaries (h >= the storage cut, which lies below h_threshold) and the
         binned backgrounds of all binaries of each population.
-    config : dict
-        Full config.
-    conventions : {"paper", "corrected"}, optional
-        Convention preset; default the config's ``signal.conventions``.
+    settings : StudySettings
+        The study's settings (the conventions: ``settings.signal``).
     draws : sequence of int, optional
         Resolve only these draw numbers (e.g. the subsample); default every population.
     pool : MSPPool or path, optional
@@ -102,11 +93,10 @@ def resolve_chunk(draws_h5, config, *, conventions=None, draws=None, pool=None):
         Per-harmonic SNR^2 split of the resolved sources: ``n``, ``snr2`` (flattened) and
         ``offset`` (source k holds entries offset[k]:offset[k+1]).
     """
-    settings = resolve_settings(config)
-    study = draw_settings(config)
+    h_threshold, study = settings.resolve.h_threshold, settings.draws
     if pool is not None and not isinstance(pool, MSPPool):
         pool = MSPPool.from_hdf5(pool)
-    mpta_array = array_from_config("mpta", config.get("arrays"))
+    mpta_array = settings.arrays.array("mpta")
     chunk = DrawsFile(draws_h5)
     e0, C, records = chunk.e0, chunk.C, chunk.records
     backgrounds = {name: chunk.backgrounds(name) for name in set(ARRAY_BACKGROUND.values())}
@@ -116,15 +106,15 @@ def resolve_chunk(draws_h5, config, *, conventions=None, draws=None, pool=None):
         model, draw = int(rec["model"]), int(rec["draw"])
         if keep is not None and draw not in keep:
             continue
-        if float(rec["h_cut"]) > settings["h_threshold"]:
+        if float(rec["h_cut"]) > h_threshold:
             raise ValueError(f"population (model={model}, draw={draw}) was stored above h >= {rec['h_cut']:g}, "
-                             f"more than resolve.h_threshold = {settings['h_threshold']:g}")
+                             f"more than resolve.h_threshold = {h_threshold:g}")
         pop = chunk.binaries(k)
         seed = population_seed(study, model, e0, C, draw).entropy
         for array in ARRAY_NAMES:
             hc2, sh, span, cadence = backgrounds[ARRAY_BACKGROUND[array]]
-            pta = mpta_array if array == "mpta" else array_from_config(array, config.get("arrays"), seed=seed, pool=pool)
-            res = resolve_in_array(pop, Background(span, cadence, hc2[k], sh[k]), array, pta, config, conventions)
+            pta = mpta_array if array == "mpta" else settings.arrays.array(array, seed=seed, pool=pool)
+            res = resolve_in_array(pop, Background(span, cadence, hc2[k], sh[k]), array, pta, settings)
             ids = {"model": model, "e0": e0, "C": C, "draw": draw, "array": array}
             nres_rows.append({**ids, "n_res": int(res.index.size), "n_candidates": res.n_candidates,
                               "n_iterations": res.n_iterations})

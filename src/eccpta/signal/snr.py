@@ -20,7 +20,12 @@ from .timing import check_timing_model
 from .timing_snr import TimingBatch
 
 __all__ = ["HarmonicTerms", "SourceBatch", "exact_background_psd", "harmonic_integrals", "harmonic_selection",
-           "snr", "snr2_per_harmonic"]
+           "snr", "snr2_per_harmonic", "SNR_CONVENTIONS", "STUDY_CONVENTIONS"]
+
+#: the convention keywords of :func:`snr` besides the background PSD (the ``signal`` config keys of the same names)
+SNR_CONVENTIONS = ("subtract_t0", "harmonics_below_band", "harmonics_above_nyquist")
+#: the convention keywords of a study's SNRs and Fisher errors: :data:`SNR_CONVENTIONS` and the timing model
+STUDY_CONVENTIONS = (*SNR_CONVENTIONS, "timing_model")
 
 
 class SourceBatch(HarmonicTerms):

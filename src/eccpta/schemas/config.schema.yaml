@@ -14,6 +14,7 @@ properties:
   seed:
     type: integer
     minimum: 0
+    default: 20240917
     description: Base seed; every random draw derives from SeedSequence(seed, ...).
   signal:
     type: object
