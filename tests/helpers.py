@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from eccpta.population.distribution import cell_grid
-from eccpta.settings import draw_settings
+from eccpta.settings import StudySettings
 
 
 def approx(expected, rel=1e-6, abs=0.0):
@@ -24,7 +24,7 @@ SMALL = {
 def small_study(**over):
     pop = dict(SMALL)
     pop.update(over)
-    return draw_settings({"populations": pop})
+    return StudySettings.parse({"populations": pop}).draws
 
 
 def synthetic_density(study, level=1e-6, seed=3):

@@ -10,6 +10,7 @@ import pytest
 
 from eccpta.checksums import CorruptFileError, create_dataset, read_dataset, verify_file
 from eccpta.constants import DAY, YR
+from eccpta.population.parameters import ArrayTiming
 from eccpta.population.store import BINARY_DTYPE, DrawsFile, write_draws
 from eccpta.resolve.catalogue import read_resolved, write_resolved
 from eccpta.signal.background import n_bins
@@ -27,7 +28,7 @@ def _draws_file(path, rng):
     write_draws(path, e0=0.5, C=1.0, model_ids=[0, 1], table=table, binaries=[rows[:3], rows[3:]],
                 e_hist=np.ones((2, 4)), e_hist_edges=np.linspace(0, 1, 5),
                 backgrounds={"ska": (rng.random((2, size)), rng.random((2, size)))},
-                arrays={"ska": {"span": SPAN, "cadence": CADENCE}}, provenance_record={"test": True})
+                arrays={"ska": ArrayTiming(SPAN, CADENCE)}, provenance_record={"test": True})
     return rows
 
 

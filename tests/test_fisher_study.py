@@ -17,6 +17,7 @@ from eccpta.fisher.study import ERROR_COLUMNS, fisher_chunk
 from eccpta.population.distribution import model_tracks
 from eccpta.population.draws import draw_chunk
 from eccpta.resolve.study import resolve_chunk
+from eccpta.settings import StudySettings
 
 
 @pytest.fixture(scope="module")
@@ -35,9 +36,9 @@ def pool():
 
 @pytest.mark.parametrize("conventions", ["corrected", "paper"])
 def test_every_resolved_source_of_the_subsample_gets_errors(chunk, pool, conventions):
-    config = {"populations": dict(SMALL)}
-    table = fisher_chunk(chunk, config, conventions=conventions, pool=pool)
-    nres, sources, _ = resolve_chunk(chunk, config, conventions=conventions, draws=[0], pool=pool)
+    settings = StudySettings.parse({"populations": dict(SMALL)}, conventions=conventions)
+    table = fisher_chunk(chunk, settings, pool=pool)
+    nres, sources, _ = resolve_chunk(chunk, settings, draws=[0], pool=pool)
     ref = sources[sources["array"].isin(["ska", "mpta"])]
     assert set(table["draw"]) == {0} and len(table) == len(ref) > 5
     assert set(table["e0"]) == {0.5} and set(table["C"]) == {1.0}  # the chunk's (draw_chunk above)
@@ -53,7 +54,7 @@ def test_every_resolved_source_of_the_subsample_gets_errors(chunk, pool, convent
 
 
 def test_medians_and_figure(chunk, pool):
-    table = fisher_chunk(chunk, {"populations": dict(SMALL)}, conventions="paper", pool=pool)
+    table = fisher_chunk(chunk, StudySettings.parse({"populations": dict(SMALL)}, conventions="paper"), pool=pool)
     med = error_medians(table, "ska")
     assert list(med["snr_bin"].unique()) == ["SNR 5-10", "SNR 10-15", "SNR > 15"]
     assert med["n_sources"].sum() == (table["array"] == "ska").sum() - (table.loc[table["array"] == "ska", "snr"] < 5).sum()

@@ -11,6 +11,7 @@ from helpers import approx
 from scipy.special import roots_legendre
 
 from eccpta import settings
+from eccpta.schema import schema_defaults
 from eccpta.population import merger_rate as pop
 from eccpta.population import model_library as ml
 
@@ -78,7 +79,7 @@ def test_library_fast_path_equals_pair_density():
 
 def test_merger_rate_density_integrates_to_pair_density():
     m = pop.PopulationModel.from_key("tomczak2014.best+xu2012+lotz2010+kormendy_ho_2013")
-    d = pop.MergerRateDensity(m, QUICK)
+    d = pop.MergerRateDensity(m, settings.population_models_settings(QUICK))
     z0 = 0.6
     lM = np.linspace(3.0, 12.5, 951)
     q = np.linspace(0.0, 1.0, 2001)[1:]
@@ -90,7 +91,7 @@ def test_merger_rate_density_integrates_to_pair_density():
     assert tot == approx(nab.sum() * d.grids.dy**2, rel=1e-3)
     assert np.all(d(z0, 9.0, np.array([1.2, -0.1])) == 0.0)
     # the function form agrees with the class
-    assert pop.merger_rate_density(m, z0, 9.0, 0.5, config=QUICK) == approx(
+    assert pop.merger_rate_density(m, z0, 9.0, 0.5, config=settings.population_models_settings(QUICK)) == approx(
         float(d(z0, 9.0, 0.5)))
     with pytest.raises(ValueError, match="z"):
         d.pair_density([1.5])
@@ -167,20 +168,20 @@ def test_most_likely_selection_and_calibration_to_the_measured_amplitude():
 
 
 def test_calibrated_library_has_the_measured_median_and_the_as_built_one_is_kept():
-    rows, models, summary = ml.build_library(QUICK)
+    rows, models, summary = ml.build_library(settings.population_models_settings(QUICK))
     a = np.array([float(m["A_yr"]) for m in models])
     built = np.array([float(m["A_yr_built"]) for m in models])
     scale = np.array([float(m["density_scale"]) for m in models])
     np.testing.assert_allclose(a, built * np.sqrt(scale), rtol=1e-6)
     assert 1.9e-15 <= np.median(a) <= 3.0e-15 and np.median(a) == approx(2.4e-15, rel=0.01)
     assert np.all(np.diff(a) > 0) and summary["calibration"] == "measured"
-    _, as_built, _ = ml.build_library({**QUICK, "calibration": "none"})
+    _, as_built, _ = ml.build_library(settings.population_models_settings({**QUICK, "calibration": "none"}))
     assert all(float(m["density_scale"]) == 1.0 and m["A_yr"] == m["A_yr_built"] for m in as_built)
     assert [m["model_key"] for m in as_built] == [m["model_key"] for m in models]
 
 
 def test_build_library_selects_108_in_range_and_is_deterministic():
-    rows, models, summary = ml.build_library({**QUICK, "selection": "band", "calibration": "none"})
+    rows, models, summary = ml.build_library(settings.population_models_settings({**QUICK, "selection": "band", "calibration": "none"}))
     assert summary["n_candidates"] == len(rows) == 360
     assert len(models) == 108
     if summary["n_in_range"] >= 108:
@@ -191,7 +192,7 @@ def test_build_library_selects_108_in_range_and_is_deterministic():
     a = np.array([float(m["A_yr"]) for m in models])
     assert np.all(np.diff(a) >= 0)
     assert sum(r["selected"] for r in rows) == 108
-    rows2, models2, _ = ml.build_library({**QUICK, "selection": "band", "calibration": "none"})
+    rows2, models2, _ = ml.build_library(settings.population_models_settings({**QUICK, "selection": "band", "calibration": "none"}))
     assert ml.table_csv(models) == ml.table_csv(models2)
     assert ml.table_csv(rows) == ml.table_csv(rows2)
     # every model that relies on a not_found source records the substitute
@@ -204,13 +205,10 @@ def test_build_library_selects_108_in_range_and_is_deterministic():
             assert "relation:" in r["substitutes"]
 
 
-def test_schema_defaults_match_code():
-    schema = yaml.safe_load((ROOT / "workflow/schemas/population_models.schema.yaml").read_text())
-    defaults = {k: v["default"] for k, v in schema["properties"].items()}
-    assert defaults == settings.POPULATION_MODELS_DEFAULTS
-    assert set(schema["properties"]) == set(settings.POPULATION_MODELS_DEFAULTS)
+def test_study_config_is_the_schema_defaults():
     cfg = yaml.safe_load((ROOT / "config/config.yaml").read_text())["population_models"]
-    assert settings.population_models_settings(cfg) == settings.POPULATION_MODELS_DEFAULTS
+    assert cfg == schema_defaults("population_models")
+    assert settings.population_models_settings(cfg) == settings.population_models_settings()
 
 
 def test_resolve_config_names_bad_keys():
@@ -223,4 +221,4 @@ def test_resolve_config_names_bad_keys():
     with pytest.raises(ValueError, match="H0"):
         settings.population_models_settings({"cosmology": {"H0": -1.0}})
     # a full config is accepted too
-    assert settings.population_models_settings({"population_models": {"n_z": 10}})["n_z"] == 10
+    assert settings.population_models_settings({"population_models": {"n_z": 10}}).n_z == 10

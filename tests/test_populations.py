@@ -29,10 +29,10 @@ from eccpta.population.distribution import (
 from eccpta.population.draws import _cached_distribution, draw_chunk, draw_population
 from eccpta.population.evolution import chirp_mass, evolve
 from eccpta.population.store import COLUMNS, read_population
+from eccpta.schema import schema_defaults
 from eccpta.settings import (
-    POPULATIONS_DEFAULTS,
     SEED,
-    draw_settings,
+    StudySettings,
     populations_settings,
 )
 from eccpta.signal.amplitude import hc2_harmonic
@@ -52,12 +52,9 @@ def tracks05(study):
 
 
 def test_defaults_match_schema_and_config():
-    schema = yaml.safe_load((ROOT / "workflow/schemas/populations.schema.yaml").read_text())
     config = yaml.safe_load((ROOT / "config/config.yaml").read_text())
-    defaults = {k: v["default"] for k, v in schema["properties"].items()}
-    assert defaults == POPULATIONS_DEFAULTS
-    assert config["populations"] == POPULATIONS_DEFAULTS
-    assert populations_settings(config["populations"]) == POPULATIONS_DEFAULTS
+    assert config["populations"] == schema_defaults("populations")
+    assert populations_settings(config["populations"]) == schema_defaults("populations")
     assert config["seed"] == SEED
 
 
@@ -71,11 +68,11 @@ def test_bad_config_is_rejected(bad, key):
 
 def test_frequency_range_covers_subband_and_nyquist():
     """The default f_k range starts below 1/T of both arrays and ends above 1/(2 dt)."""
-    st = draw_settings()
+    st = StudySettings.parse().draws
     g = cell_grid(st)
     f_lo, f_hi = np.exp(g.lnf_edges[[0, -1]])
-    for a in st["arrays"].values():
-        assert f_lo < 1 / a["span"] / 10 and f_hi > 1 / (2 * a["cadence"])
+    for a in st.arrays.values():
+        assert f_lo < 1 / a.span / 10 and f_hi > 1 / (2 * a.cadence)
 
 
 def test_volume_factor_is_dvc_dz_dz_dt(study):
@@ -235,7 +232,7 @@ def test_population_columns_and_ranges(study, tracks05):
 def test_seeds_and_reproducibility(study, tracks05):
     dist = Distribution(synthetic_density(study, 2e-5), tracks05, study)
     s1 = population_seed(study, 3, 0.5, 1.0, 1)
-    assert s1.entropy == [study["seed"], 3, 1, 0, 1]
+    assert s1.entropy == [study.seed, 3, 1, 0, 1]
     a = dist.sample(s1)
     b = dist.sample(population_seed(study, 3, 0.5, 1.0, 1))
     c = dist.sample(population_seed(study, 3, 0.5, 1.0, 0))
@@ -252,7 +249,7 @@ def test_rechunking_gives_bit_identical_populations(tmp_path, study, tracks05):
     draw_chunk(tmp_path / "a.h5", [4], ["a"], d4[None], tracks05, 0.5, 1.0, study, rec)
     draw_chunk(tmp_path / "b.h5", [9], ["b"], d9[None], tracks05, 0.5, 1.0, study, rec)
     for model, single in ((4, "a.h5"), (9, "b.h5")):
-        for draw in range(study["populations"]["n_draws"]):
+        for draw in range(study.populations.n_draws):
             p1, r1 = read_population(tmp_path / "ab.h5", model, draw)
             p2, r2 = read_population(tmp_path / single, model, draw)
             assert p1.equals(p2) and r1["n_binaries"] == r2["n_binaries"]
@@ -263,7 +260,7 @@ def test_rechunking_gives_bit_identical_populations(tmp_path, study, tracks05):
     dist = Distribution(d9, tracks05, study)
     full = dist.sample(population_seed(study, 9, 0.5, 1.0, 1))
     stored, _ = read_population(tmp_path / "b.h5", 9, 1)
-    kept = full[full["h"] >= study["populations"]["storage_h_min"]].reset_index(drop=True)
+    kept = full[full["h"] >= study.populations.storage_h_min].reset_index(drop=True)
     assert len(full) > 1000 and 10 < len(kept) < len(full)
     np.testing.assert_array_equal(stored["fk"], kept["fk"])
     np.testing.assert_allclose(stored["mc"], kept["mc"], rtol=1e-7)
@@ -279,15 +276,14 @@ def test_draw_population_api(tmp_path, study, tracks05, monkeypatch):
     monkeypatch.setattr(distribution_module, "model_density", lambda key, st: synthetic_density(st, 1e-5))
     monkeypatch.setattr(distribution_module, "model_tracks", lambda C, e0, st: tracks05)
     _cached_distribution.cache_clear()
-    config = {"populations": dict(SMALL, models_csv=str(csv))}
-    a = draw_population(0, 0.5, 1.0, 1, config=config)
-    b = draw_population(0, 0.5, 1.0, 1, config=config)
-    st = draw_settings(config)
+    st = StudySettings.parse({"populations": dict(SMALL, models_csv=str(csv))}).draws
+    a = draw_population(0, 0.5, 1.0, 1, study=st)
+    b = draw_population(0, 0.5, 1.0, 1, study=st)
     ref = Distribution(synthetic_density(st, 1e-5), tracks05, st).sample(
         population_seed(st, 0, 0.5, 1.0, 1))
     assert a.equals(b) and a.equals(ref) and len(a) > 100
     with pytest.raises(ValueError, match="model"):
-        draw_population(1, 0.5, 1.0, 1, config=config)
+        draw_population(1, 0.5, 1.0, 1, study=st)
     _cached_distribution.cache_clear()
 
 
@@ -297,7 +293,7 @@ def test_resolving_is_identical_across_chunkings_and_equals_the_api(tmp_path, st
     from eccpta.resolve import resolve_chunk, resolve_population
 
     d4, d9 = synthetic_density(study, 2e-5, seed=4), synthetic_density(study, 2e-5, seed=9)
-    config = {"populations": dict(SMALL)}
+    config = StudySettings.parse({"populations": dict(SMALL)})
     draw_chunk(tmp_path / "ab.h5", [4, 9], ["a", "b"], np.stack([d4, d9]), tracks05, 0.5, 1.0, study, {})
     draw_chunk(tmp_path / "a.h5", [4], ["a"], d4[None], tracks05, 0.5, 1.0, study, {})
     draw_chunk(tmp_path / "b.h5", [9], ["b"], d9[None], tracks05, 0.5, 1.0, study, {})
@@ -313,10 +309,10 @@ def test_resolving_is_identical_across_chunkings_and_equals_the_api(tmp_path, st
     monkeypatch.setattr(distribution_module, "model_density", lambda key, st: d9)
     monkeypatch.setattr(distribution_module, "model_tracks", lambda C, e0, st: tracks05)
     _cached_distribution.cache_clear()
-    api_config = {"populations": dict(SMALL, models_csv=str(csv))}
+    api_config = StudySettings.parse({"populations": dict(SMALL, models_csv=str(csv))})
     for array in ("mpta", "ska", "ska_white"):
         workflow = sources[(sources["model"] == 9) & (sources["draw"] == 1) & (sources["array"] == array)]
-        api = resolve_population(9, 0.5, 1.0, 1, array, config=api_config)
+        api = resolve_population(9, 0.5, 1.0, 1, array, settings=api_config)
         np.testing.assert_array_equal(api["fk"], workflow["fk"])
         np.testing.assert_allclose(api["snr"], workflow["snr"], rtol=1e-6)  # files store f4 (but f_k)
     _cached_distribution.cache_clear()
@@ -349,8 +345,8 @@ def tiered(study, tracks05):
 @pytest.fixture(scope="module")
 def tiered_fine():
     """As ``tiered`` with the paper's cell widths (z, log10 M, q, ln f) on a reduced domain."""
-    st = draw_settings({"populations": {"log10_m_min": 9.0, "log10_m_max": 9.5, "fk_min": 3e-10,
-                                             "fk_max": 2e-8, "e0_values": [0.5], "C_values": [1.0]}})
+    st = StudySettings.parse({"populations": {"log10_m_min": 9.0, "log10_m_max": 9.5, "fk_min": 3e-10,
+                                              "fk_max": 2e-8, "e0_values": [0.5], "C_values": [1.0]}}).draws
     tracks = model_tracks(1.0, 0.5, st)
     return split_in_half(synthetic_density(st, 2e-6), tracks, st)
 
@@ -385,7 +381,7 @@ def test_faint_expectation_matches_drawn_faint_binaries(tiered_fine):
     d = tiered_fine
     st = d.study
     n_rep = 100
-    hc2 = {k: [] for k in st["arrays"]}
+    hc2 = {k: [] for k in st.arrays}
     edges = np.linspace(0, 1, 11)
     hist, mean_e, n_good = [], [], 0
     for k in range(n_rep):

@@ -239,12 +239,12 @@ def test_resolve_settings_and_schema_defaults():
 
     import yaml
 
-    from eccpta.settings import RESOLVE_DEFAULTS as DEFAULTS
     from eccpta.settings import resolve_settings
 
-    schema = yaml.safe_load((Path(__file__).resolve().parents[1] / "workflow/schemas/resolve.schema.yaml").read_text())
-    assert {k: v["default"] for k, v in schema["properties"].items()} == DEFAULTS
-    assert resolve_settings({"resolve": {"snr_threshold": {"mpta": 4.0}}})["snr_threshold"] == {"mpta": 4.0, "ska": 5.0, "ska_white": 5.0}
+    config = yaml.safe_load((Path(__file__).resolve().parents[1] / "config/config.yaml").read_text())
+    assert resolve_settings(config).threshold_study == resolve_settings().threshold_study
+    partial = resolve_settings({"resolve": {"snr_threshold": {"mpta": 4.0}}})
+    assert [partial.threshold(a) for a in ("mpta", "ska", "ska_white")] == [4.0, 5.0, 5.0]
     with pytest.raises(ValueError, match="unknown resolve keys"):
         resolve_settings({"resolve": {"h_th": 1e-17}})
     with pytest.raises(ValueError, match="snr_threshold.ska"):

@@ -21,6 +21,7 @@ from eccpta.resolve.studies import (
     threshold_summary,
 )
 from eccpta.resolve.study import nres_summary, preset_table, resolve_in_array
+from eccpta.settings import StudySettings
 
 H_THRESHOLDS = [1e-16, 1.5e-17, 3e-17, 6e-17]
 
@@ -40,7 +41,7 @@ def draws_files(tmp_path_factory):
     return files
 
 
-CONFIG = {"populations": dict(SMALL)}
+CONFIG = StudySettings.parse({"populations": dict(SMALL)})
 
 
 @pytest.fixture(scope="module")
@@ -77,7 +78,7 @@ def test_threshold_study_nests_and_equals_separate_resolutions(draws_files, pool
     assert table["n_res"].min() > 0
     assert (table.groupby(["e0", "model"])["n_res"].agg(lambda n: n.max() - n.min()) > 0).any()
     for row in table.itertuples(index=False):
-        config = {**CONFIG, "resolve": {"h_threshold": row.h_threshold}}
+        config = StudySettings.parse({"populations": dict(SMALL), "resolve": {"h_threshold": row.h_threshold}})
         got = resolve_stored(draws_files, row.e0, row.model, row.draw, "ska_white", pool, config)
         assert got == (row.n_res, row.n_candidates)
     summary = threshold_summary(table)
@@ -110,7 +111,7 @@ def test_e0_decomposition_counts_candidates_and_resolved_per_bin(draws_files, po
 
     resolved = {}
     for preset, draws in (("paper", None), ("corrected", [0])):
-        parts = [resolve_chunk(p, CONFIG, conventions=preset, draws=draws, pool=pool)[1] for p in draws_files]
+        parts = [resolve_chunk(p, CONFIG.with_conventions(preset), draws=draws, pool=pool)[1] for p in draws_files]
         resolved[preset] = pd.concat(parts, ignore_index=True)
     table = e0_decomposition(draws_files, resolved, h_threshold=6e-17, subsample_draws=[0])
     fk = table[table["binning"] == "fk"]
