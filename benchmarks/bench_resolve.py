@@ -25,15 +25,12 @@ import numpy as np  # noqa: E402
 import yaml  # noqa: E402
 from bench_signal import literal_snr  # noqa: E402 (benchmarks/ is on sys.path when run as a script)
 
-from eccpta.arrays.pta import ARRAY_NAMES, array_from_config  # noqa: E402
+from eccpta.arrays.pta import ARRAY_NAMES  # noqa: E402
 from eccpta.population.distribution import population_seed  # noqa: E402
 from eccpta.population.store import DrawsFile  # noqa: E402
 from eccpta.resolve.iterate import resolve_one_at_a_time  # noqa: E402
 from eccpta.resolve.study import ARRAY_BACKGROUND, resolve_in_array  # noqa: E402
-from eccpta.settings import (
-    draw_settings,  # noqa: E402
-    resolve_settings,  # noqa: E402
-)
+from eccpta.settings import StudySettings  # noqa: E402
 
 
 def population_parser(description):
@@ -52,10 +49,9 @@ def main(argv=None):
     parser.add_argument("--literal", type=int, default=0, metavar="K",
                         help="also time a literal per-pulsar, per-harmonic one-at-a-time resolution on K populations")
     args = parser.parse_args(argv)
-    config = yaml.safe_load(open(args.config))
-    settings = resolve_settings(config)
-    study = draw_settings(config)
-    mpta = array_from_config("mpta", config.get("arrays"))
+    settings = StudySettings.parse(yaml.safe_load(open(args.config)))
+    study = settings.draws
+    mpta = settings.arrays.array("mpta")
     times, candidates = {a: [] for a in ARRAY_NAMES}, {a: [] for a in ARRAY_NAMES}
     timed = []  # (candidates, time, resolved rows, population, background, pta, array)
     chosen = select(args.chunks, args.sample, args.seed)
@@ -70,9 +66,9 @@ def main(argv=None):
             seed = population_seed(study, int(rec["model"]), e0, C, int(rec["draw"])).entropy
             for array in ARRAY_NAMES:
                 bg = draws.background(ARRAY_BACKGROUND[array], k)
-                pta = mpta if array == "mpta" else array_from_config(array, config.get("arrays"), seed=seed)
+                pta = mpta if array == "mpta" else settings.arrays.array(array, seed=seed)
                 t0 = time.perf_counter()
-                res = resolve_in_array(pop, bg, array, pta, config)
+                res = resolve_in_array(pop, bg, array, pta, settings)
                 dt = time.perf_counter() - t0
                 times[array].append(dt)
                 candidates[array].append(res.n_candidates)
@@ -80,8 +76,8 @@ def main(argv=None):
                         f"{res.n_candidates:6d} N_res {res.index.size:3d} passes {res.n_iterations} {dt:7.3f} s")
                 if args.reference and k == chosen[path][0]:
                     t0 = time.perf_counter()
-                    ref = resolve_one_at_a_time(pop, bg, pta, snr_threshold=settings["snr_threshold"][array],
-                                                h_threshold=settings["h_threshold"])
+                    ref = resolve_one_at_a_time(pop, bg, pta, snr_threshold=settings.resolve.threshold(array),
+                                                h_threshold=settings.resolve.h_threshold)
                     slow = time.perf_counter() - t0
                     assert sorted(res.index.tolist()) == ref
                     line += f"  reference {slow:8.2f} s ({slow / dt:.0f}x, same set)"
@@ -93,8 +89,8 @@ def main(argv=None):
               f"{len(ts)} populations")
     for n_cand, dt, rows, pop, bg, pta, array in sorted(timed, key=lambda x: x[0])[:args.literal]:
         t0 = time.perf_counter()
-        ref = resolve_one_at_a_time(pop, bg, pta, snr_threshold=settings["snr_threshold"][array],
-                                    h_threshold=settings["h_threshold"], snr_function=literal_snr)
+        ref = resolve_one_at_a_time(pop, bg, pta, snr_threshold=settings.resolve.threshold(array),
+                                    h_threshold=settings.resolve.h_threshold, snr_function=literal_snr)
         slow = time.perf_counter() - t0
         assert ref == rows
         print(f"literal loops, {array:9s} {n_cand:5d} candidates, N_res {len(rows):3d}: {slow:8.1f} s "

@@ -22,13 +22,13 @@ import numpy as np  # noqa: E402
 import yaml  # noqa: E402
 from bench_resolve import population_parser, select  # noqa: E402 (benchmarks/ is on sys.path as a script)
 
-from eccpta.arrays.pta import ARRAY_NAMES, array_from_config  # noqa: E402
+from eccpta.arrays.pta import ARRAY_NAMES  # noqa: E402
 from eccpta.fisher import fisher_errors  # noqa: E402
 from eccpta.population.distribution import population_seed  # noqa: E402
 from eccpta.population.store import DrawsFile  # noqa: E402
 from eccpta.resolve.iterate import resolve_sweep  # noqa: E402
 from eccpta.resolve.study import ARRAY_BACKGROUND, resolve_in_array  # noqa: E402
-from eccpta.settings import draw_settings, resolve_settings, signal_settings, snr_conventions  # noqa: E402
+from eccpta.settings import StudySettings  # noqa: E402
 
 
 def main(argv=None):
@@ -36,10 +36,9 @@ def main(argv=None):
     parser.add_argument("--check", action="store_true", help="also resolve without the harmonic bound and compare")
     parser.add_argument("--fisher", type=int, default=0, metavar="K", help="time the Fisher errors of K sources per array")
     args = parser.parse_args(argv)
-    config = yaml.safe_load(open(args.config))
-    settings, study = resolve_settings(config), draw_settings(config)
-    timing = signal_settings(config, "timing")
-    mpta = array_from_config("mpta", config.get("arrays"))
+    settings = StudySettings.parse(yaml.safe_load(open(args.config)))
+    study, presets = settings.draws, {p: settings.with_conventions(p) for p in ("paper", "timing")}
+    mpta = settings.arrays.array("mpta")
     times = {(a, p): [] for a in ARRAY_NAMES for p in ("paper", "timing")}
     fisher_cases = {"ska": [], "mpta": []}
     chosen = select(args.chunks, args.sample, args.seed)
@@ -51,19 +50,18 @@ def main(argv=None):
             seed = population_seed(study, int(rec["model"]), draws.e0, draws.C, int(rec["draw"])).entropy
             for array in ARRAY_NAMES:
                 bg = draws.background(ARRAY_BACKGROUND[array], k)
-                pta = mpta if array == "mpta" else array_from_config(array, config.get("arrays"), seed=seed)
+                pta = mpta if array == "mpta" else settings.arrays.array(array, seed=seed)
                 line = f"model {rec['model']:3d} e0 {draws.e0:g} C {draws.C:g} draw {rec['draw']} {array:9s}"
                 for preset in ("paper", "timing"):
                     t0 = time.perf_counter()
-                    res = resolve_in_array(pop, bg, array, pta, config, preset)
+                    res = resolve_in_array(pop, bg, array, pta, presets[preset])
                     times[(array, preset)].append(time.perf_counter() - t0)
                     line += f" {preset} N_res {res.index.size:3d} {times[(array, preset)][-1]:6.3f} s"
                 print(line + f" (candidates {res.n_candidates})", flush=True)
                 if args.check:
-                    full, = resolve_sweep(pop, bg, pta, snr_threshold=settings["snr_threshold"][array],
-                                          h_thresholds=[settings["h_threshold"]], background_psd=timing["background_psd"],
-                                          nmax_factor=float(timing["nmax_factor"]), bound_margin=np.inf,
-                                          **snr_conventions(timing))
+                    full, = resolve_sweep(pop, bg, pta, snr_threshold=settings.resolve.threshold(array),
+                                          h_thresholds=[settings.resolve.h_threshold], bound_margin=np.inf,
+                                          **presets["timing"].signal.snr_options)
                     assert full.index.tolist() == res.index.tolist(), (path, k, array)
                 if array in fisher_cases:
                     fisher_cases[array] += [(pop.iloc[j].to_dict(), pta, res.background) for j in res.index]
@@ -75,8 +73,7 @@ def main(argv=None):
                   f"(ratio {exact.sum() / paper.sum():.2f})")
     if args.check:
         print("check: every timing-preset resolution equals the one without the harmonic bound")
-    options = {"background_psd": timing["background_psd"], "nmax_factor": float(timing["nmax_factor"]),
-               **snr_conventions(timing)}
+    options = presets["timing"].signal.snr_options
     for array, cases in fisher_cases.items():
         cases = cases[: args.fisher]
         if not cases:

@@ -16,7 +16,7 @@ from pathlib import Path
 import pandas as pd
 import yaml
 
-from eccpta.arrays.pta import ARRAY_NAMES, array_from_config
+from eccpta.arrays.pta import ARRAY_NAMES
 from eccpta.population.distribution import (
     Distribution,
     model_density,
@@ -26,15 +26,16 @@ from eccpta.population.distribution import (
 )
 from eccpta.population.draws import a_yr_from_background, load_models
 from eccpta.resolve.study import ARRAY_BACKGROUND, resolve_in_array
-from eccpta.settings import draw_settings
+from eccpta.settings import StudySettings
 
 SCALES = (1.0, 2.5, 5.76)
 
 
 def main(path: str, n_draws: int) -> None:
     config = yaml.safe_load(Path(path).read_text())
-    study = draw_settings(config)
-    models = load_models(study)
+    settings = StudySettings.parse(config)
+    study = settings.draws
+    models = load_models(study.populations.models_csv)
     model = int(models.sort_values("A_yr").index[len(models) // 2])
     dens = model_density(models.loc[model, "model_key"], study)
     rows = []
@@ -47,10 +48,10 @@ def main(path: str, n_draws: int) -> None:
                 pop = dist.sample(seed, "individual")
                 bgs = population_backgrounds(pop, study, faint=dist.faint_backgrounds)
                 rec = {"model": model, "e0": e0, "k": k, "draw": d,
-                       "A_yr_ska": a_yr_from_background(bgs["ska"], study["populations"]["a_yr_f_max"])}
+                       "A_yr_ska": a_yr_from_background(bgs["ska"], study.populations.a_yr_f_max)}
                 for array in ARRAY_NAMES:
-                    pta = array_from_config(array, config.get("arrays"), seed=seed.entropy)
-                    res = resolve_in_array(pop, bgs[ARRAY_BACKGROUND[array]], array, pta, config)
+                    pta = settings.arrays.array(array, seed=seed.entropy)
+                    res = resolve_in_array(pop, bgs[ARRAY_BACKGROUND[array]], array, pta, settings)
                     rec[f"n_res_{array}"] = int(res.index.size)
                 rows.append(rec)
                 print(rec, flush=True)

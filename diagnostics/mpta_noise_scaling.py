@@ -14,22 +14,23 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from eccpta.arrays.pta import PTA, array_from_config
+from eccpta.arrays.pta import PTA
 from eccpta.population.store import DrawsFile
 from eccpta.resolve.study import resolve_in_array
+from eccpta.settings import StudySettings
 
 FACTORS = (1.0, 0.5, 0.3, 0.2, 0.1)
 
 
 def main(path, config_path, every):
-    config = yaml.safe_load(Path(config_path).read_text())
+    settings = StudySettings.parse(yaml.safe_load(Path(config_path).read_text()))
     draws = DrawsFile(path)
-    base = array_from_config("mpta", config.get("arrays"))
+    base = settings.arrays.array("mpta")
     rows = range(0, len(draws.records), every)
     pops = [draws.binaries(k) for k in rows]
     for factor in FACTORS:
         pta = PTA(base.psr_ra, base.psr_dec, base.span, base.cadence, base.sigma_w * factor)
-        n = [resolve_in_array(pop, draws.background("mpta", k), "mpta", pta, config).index.size
+        n = [resolve_in_array(pop, draws.background("mpta", k), "mpta", pta, settings).index.size
              for k, pop in zip(rows, pops)]
         print(f"sigma_w x {factor}: median sigma_w {np.median(pta.sigma_w) * 1e9:.0f} ns; N_res mean {np.mean(n):.2f}, "
               f"median {np.median(n):g}, 16/84% {np.percentile(n, 16):g}/{np.percentile(n, 84):g} "

@@ -17,31 +17,30 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from eccpta.arrays.pta import ARRAY_NAMES, array_from_config
+from eccpta.arrays.pta import ARRAY_NAMES
 from eccpta.population.distribution import population_seed
 from eccpta.population.store import DrawsFile
 from eccpta.resolve.study import ARRAY_BACKGROUND, resolve_in_array
-from eccpta.settings import draw_settings, resolve_settings
+from eccpta.settings import StudySettings
 from eccpta.signal.snr import SourceBatch
 
 
 def main(path, config_path, n_pop):
-    config = yaml.safe_load(Path(config_path).read_text())
-    study = draw_settings(config)
-    settings = resolve_settings(config)
+    settings = StudySettings.parse(yaml.safe_load(Path(config_path).read_text()))
+    study = settings.draws
     draws = DrawsFile(path)
     recs, e0, C = draws.records, draws.e0, draws.C
     for k in np.linspace(0, len(recs) - 1, min(n_pop, len(recs))).astype(int):
         rec = recs[k]
         pop = draws.binaries(k)
         seed = population_seed(study, int(rec["model"]), e0, C, int(rec["draw"])).entropy
-        cand = pop[pop["h"] > settings["h_threshold"]]
+        cand = pop[pop["h"] > settings.resolve.h_threshold]
         parts = []
         for array in ARRAY_NAMES:
-            pta = array_from_config(array, config.get("arrays"), seed=seed)
+            pta = settings.arrays.array(array, seed=seed)
             snr0 = np.sqrt(SourceBatch(cand, pta).snr2()) if len(cand) else np.zeros(0)
-            res = resolve_in_array(pop, draws.background(ARRAY_BACKGROUND[array], k), array, pta, config)
-            parts.append(f"{array}: {len(cand)} candidates, {int((snr0 > settings['snr_threshold'][array]).sum())} "
+            res = resolve_in_array(pop, draws.background(ARRAY_BACKGROUND[array], k), array, pta, settings)
+            parts.append(f"{array}: {len(cand)} candidates, {int((snr0 > settings.resolve.threshold(array)).sum())} "
                          f"viable without background, {res.index.size} resolved, max SNR {snr0.max(initial=0):.1f}")
         print(f"model {rec['model']} e0 {e0:g} C {C:g} draw {rec['draw']}: " + " | ".join(parts), flush=True)
 

@@ -9,6 +9,7 @@ prints N_res per population, the fraction of the resolved sources with f_2 = 2 f
 median log10 f_2 and e of the resolved sources.
 """
 
+import dataclasses
 import glob
 import sys
 from pathlib import Path
@@ -17,10 +18,10 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from eccpta.arrays.pta import array_from_config
 from eccpta.population.store import DrawsFile
 from eccpta.resolve.iterate import resolved_table
 from eccpta.resolve.study import resolve_in_array
+from eccpta.settings import StudySettings
 
 VARIANTS = {
     "corrected": {"conventions": "corrected"},
@@ -31,8 +32,8 @@ VARIANTS = {
 
 
 def main(config_path, n_files, every):
-    cfg = yaml.safe_load(Path(config_path).read_text())
-    pta = array_from_config("mpta", cfg["arrays"])
+    settings = StudySettings.parse(yaml.safe_load(Path(config_path).read_text()))
+    pta = settings.arrays.array("mpta")
     rows, n_pop = [], {}
     for e0 in ("0", "0.9"):
         for path in sorted(glob.glob(f"results/populations/draws/chunk~*_C~1_e0~{e0}.h5"))[:n_files]:
@@ -41,8 +42,8 @@ def main(config_path, n_files, every):
                 n_pop[f.e0] = n_pop.get(f.e0, 0) + 1
                 pop, bg = f.binaries(k), f.background("mpta", k)
                 for name, switches in VARIANTS.items():
-                    sig = {**cfg["signal"], "subtract_t0": None, "harmonics_below_band": None, **switches}
-                    table = resolved_table(pop, resolve_in_array(pop, bg, "mpta", pta, {**cfg, "signal": sig}))
+                    variant = dataclasses.replace(settings, signal=settings.signal.variant(**switches))
+                    table = resolved_table(pop, resolve_in_array(pop, bg, "mpta", pta, variant))
                     rows.append(table.assign(variant=name, e0=f.e0))
     df = pd.concat(rows, ignore_index=True)
     for (e0, name), g in df.groupby(["e0", "variant"], sort=False):
