@@ -181,7 +181,8 @@ def test_calibrated_library_has_the_measured_median_and_the_as_built_one_is_kept
 
 
 def test_build_library_selects_108_in_range_and_is_deterministic():
-    rows, models, summary = ml.build_library(settings.population_models_settings({**QUICK, "selection": "band", "calibration": "none"}))
+    band = settings.population_models_settings({**QUICK, "selection": "band", "calibration": "none"})
+    rows, models, summary = ml.build_library(band)
     assert summary["n_candidates"] == len(rows) == 360
     assert len(models) == 108
     if summary["n_in_range"] >= 108:
@@ -192,7 +193,7 @@ def test_build_library_selects_108_in_range_and_is_deterministic():
     a = np.array([float(m["A_yr"]) for m in models])
     assert np.all(np.diff(a) >= 0)
     assert sum(r["selected"] for r in rows) == 108
-    rows2, models2, _ = ml.build_library(settings.population_models_settings({**QUICK, "selection": "band", "calibration": "none"}))
+    rows2, models2, _ = ml.build_library(band)
     assert ml.table_csv(models) == ml.table_csv(models2)
     assert ml.table_csv(rows) == ml.table_csv(rows2)
     # every model that relies on a not_found source records the substitute

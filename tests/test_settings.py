@@ -25,8 +25,8 @@ def test_presets_bundle_the_switches():
     paper = signal_settings({"signal": {"conventions": "paper"}})
     corrected = signal_settings({"signal": {"conventions": "corrected"}})
     timing = signal_settings({"signal": {"conventions": "timing"}})
-    assert paper.snr_conventions == {"subtract_t0": True, "harmonics_below_band": True, "harmonics_above_nyquist": False,
-                                      "timing_model": None}
+    assert paper.snr_conventions == {"subtract_t0": True, "harmonics_below_band": True,
+                                     "harmonics_above_nyquist": False, "timing_model": None}
     assert corrected.snr_conventions == {"subtract_t0": False, "harmonics_below_band": False,
                                           "harmonics_above_nyquist": False, "timing_model": None}
     assert timing.snr_conventions == {"subtract_t0": False, "harmonics_below_band": True,
@@ -36,8 +36,9 @@ def test_presets_bundle_the_switches():
     mixed = signal_settings({"signal": {"conventions": "paper", "harmonics_below_band": False}})
     assert (mixed.subtract_t0, mixed.harmonics_below_band) == (True, False)
     assert mixed.with_conventions("corrected").harmonics_below_band is False
-    assert signal_settings({"signal": {"conventions": "timing", "timing_model": "quadratic"}}).timing_model == "quadratic"
-    assert signal_settings({"signal": {"conventions": "paper"}}, "corrected").snr_conventions == corrected.snr_conventions
+    quadratic = signal_settings({"signal": {"conventions": "timing", "timing_model": "quadratic"}})
+    assert quadratic.timing_model == "quadratic"
+    assert signal_settings({"signal": {"conventions": "paper"}}, "corrected") == corrected
     assert signal_settings({"signal": {"conventions": "paper"}}).with_conventions("corrected") == corrected
     assert set(CONVENTION_PRESETS) == {"paper", "corrected", "timing"}
 

@@ -341,10 +341,11 @@ def build_library(config=None):
     a = candidate_a_yr(cands, cfg)
     la = np.log10(a)
     lo, hi = cfg.log10_a_yr_range
+    measured = dataclasses.asdict(cfg.measured_a_yr)
     if cfg.selection == "band":
         sel, info = select_models(la, (lo, hi), cfg.n_models, cfg.complete_if_short)
     else:
-        sel, info = select_most_likely(la, dataclasses.asdict(cfg.measured_a_yr), cfg.n_models)
+        sel, info = select_most_likely(la, measured, cfg.n_models)
     selected = set(sel.tolist())
     rows = []
     for i, (m, ai) in enumerate(zip(cands, a)):
@@ -352,7 +353,7 @@ def build_library(config=None):
                "log10_A_yr": f"{la[i]:.5f}", "in_range": bool(lo <= la[i] <= hi),
                "selected": i in selected}
         rows.append(row)
-    scales = calibration_scales(la[sel], dataclasses.asdict(cfg.measured_a_yr)) if cfg.calibration == "measured" else np.ones(sel.size)
+    scales = calibration_scales(la[sel], measured) if cfg.calibration == "measured" else np.ones(sel.size)
     models = []
     for j, (i, k) in enumerate(zip(sel, scales)):
         r = dict(rows[i])
