@@ -2,8 +2,8 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: >
   The two pulsar timing arrays (MPTA and SKA), the SKA pulsar pool, the comparison of the pool's
   population model with the known-MSP catalogue, and the hasasia sensitivity curves
-  (paper Sect. 3.3, 4.2; docs/arrays.md). The defaults equal eccpta.pta.MPTA_DEFAULTS,
-  SKA_DEFAULTS and SKA_POOL_DEFAULTS (checked by tests/test_arrays.py).
+  (paper Sect. 3.3, 4.2; docs/arrays.md). eccpta.pta.MPTA_DEFAULTS, SKA_DEFAULTS and
+  SKA_POOL_DEFAULTS are read from these defaults.
 type: object
 additionalProperties: false
 properties:

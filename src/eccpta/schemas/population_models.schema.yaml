@@ -2,7 +2,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: >
   The MBHB population-model library (paper Sect. 4.1; docs/population_models.md): grids of the
   galaxy merger rate and of the MBH-pair density, and the A_yr selection of the models.
-  Defaults mirror eccpta.population.DEFAULTS (a test checks they agree).
+  The library's defaults are these (eccpta.population.parameters).
 type: object
 additionalProperties: false
 properties:

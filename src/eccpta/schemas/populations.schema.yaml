@@ -1,7 +1,7 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
 description: >
   Orbital evolution (stellar hardening + GW) and the Monte-Carlo MBHB populations (paper
-  Sect. 4.1; docs/populations.md). Defaults mirror eccpta.draws.DEFAULTS (a test checks they agree).
+  Sect. 4.1; docs/populations.md). The library's defaults are these (eccpta.population.parameters).
 type: object
 additionalProperties: false
 properties:
