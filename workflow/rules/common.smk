@@ -63,18 +63,18 @@ config["populations"]["models_csv"] = results_models_csv(config)
 # Values derived from the config that several rule files use.
 POP = populations_settings(config["populations"])
 #: model chunks: the population-model ids of each draws job
-POP_CHUNKS = chunk_models({"populations": POP}, config["population_models"]["n_models"])
+POP_CHUNKS = chunk_models(POP, config["population_models"]["n_models"])
 CHUNKS = range(len(POP_CHUNKS))
 #: wildcard label -> value of the e0 and C grids
-E0 = {label(v): float(v) for v in POP["e0_values"]}
-CN = {label(v): float(v) for v in POP["C_values"]}
+E0 = {label(v): float(v) for v in POP.e0_values}
+CN = {label(v): float(v) for v in POP.C_values}
 #: the convention presets resolved: the headline preset (signal.conventions) on every population, each
 #: preset of resolve.subsample.conventions on the subsample (resolve.subsample.draws of every distribution)
 HEADLINE = config["signal"]["conventions"]
 PRESETS = [HEADLINE] + [c for c in config["resolve"]["subsample"]["conventions"] if c != HEADLINE]
 SPAN_YR = {a: config["arrays"][a]["span_yr"] for a in ("mpta", "ska")}
 #: the configured e0 nearest to the paper's 0, 0.5 and 0.9 (Figs 5 and 6)
-FIG_E0 = nearest_values(POP["e0_values"])
+FIG_E0 = nearest_values(POP.e0_values)
 
 
 def results(path):
