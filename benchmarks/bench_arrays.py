@@ -33,8 +33,10 @@ def main():
             c = array_curves(pta, n_freq=args.n_freq)
             out[f"{name}_white_seconds"] = c["white"]["seconds"]
             out[f"{name}_red_seconds"] = c["red"]["seconds"] if c["red_noise_available"] else 0.0
-            print(f"{name}: {pta.n_psr} pulsars, n_freq {args.n_freq}: white {c['white']['seconds']:.1f} s, "
-                  f"white+red {out[f'{name}_red_seconds']:.1f} s")
+            print(
+                f"{name}: {pta.n_psr} pulsars, n_freq {args.n_freq}: white {c['white']['seconds']:.1f} s, "
+                f"white+red {out[f'{name}_red_seconds']:.1f} s"
+            )
     path = Path(__file__).parent / "out" / "bench_arrays.json"
     path.parent.mkdir(exist_ok=True)
     path.write_text(json.dumps(out, indent=2) + "\n")

@@ -39,11 +39,13 @@ def literal_fisher(src, pta, background, samples_per_cycle=20):
     for j, n in enumerate(batch.n):
         t = np.linspace(0.0, pta.span, int(samples_per_cycle * n * src["fk"] * pta.span) + 64)
         for k in range(pta.n_psr):
+
             def s_n(p):
-                fp, fx = antenna_patterns(p["phi"], np.pi / 2 - p["theta"], p["psi"], pta.unit_vectors[k:k + 1])
+                fp, fx = antenna_patterns(p["phi"], np.pi / 2 - p["theta"], p["psi"], pta.unit_vectors[k : k + 1])
                 pp, px, qp, qx = literal_coefficients(p, n)
                 x = n * (p["l0"] + 2 * np.pi * p["fk"] * t)
                 return (fp[0] * pp + fx[0] * px) * np.sin(x) + (fp[0] * qp + fx[0] * qx) * np.cos(x)
+
             d = []
             for name in PARAMETERS:
                 h = 1e-5 * base[name]
@@ -64,8 +66,14 @@ def main(argv=None):
     pool = MSPPool.from_hdf5(args.pool) if os.path.exists(args.pool) else None
     pta = ska([20240917, 3], pool=pool)  # 200 pulsars, 30% with red noise
     rng = np.random.default_rng(5)
-    bg = Background.from_binaries(10 ** rng.uniform(-12, -10.5, 3000), 10 ** rng.uniform(-9.3, -7.5, 3000),
-                                  rng.uniform(0, 0.8, 3000), np.arccos(rng.uniform(-1, 1, 3000)), pta.span, pta.cadence)
+    bg = Background.from_binaries(
+        10 ** rng.uniform(-12, -10.5, 3000),
+        10 ** rng.uniform(-9.3, -7.5, 3000),
+        rng.uniform(0, 0.8, 3000),
+        np.arccos(rng.uniform(-1, 1, 3000)),
+        pta.span,
+        pta.cadence,
+    )
     print(f"{pta}; background of 3000 binaries")
     for e in (0.05, 0.3, 0.6, 0.8):
         src = dict(zeta=5e-11, fk=5e-9, e=e, inc=1.1, psi=0.4, l0=2.3, gamma=0.8, ra=4.0, dec=-0.5)
@@ -79,8 +87,10 @@ def main(argv=None):
     fast = median_time(lambda: fisher_matrix(src, pta, bg), args.repeat)
     ours = fisher_matrix(src, pta, bg)[0]
     d = np.sqrt(np.outer(np.diag(ours), np.diag(ours)))
-    print(f"literal loops (paper's formula, step 1e-5 lambda): {slow:.1f} s against {1e3 * fast:.1f} ms "
-          f"({slow / fast:.0f}x); largest difference {np.max(np.abs(lit - ours) / d):.1e} of sqrt(G_ii G_jj)")
+    print(
+        f"literal loops (paper's formula, step 1e-5 lambda): {slow:.1f} s against {1e3 * fast:.1f} ms "
+        f"({slow / fast:.0f}x); largest difference {np.max(np.abs(lit - ours) / d):.1e} of sqrt(G_ii G_jj)"
+    )
 
 
 if __name__ == "__main__":

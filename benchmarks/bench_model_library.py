@@ -19,8 +19,10 @@ def main(path: str) -> None:
     rows, models, summary = build_library(cfg)
     dt = time.perf_counter() - t0
     print(f"config: {path}")
-    print(f"candidates: {summary['n_candidates']}, in range: {summary['n_in_range']}, "
-          f"selected: {summary['n_selected']} (completed: {summary['n_completed']})")
+    print(
+        f"candidates: {summary['n_candidates']}, in range: {summary['n_in_range']}, "
+        f"selected: {summary['n_selected']} (completed: {summary['n_completed']})"
+    )
     print(f"wall time, all candidates + A_yr + selection: {dt:.2f} s (budget 300 s)")
 
 

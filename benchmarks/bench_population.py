@@ -47,8 +47,10 @@ def main(path: str, n_repeat: int) -> None:
     order = models.sort_values("A_yr").index.to_numpy()
     picks = [int(order[0]), int(order[len(order) // 2]), int(order[-1])]
     e0s, C = [0.0, 0.5, 0.9], 1.0
-    print(f"config: {path}; cells {cell_grid(study).shape}; models {picks} "
-          f"(A_yr {[float(models.loc[m, 'A_yr']) for m in picks]})")
+    print(
+        f"config: {path}; cells {cell_grid(study).shape}; models {picks} "
+        f"(A_yr {[float(models.loc[m, 'A_yr']) for m in picks]})"
+    )
     _, t_table = timed(g_table_for, study)
     print(f"g(n, e) table: {t_table:.2f} s (once per job)")
     dens, t_dens = {}, []
@@ -78,41 +80,56 @@ def main(path: str, n_repeat: int) -> None:
                 bgs = population_backgrounds(pop, study, faint=faint)
                 t2 = time.perf_counter()
                 times.append((t1 - t0, t2 - t1))
-                pops.append(population_record(pop, bgs, study, dist.faint_counts(seed), dist.faint_mean_e())
-                            | {"n_regular": int((pop["h"] >= p.storage_h_min).sum()),
-                               "n_deep": dist.expected_above(p.deep_h_min)})
+                pops.append(
+                    population_record(pop, bgs, study, dist.faint_counts(seed), dist.faint_mean_e())
+                    | {
+                        "n_regular": int((pop["h"] >= p.storage_h_min).sum()),
+                        "n_deep": dist.expected_above(p.deep_h_min),
+                    }
+                )
             times = np.asarray(times)
             t_total.extend(times.sum(axis=1))
             rec = pops[0]
             rows.append(rec | {"model": m, "e0": e0})
-            print(f"model {m:3d} e0 {e0:.1f}: {rec['n_binaries']:7d} binaries, {rec['n_individual']} drawn "
-                  f"(SKA band {rec['n_band_ska']}, MPTA band {rec['n_band_mpta']}), h>=6e-17 "
-                  f"{rec['n_regular']}, h>=1e-17 {rec['n_deep']:.0f} expected; A_yr SKA {rec['A_yr_ska']:.3g} "
-                  f"MPTA {rec['A_yr_mpta']:.3g}; counts + faint backgrounds {t:.2f} s; draw median "
-                  f"{np.median(times[:, 0]) * 1e3:.0f} ms, backgrounds median {np.median(times[:, 1]) * 1e3:.0f} ms")
+            print(
+                f"model {m:3d} e0 {e0:.1f}: {rec['n_binaries']:7d} binaries, {rec['n_individual']} drawn "
+                f"(SKA band {rec['n_band_ska']}, MPTA band {rec['n_band_mpta']}), h>=6e-17 "
+                f"{rec['n_regular']}, h>=1e-17 {rec['n_deep']:.0f} expected; A_yr SKA {rec['A_yr_ska']:.3g} "
+                f"MPTA {rec['A_yr_mpta']:.3g}; counts + faint backgrounds {t:.2f} s; draw median "
+                f"{np.median(times[:, 0]) * 1e3:.0f} ms, backgrounds median {np.median(times[:, 1]) * 1e3:.0f} ms"
+            )
     n_models = len(p.models) if p.models is not None else int(study.population_models.n_models)
     n_e0, n_c = len(p.e0_values), len(p.C_values)
     n_dist = n_models * n_e0 * n_c
     t_dist = n_models * np.mean(t_dens) + n_e0 * n_c * np.mean(t_tracks) + n_dist * np.mean(t_counts)
     amortised = np.median(t_total) + np.median(t_counts) / p.n_draws
-    print(f"one draw + two backgrounds: median {np.median(t_total) * 1e3:.0f} ms over "
-          f"{len(t_total)}; with the distribution (counts + faint backgrounds) shared by its "
-          f"{p.n_draws} draws: {amortised * 1e3:.0f} ms (budget 50 ms)")
-    print(f"all {n_dist} distributions (densities + tracks + counts), one core: {t_dist / 60:.1f} min; "
-          f"two cores: {t_dist / 120:.1f} min (budget 15 min)")
+    print(
+        f"one draw + two backgrounds: median {np.median(t_total) * 1e3:.0f} ms over "
+        f"{len(t_total)}; with the distribution (counts + faint backgrounds) shared by its "
+        f"{p.n_draws} draws: {amortised * 1e3:.0f} ms (budget 50 ms)"
+    )
+    print(
+        f"all {n_dist} distributions (densities + tracks + counts), one core: {t_dist / 60:.1f} min; "
+        f"two cores: {t_dist / 120:.1f} min (budget 15 min)"
+    )
     n_pop = n_dist * p.n_draws
-    print(f"all {n_pop} populations (draw + backgrounds), one core: "
-          f"{n_pop * np.mean(t_total) / 3600:.1f} h; two cores: {n_pop * np.mean(t_total) / 7200:.1f} h")
+    print(
+        f"all {n_pop} populations (draw + backgrounds), one core: "
+        f"{n_pop * np.mean(t_total) / 3600:.1f} h; two cores: {n_pop * np.mean(t_total) / 7200:.1f} h"
+    )
     # storage: 52 bytes per stored binary, backgrounds (2 x float64 per bin and array), e histogram
     per_bin = 8 * 2 * sum(n_arr.values()) + 8 * p.n_e_hist + 200
     reg = np.mean([r["n_regular"] for r in rows])
     deep = np.mean([r["n_deep"] for r in rows])
     n_deep = n_models * len(p.deep_draws) * len(p.deep_e0_values) * len(p.deep_C_values)
     size = (n_pop - n_deep) * (reg * BINARY_DTYPE.itemsize + per_bin) + n_deep * (
-        deep * BINARY_DTYPE.itemsize + per_bin)
-    print(f"storage estimate: {reg:.0f} binaries stored per population (h >= {p.storage_h_min:g}), "
-          f"{deep:.0f} in the {n_deep} deep ones (h >= {p.deep_h_min:g}); "
-          f"{per_bin / 1e3:.1f} kB backgrounds per population; total {size / 1e9:.2f} GB")
+        deep * BINARY_DTYPE.itemsize + per_bin
+    )
+    print(
+        f"storage estimate: {reg:.0f} binaries stored per population (h >= {p.storage_h_min:g}), "
+        f"{deep:.0f} in the {n_deep} deep ones (h >= {p.deep_h_min:g}); "
+        f"{per_bin / 1e3:.1f} kB backgrounds per population; total {size / 1e9:.2f} GB"
+    )
 
 
 def all_distributions(path: str) -> None:
@@ -131,19 +148,20 @@ def all_distributions(path: str) -> None:
             totals[(m, C, e0)] = Distribution(dens, tr, study).total
     t2 = time.perf_counter()
     tot = np.array(list(totals.values()))
-    print(f"{len(totals)} distributions: tracks {t1 - t0:.0f} s, densities + counts {t2 - t1:.0f} s, "
-          f"total {(t2 - t0) / 60:.1f} min on one core (budget 15 min on two)")
-    print(f"expected binaries per population: min {tot.min():.3g}, median {np.median(tot):.3g}, "
-          f"max {tot.max():.3g}")
+    print(
+        f"{len(totals)} distributions: tracks {t1 - t0:.0f} s, densities + counts {t2 - t1:.0f} s, "
+        f"total {(t2 - t0) / 60:.1f} min on one core (budget 15 min on two)"
+    )
+    print(f"expected binaries per population: min {tot.min():.3g}, median {np.median(tot):.3g}, max {tot.max():.3g}")
     for e0 in p.e0_values:
         v = [t for (m, C, e), t in totals.items() if e == e0]
-        print(f"  e0 {e0:.1f}: median {np.median(v):.3g} (5-95%: {np.quantile(v, 0.05):.3g}-"
-              f"{np.quantile(v, 0.95):.3g})")
+        print(
+            f"  e0 {e0:.1f}: median {np.median(v):.3g} (5-95%: {np.quantile(v, 0.05):.3g}-{np.quantile(v, 0.95):.3g})"
+        )
 
 
 if __name__ == "__main__":
     if len(sys.argv) > 1 and sys.argv[1] == "--all-distributions":
         all_distributions(sys.argv[2] if len(sys.argv) > 2 else "config/config.yaml")
         sys.exit()
-    main(sys.argv[1] if len(sys.argv) > 1 else "config/config.yaml",
-         int(sys.argv[2]) if len(sys.argv) > 2 else 5)
+    main(sys.argv[1] if len(sys.argv) > 1 else "config/config.yaml", int(sys.argv[2]) if len(sys.argv) > 2 else 5)

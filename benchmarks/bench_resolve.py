@@ -46,8 +46,13 @@ def population_parser(description):
 def main(argv=None):
     parser = population_parser(__doc__)
     parser.add_argument("--reference", action="store_true", help="also time the one-at-a-time reference")
-    parser.add_argument("--literal", type=int, default=0, metavar="K",
-                        help="also time a literal per-pulsar, per-harmonic one-at-a-time resolution on K populations")
+    parser.add_argument(
+        "--literal",
+        type=int,
+        default=0,
+        metavar="K",
+        help="also time a literal per-pulsar, per-harmonic one-at-a-time resolution on K populations",
+    )
     args = parser.parse_args(argv)
     settings = StudySettings.parse(yaml.safe_load(open(args.config)))
     study = settings.draws
@@ -72,29 +77,47 @@ def main(argv=None):
                 dt = time.perf_counter() - t0
                 times[array].append(dt)
                 candidates[array].append(res.n_candidates)
-                line = (f"model {rec['model']:3d} e0 {e0:g} draw {rec['draw']} {array:9s} candidates "
-                        f"{res.n_candidates:6d} N_res {res.index.size:3d} passes {res.n_iterations} {dt:7.3f} s")
+                line = (
+                    f"model {rec['model']:3d} e0 {e0:g} draw {rec['draw']} {array:9s} candidates "
+                    f"{res.n_candidates:6d} N_res {res.index.size:3d} passes {res.n_iterations} {dt:7.3f} s"
+                )
                 if args.reference and k == chosen[path][0]:
                     t0 = time.perf_counter()
-                    ref = resolve_one_at_a_time(pop, bg, pta, snr_threshold=settings.resolve.threshold(array),
-                                                h_threshold=settings.resolve.h_threshold)
+                    ref = resolve_one_at_a_time(
+                        pop,
+                        bg,
+                        pta,
+                        snr_threshold=settings.resolve.threshold(array),
+                        h_threshold=settings.resolve.h_threshold,
+                    )
                     slow = time.perf_counter() - t0
                     assert sorted(res.index.tolist()) == ref
                     line += f"  reference {slow:8.2f} s ({slow / dt:.0f}x, same set)"
                 print(line, flush=True)
                 timed.append((res.n_candidates, dt, sorted(res.index.tolist()), pop, bg, pta, array))
     for array, ts in times.items():
-        print(f"{array:9s}: median {np.median(ts):.3f} s per population (target 0.1 s; mean {np.mean(ts):.3f}, "
-              f"95% {np.percentile(ts, 95):.3f}), median {np.median(candidates[array]):.0f} candidates, "
-              f"{len(ts)} populations")
-    for n_cand, dt, rows, pop, bg, pta, array in sorted(timed, key=lambda x: x[0])[:args.literal]:
+        print(
+            f"{array:9s}: median {np.median(ts):.3f} s per population (target 0.1 s; mean {np.mean(ts):.3f}, "
+            f"95% {np.percentile(ts, 95):.3f}), median {np.median(candidates[array]):.0f} candidates, "
+            f"{len(ts)} populations"
+        )
+    for n_cand, dt, rows, pop, bg, pta, array in sorted(timed, key=lambda x: x[0])[: args.literal]:
         t0 = time.perf_counter()
-        ref = resolve_one_at_a_time(pop, bg, pta, snr_threshold=settings.resolve.threshold(array),
-                                    h_threshold=settings.resolve.h_threshold, snr_function=literal_snr)
+        ref = resolve_one_at_a_time(
+            pop,
+            bg,
+            pta,
+            snr_threshold=settings.resolve.threshold(array),
+            h_threshold=settings.resolve.h_threshold,
+            snr_function=literal_snr,
+        )
         slow = time.perf_counter() - t0
         assert ref == rows
-        print(f"literal loops, {array:9s} {n_cand:5d} candidates, N_res {len(rows):3d}: {slow:8.1f} s "
-              f"against {dt:.3f} s ({slow / dt:.0f}x, same set)", flush=True)
+        print(
+            f"literal loops, {array:9s} {n_cand:5d} candidates, N_res {len(rows):3d}: {slow:8.1f} s "
+            f"against {dt:.3f} s ({slow / dt:.0f}x, same set)",
+            flush=True,
+        )
 
 
 def select(paths, n_sample, seed):

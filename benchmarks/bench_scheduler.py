@@ -55,8 +55,20 @@ def run(limit, short, long):
     """Run the synthetic workflow once with ``--max-jobs-per-timespan limit``; return its numbers."""
     with tempfile.TemporaryDirectory() as tmp:
         Path(tmp, "Snakefile").write_text(SNAKEFILE)
-        command = [sys.executable, "-m", "snakemake", "--cores", "2", "--max-jobs-per-timespan", limit,
-                   "--config", f"short={short}", f"long={long}", "--quiet", "all"]
+        command = [
+            sys.executable,
+            "-m",
+            "snakemake",
+            "--cores",
+            "2",
+            "--max-jobs-per-timespan",
+            limit,
+            "--config",
+            f"short={short}",
+            f"long={long}",
+            "--quiet",
+            "all",
+        ]
         start = time.monotonic()
         process = subprocess.Popen(command, cwd=tmp, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
         cpu, threads, last_output = 0.0, 0, start
@@ -81,7 +93,9 @@ def main():
     parser.add_argument("--limits", nargs="+", default=["100/1s", "50/10s", "500/1m"])
     args = parser.parse_args()
     print(f"{args.short} jobs of 0.3 s, then {args.long} jobs of 5 s on 2 cores")
-    print(f"{'max-jobs-per-timespan':>22} {'wall [s]':>9} {'snakemake CPU [s]':>18} {'threads':>8} {'exit wait [s]':>14}")
+    print(
+        f"{'max-jobs-per-timespan':>22} {'wall [s]':>9} {'snakemake CPU [s]':>18} {'threads':>8} {'exit wait [s]':>14}"
+    )
     for limit in args.limits:
         wall, cpu, threads, exit_wait = run(limit, args.short, args.long)
         print(f"{limit:>22} {wall:9.1f} {cpu:18.1f} {threads:8d} {exit_wait:14.1f}")

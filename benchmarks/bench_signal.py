@@ -50,8 +50,12 @@ def literal_coefficients(src, n):
     amp = src["zeta"] * (2 * np.pi * src["fk"]) ** (-1 / 3)
     alpha, beta, kappa = -amp * B, amp * np.sqrt(1 - e**2) * A, 2 / n * amp * J[2]
     c, c2g, s2g = np.cos(src["inc"]), np.cos(2 * src["gamma"]), np.sin(2 * src["gamma"])
-    return (-(1 + c**2) * alpha * c2g + (1 - c**2) * kappa, 2 * c * alpha * s2g,
-            beta * (1 + c**2) * s2g, 2 * c * beta * c2g)
+    return (
+        -(1 + c**2) * alpha * c2g + (1 - c**2) * kappa,
+        2 * c * alpha * s2g,
+        beta * (1 + c**2) * s2g,
+        2 * c * beta * c2g,
+    )
 
 
 def literal_residuals(t, src, pta):
@@ -79,8 +83,11 @@ def literal_snr(src, pta, background):
             P, Q = fp[k] * pp + fx[k] * px, fp[k] * qp + fx[k] * qx
             om, x0 = 2 * np.pi * f, n * src["l0"]
             x1 = x0 + om * T
-            I = (P**2 + Q**2) * T / 2 + (Q**2 - P**2) * (np.sin(2 * x1) - np.sin(2 * x0)) / (4 * om) \
+            I = (
+                (P**2 + Q**2) * T / 2
+                + (Q**2 - P**2) * (np.sin(2 * x1) - np.sin(2 * x0)) / (4 * om)
                 - P * Q * (np.cos(2 * x1) - np.cos(2 * x0)) / (2 * om)
+            )
             noise = pta.noise_psd([f])[k, 0] + background.psd(f)
             total += 2 * I / noise
     return np.sqrt(total)
@@ -97,8 +104,14 @@ def main(argv=None):
     pta = PTA(ra, dec, 30 * YR, 14 * DAY, 1e-7, red_log10_A=red, red_gamma=np.where(np.isfinite(red), 4.0, np.nan))
     t = np.arange(783) * 14 * DAY
     m = 5000
-    bg = Background.from_binaries(10 ** rng.uniform(-13, -11, m), 10 ** rng.uniform(-9.5, -7.5, m),
-                                  rng.uniform(0, 0.9, m), np.arccos(rng.uniform(-1, 1, m)), pta.span, pta.cadence)
+    bg = Background.from_binaries(
+        10 ** rng.uniform(-13, -11, m),
+        10 ** rng.uniform(-9.5, -7.5, m),
+        rng.uniform(0, 0.9, m),
+        np.arccos(rng.uniform(-1, 1, m)),
+        pta.span,
+        pta.cadence,
+    )
     rows = []
     src = dict(zeta=1e-11, fk=5e-9, e=0.9, inc=0.7, psi=0.3, l0=1.0, gamma=2.0, ra=1.0, dec=0.3)
     slow = median_time(lambda: literal_residuals(t, src, pta), 1)
@@ -108,7 +121,14 @@ def main(argv=None):
         bessel_table.cache_clear()
         return residuals(t, src, ra, dec)
 
-    rows.append(("residuals, 200 psr x 783 TOAs, e=0.9 (205 harmonics), new", median_time(cold_residuals, args.repeat), 5e-3, slow))
+    rows.append(
+        (
+            "residuals, 200 psr x 783 TOAs, e=0.9 (205 harmonics), new",
+            median_time(cold_residuals, args.repeat),
+            5e-3,
+            slow,
+        )
+    )
     warm = median_time(lambda: residuals(t, src, ra, dec), args.repeat)
     rows.append(("residuals, same, repeat (cached Bessel)", warm, 5e-3, slow))
     for e in (0.1, 0.5, 0.9):

@@ -69,8 +69,11 @@ def units(results):
 
 def disk(results):
     """Disk use [GB] of each top-level part of the result tree."""
-    return {p.name: sum(f.stat().st_size for f in p.rglob("*") if f.is_file()) / 1e9
-            for p in sorted(results.iterdir()) if p.is_dir()}
+    return {
+        p.name: sum(f.stat().st_size for f in p.rglob("*") if f.is_file()) / 1e9
+        for p in sorted(results.iterdir())
+        if p.is_dir()
+    }
 
 
 def main(argv=None):
@@ -83,18 +86,28 @@ def main(argv=None):
     if jobs.empty:
         raise SystemExit(f"no finished jobs recorded for {results} in {args.workdir}/.snakemake/metadata")
     jobs["seconds"] = jobs["end"] - jobs["start"]
-    per_rule = jobs.groupby("rule")["seconds"].agg(jobs="size", total_s="sum", max_s="max").sort_values("total_s", ascending=False)
+    per_rule = (
+        jobs.groupby("rule")["seconds"]
+        .agg(jobs="size", total_s="sum", max_s="max")
+        .sort_values("total_s", ascending=False)
+    )
     count, rss = units(results), peak_memory(results)
-    per_rule["per_unit_ms"] = [1e3 * per_rule.loc[r, "total_s"] / count[r][0] if r in count else float("nan")
-                               for r in per_rule.index]
+    per_rule["per_unit_ms"] = [
+        1e3 * per_rule.loc[r, "total_s"] / count[r][0] if r in count else float("nan") for r in per_rule.index
+    ]
     per_rule["unit"] = [count[r][1] if r in count else "" for r in per_rule.index]
     per_rule["peak_rss_MB"] = [rss.get(r, float("nan")) for r in per_rule.index]
     wall = jobs["end"].max() - jobs["start"].min()
     print(per_rule.to_string(float_format=lambda v: f"{v:.4g}"))
-    print(f"\n{len(jobs)} jobs; summed job time {jobs['seconds'].sum() / 3600:.2f} h; first job start to last "
-          f"job end {wall / 3600:.2f} h (the wall time when one run made every output)")
-    print("disk [GB]: " + ", ".join(f"{k} {v:.2f}" for k, v in disk(results).items())
-          + f"; total {sum(disk(results).values()):.2f}")
+    print(
+        f"\n{len(jobs)} jobs; summed job time {jobs['seconds'].sum() / 3600:.2f} h; first job start to last "
+        f"job end {wall / 3600:.2f} h (the wall time when one run made every output)"
+    )
+    print(
+        "disk [GB]: "
+        + ", ".join(f"{k} {v:.2f}" for k, v in disk(results).items())
+        + f"; total {sum(disk(results).values()):.2f}"
+    )
 
 
 if __name__ == "__main__":

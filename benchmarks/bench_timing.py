@@ -34,7 +34,9 @@ from eccpta.settings import StudySettings  # noqa: E402
 def main(argv=None):
     parser = population_parser(__doc__)
     parser.add_argument("--check", action="store_true", help="also resolve without the harmonic bound and compare")
-    parser.add_argument("--fisher", type=int, default=0, metavar="K", help="time the Fisher errors of K sources per array")
+    parser.add_argument(
+        "--fisher", type=int, default=0, metavar="K", help="time the Fisher errors of K sources per array"
+    )
     args = parser.parse_args(argv)
     settings = StudySettings.parse(yaml.safe_load(open(args.config)))
     study, presets = settings.draws, {p: settings.with_conventions(p) for p in ("paper", "timing")}
@@ -59,18 +61,26 @@ def main(argv=None):
                     line += f" {preset} N_res {res.index.size:3d} {times[(array, preset)][-1]:6.3f} s"
                 print(line + f" (candidates {res.n_candidates})", flush=True)
                 if args.check:
-                    full, = resolve_sweep(pop, bg, pta, snr_threshold=settings.resolve.threshold(array),
-                                          h_thresholds=[settings.resolve.h_threshold], bound_margin=np.inf,
-                                          **presets["timing"].signal.snr_options)
+                    (full,) = resolve_sweep(
+                        pop,
+                        bg,
+                        pta,
+                        snr_threshold=settings.resolve.threshold(array),
+                        h_thresholds=[settings.resolve.h_threshold],
+                        bound_margin=np.inf,
+                        **presets["timing"].signal.snr_options,
+                    )
                     assert full.index.tolist() == res.index.tolist(), (path, k, array)
                 if array in fisher_cases:
                     fisher_cases[array] += [(pop.iloc[j].to_dict(), pta, res.background) for j in res.index]
     for array in ARRAY_NAMES:
         paper, exact = np.array(times[(array, "paper")]), np.array(times[(array, "timing")])
         if paper.size:
-            print(f"{array:9s} {paper.size} populations: median paper {np.median(paper):.3f} s, timing "
-                  f"{np.median(exact):.3f} s; totals {paper.sum():.1f} s and {exact.sum():.1f} s "
-                  f"(ratio {exact.sum() / paper.sum():.2f})")
+            print(
+                f"{array:9s} {paper.size} populations: median paper {np.median(paper):.3f} s, timing "
+                f"{np.median(exact):.3f} s; totals {paper.sum():.1f} s and {exact.sum():.1f} s "
+                f"(ratio {exact.sum() / paper.sum():.2f})"
+            )
     if args.check:
         print("check: every timing-preset resolution equals the one without the harmonic bound")
     options = presets["timing"].signal.snr_options
@@ -81,8 +91,10 @@ def main(argv=None):
         t0 = time.perf_counter()
         for src, pta, bg in cases:
             fisher_errors(src, pta, bg, **options)
-        print(f"Fisher errors, timing preset, {array} ({cases[0][1].n_psr} pulsars): "
-              f"{1e3 * (time.perf_counter() - t0) / len(cases):.1f} ms per source ({len(cases)} sources)")
+        print(
+            f"Fisher errors, timing preset, {array} ({cases[0][1].n_psr} pulsars): "
+            f"{1e3 * (time.perf_counter() - t0) / len(cases):.1f} ms per source ({len(cases)} sources)"
+        )
 
 
 if __name__ == "__main__":

@@ -47,8 +47,13 @@ def main(path: str, n_draws: int) -> None:
                 seed = population_seed(study, model, e0, 1.0, d)
                 pop = dist.sample(seed, "individual")
                 bgs = population_backgrounds(pop, study, faint=dist.faint_backgrounds)
-                rec = {"model": model, "e0": e0, "k": k, "draw": d,
-                       "A_yr_ska": a_yr_from_background(bgs["ska"], study.populations.a_yr_f_max)}
+                rec = {
+                    "model": model,
+                    "e0": e0,
+                    "k": k,
+                    "draw": d,
+                    "A_yr_ska": a_yr_from_background(bgs["ska"], study.populations.a_yr_f_max),
+                }
                 for array in ARRAY_NAMES:
                     pta = settings.arrays.array(array, seed=seed.entropy)
                     res = resolve_in_array(pop, bgs[ARRAY_BACKGROUND[array]], array, pta, settings)

@@ -36,12 +36,19 @@ def main(results="results", preset="paper", config="config/config.yaml"):
         s = sources[sources["array"] == array]
         d_f = drift_values(s, span)["D_f"].to_numpy()
         above = d_f > 1
-        print(f"{array}: {len(s)} sources from {len(files)} catalogues, median log10 D_f "
-              f"{np.median(np.log10(d_f)):.2f}, D_f > 1: {above.mean():.4f} ({above.sum()})")
+        print(
+            f"{array}: {len(s)} sources from {len(files)} catalogues, median log10 D_f "
+            f"{np.median(np.log10(d_f)):.2f}, D_f > 1: {above.mean():.4f} ({above.sum()})"
+        )
         bins = pd.cut(np.log10(s["f2"].to_numpy()), F2_EDGES, labels=labels, right=False)
         table = pd.DataFrame({"f2_bin": bins, "above": above}).groupby("f2_bin", observed=False)["above"]
-        out = pd.DataFrame({"share_of_sources": table.size() / len(s), "frac_D_f_above_1": table.mean(),
-                            "share_of_D_f_above_1": table.sum() / max(above.sum(), 1)})
+        out = pd.DataFrame(
+            {
+                "share_of_sources": table.size() / len(s),
+                "frac_D_f_above_1": table.mean(),
+                "share_of_D_f_above_1": table.sum() / max(above.sum(), 1),
+            }
+        )
         print(out.to_string(float_format=lambda v: f"{v:.4f}"), "\n")
 
 

@@ -39,8 +39,10 @@ def main():
         red = 1e-28 / (12 * np.pi**2) * (f * YR) ** -5.0 * YR**3
         return background + red
 
-    inverse = {name: np.linalg.inv(covariance(t, tf, psd, n_bins))
-               for name, tf in (("span", SPAN), ("grid", t.size * CADENCE), ("enterprise", (t.size - 1) * CADENCE))}
+    inverse = {
+        name: np.linalg.inv(covariance(t, tf, psd, n_bins))
+        for name, tf in (("span", SPAN), ("grid", t.size * CADENCE), ("enterprise", (t.size - 1) * CADENCE))
+    }
     models = {m: design_matrix(t, SPAN, m) for m in ("no_fit", "quadratic", "astrometric")}
     rng = np.random.default_rng(1)
     print("f T    model        grid (eccpta)  enterprise   [SNR^2 / SNR^2(T_F = T) - 1, largest over 3 phases]")

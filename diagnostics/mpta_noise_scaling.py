@@ -30,13 +30,21 @@ def main(path, config_path, every):
     pops = [draws.binaries(k) for k in rows]
     for factor in FACTORS:
         pta = PTA(base.psr_ra, base.psr_dec, base.span, base.cadence, base.sigma_w * factor)
-        n = [resolve_in_array(pop, draws.background("mpta", k), "mpta", pta, settings).index.size
-             for k, pop in zip(rows, pops)]
-        print(f"sigma_w x {factor}: median sigma_w {np.median(pta.sigma_w) * 1e9:.0f} ns; N_res mean {np.mean(n):.2f}, "
-              f"median {np.median(n):g}, 16/84% {np.percentile(n, 16):g}/{np.percentile(n, 84):g} "
-              f"({len(n)} populations)", flush=True)
+        n = [
+            resolve_in_array(pop, draws.background("mpta", k), "mpta", pta, settings).index.size
+            for k, pop in zip(rows, pops)
+        ]
+        print(
+            f"sigma_w x {factor}: median sigma_w {np.median(pta.sigma_w) * 1e9:.0f} ns; N_res mean {np.mean(n):.2f}, "
+            f"median {np.median(n):g}, 16/84% {np.percentile(n, 16):g}/{np.percentile(n, 84):g} "
+            f"({len(n)} populations)",
+            flush=True,
+        )
 
 
 if __name__ == "__main__":
-    main(sys.argv[1], sys.argv[2] if len(sys.argv) > 2 else "config/config.yaml",
-         int(sys.argv[3]) if len(sys.argv) > 3 else 4)
+    main(
+        sys.argv[1],
+        sys.argv[2] if len(sys.argv) > 2 else "config/config.yaml",
+        int(sys.argv[3]) if len(sys.argv) > 3 else 4,
+    )

@@ -40,11 +40,16 @@ def main(path, config_path, n_pop):
             pta = settings.arrays.array(array, seed=seed)
             snr0 = np.sqrt(SourceBatch(cand, pta).snr2()) if len(cand) else np.zeros(0)
             res = resolve_in_array(pop, draws.background(ARRAY_BACKGROUND[array], k), array, pta, settings)
-            parts.append(f"{array}: {len(cand)} candidates, {int((snr0 > settings.resolve.threshold(array)).sum())} "
-                         f"viable without background, {res.index.size} resolved, max SNR {snr0.max(initial=0):.1f}")
+            parts.append(
+                f"{array}: {len(cand)} candidates, {int((snr0 > settings.resolve.threshold(array)).sum())} "
+                f"viable without background, {res.index.size} resolved, max SNR {snr0.max(initial=0):.1f}"
+            )
         print(f"model {rec['model']} e0 {e0:g} C {C:g} draw {rec['draw']}: " + " | ".join(parts), flush=True)
 
 
 if __name__ == "__main__":
-    main(sys.argv[1], sys.argv[2] if len(sys.argv) > 2 else "config/config.yaml",
-         int(sys.argv[3]) if len(sys.argv) > 3 else 10)
+    main(
+        sys.argv[1],
+        sys.argv[2] if len(sys.argv) > 2 else "config/config.yaml",
+        int(sys.argv[3]) if len(sys.argv) > 3 else 10,
+    )

@@ -47,11 +47,16 @@ def main(config_path, n_files, every):
                     rows.append(table.assign(variant=name, e0=f.e0))
     df = pd.concat(rows, ignore_index=True)
     for (e0, name), g in df.groupby(["e0", "variant"], sort=False):
-        print(f"e0 = {e0:g}, {name:15s}: N_res per population {len(g) / n_pop[e0]:.2f} ({n_pop[e0]} populations); "
-              f"f_2 < 1/T: {np.mean(g['f2'] < 1 / pta.span):.0%}; median log10 f_2 {np.log10(g['f2']).median():.2f}, "
-              f"median e {g['e'].median():.2f}")
+        print(
+            f"e0 = {e0:g}, {name:15s}: N_res per population {len(g) / n_pop[e0]:.2f} ({n_pop[e0]} populations); "
+            f"f_2 < 1/T: {np.mean(g['f2'] < 1 / pta.span):.0%}; median log10 f_2 {np.log10(g['f2']).median():.2f}, "
+            f"median e {g['e'].median():.2f}"
+        )
 
 
 if __name__ == "__main__":
-    main(sys.argv[1] if len(sys.argv) > 1 else "config/config.yaml",
-         int(sys.argv[2]) if len(sys.argv) > 2 else 4, int(sys.argv[3]) if len(sys.argv) > 3 else 4)
+    main(
+        sys.argv[1] if len(sys.argv) > 1 else "config/config.yaml",
+        int(sys.argv[2]) if len(sys.argv) > 2 else 4,
+        int(sys.argv[3]) if len(sys.argv) > 3 else 4,
+    )

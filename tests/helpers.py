@@ -13,11 +13,22 @@ def approx(expected, rel=1e-6, abs=0.0):
     abs=1e-12 exceeds every strain, PSD and amplitude of this study, so it would let 0 pass."""
     return pytest.approx(expected, rel=rel, abs=abs)
 
+
 #: a small cell grid (a few hundred cells) for fast tests
 SMALL = {
-    "n_z": 6, "log10_m_min": 9.0, "log10_m_max": 10.0, "d_log10_m": 0.5, "n_q": 3, "q_min": 0.1,
-    "d_ln_f": 0.25, "track_step": 0.02, "g_table_e_max": 0.9, "g_table_du": 0.01, "n_draws": 2,
-    "e0_values": [0.0, 0.5], "C_values": [1.0],
+    "n_z": 6,
+    "log10_m_min": 9.0,
+    "log10_m_max": 10.0,
+    "d_log10_m": 0.5,
+    "n_q": 3,
+    "q_min": 0.1,
+    "d_ln_f": 0.25,
+    "track_step": 0.02,
+    "g_table_e_max": 0.9,
+    "g_table_du": 0.01,
+    "n_draws": 2,
+    "e0_values": [0.0, 0.5],
+    "C_values": [1.0],
 }
 
 

@@ -130,8 +130,10 @@ class LocalSlurmCluster:
         """Write the configuration, start the daemons and wait until the node is idle."""
         busy = [f"{name} port {port}" for name, port in PORTS.items() if _port_in_use(port)]
         if busy:
-            raise RuntimeError(f"{', '.join(busy)} already in use on this machine (another SLURM "
-                               "cluster running?); stop it before running the SLURM tests")
+            raise RuntimeError(
+                f"{', '.join(busy)} already in use on this machine (another SLURM "
+                "cluster running?); stop it before running the SLURM tests"
+            )
         for sub in ("munge", "state", "spool", "run", "log", "bin"):
             (self.base / sub).mkdir(mode=0o755)
         key = self.base / "munge" / "munge.key"
@@ -139,18 +141,35 @@ class LocalSlurmCluster:
         key.chmod(0o400)
         host = socket.gethostname().split(".")[0]
         cpus, memory = self._node_hardware()
-        self.conf.write_text(SLURM_CONF.format(
-            host=host, base=self.base, cpus=cpus, memory=memory, default_partition=DEFAULT_PARTITION,
-            partition=PARTITION, slurmctld_port=PORTS["slurmctld"], slurmd_port=PORTS["slurmd"]))
+        self.conf.write_text(
+            SLURM_CONF.format(
+                host=host,
+                base=self.base,
+                cpus=cpus,
+                memory=memory,
+                default_partition=DEFAULT_PARTITION,
+                partition=PARTITION,
+                slurmctld_port=PORTS["slurmctld"],
+                slurmd_port=PORTS["slurmd"],
+            )
+        )
         wrapper = self.base / "bin" / "srun"
         wrapper.write_text(f'#!/bin/sh\nexport SLURM_CONF="{self.conf}"\nexec /usr/bin/srun "$@"\n')
         wrapper.chmod(0o755)
 
         munge_socket = self.base / "munge" / "munge.socket.2"
-        self._spawn("munged", ["munged", "--foreground", f"--socket={munge_socket}", f"--key-file={key}",
-                               f"--pid-file={self.base / 'run' / 'munged.pid'}",
-                               f"--seed-file={self.base / 'munge' / 'munged.seed'}",
-                               f"--log-file={self.base / 'log' / 'munged.log'}"])
+        self._spawn(
+            "munged",
+            [
+                "munged",
+                "--foreground",
+                f"--socket={munge_socket}",
+                f"--key-file={key}",
+                f"--pid-file={self.base / 'run' / 'munged.pid'}",
+                f"--seed-file={self.base / 'munge' / 'munged.seed'}",
+                f"--log-file={self.base / 'log' / 'munged.log'}",
+            ],
+        )
         self._wait(lambda: munge_socket.exists(), "munged to create its socket", 20)
         self._spawn("slurmctld", ["slurmctld", "-D", "-c"])
         self._wait(lambda: self._query(["scontrol", "ping"]).endswith("is UP"), "slurmctld to answer", 30)
@@ -160,14 +179,18 @@ class LocalSlurmCluster:
     def stop(self):
         """Cancel every job, then stop the daemons this object started (SIGTERM, then SIGKILL)."""
         if any(name == "slurmctld" and proc.poll() is None for name, proc in self._procs):
-            subprocess.run(["scancel", "--full", "--user", str(os.getuid())], env=self.env,
-                           capture_output=True, timeout=30)
+            subprocess.run(
+                ["scancel", "--full", "--user", str(os.getuid())], env=self.env, capture_output=True, timeout=30
+            )
             try:
-                self._wait(lambda: not self._query(["squeue", "-h", "-t", "RUNNING,COMPLETING"]),
-                           "the cancelled jobs to end", 30)
+                self._wait(
+                    lambda: not self._query(["squeue", "-h", "-t", "RUNNING,COMPLETING"]),
+                    "the cancelled jobs to end",
+                    30,
+                )
             except RuntimeError:
                 pass  # the SIGTERM/SIGKILL below still ends the daemons
-        for name, proc in reversed(self._procs):  # slurmd, slurmctld, munged
+        for _name, proc in reversed(self._procs):  # slurmd, slurmctld, munged
             if proc.poll() is None:
                 proc.send_signal(signal.SIGTERM)
                 try:
@@ -200,8 +223,19 @@ class LocalSlurmCluster:
 
     def _spawn(self, name: str, cmd: list[str]):
         log = open(self.base / "log" / f"{name}.out", "w")
-        self._procs.append((name, subprocess.Popen(cmd, env=self.env, stdout=log, stderr=subprocess.STDOUT,
-                                                   stdin=subprocess.DEVNULL, start_new_session=True)))
+        self._procs.append(
+            (
+                name,
+                subprocess.Popen(
+                    cmd,
+                    env=self.env,
+                    stdout=log,
+                    stderr=subprocess.STDOUT,
+                    stdin=subprocess.DEVNULL,
+                    start_new_session=True,
+                ),
+            )
+        )
         log.close()
 
     def _query(self, cmd: list[str]) -> str:
@@ -214,7 +248,9 @@ class LocalSlurmCluster:
             dead = [name for name, proc in self._procs if proc.poll() is not None]
             if dead or time.monotonic() > deadline:
                 reason = f"{', '.join(dead)} exited" if dead else f"no success after {timeout:.0f} s"
-                logs = "\n".join(f"--- {n}:\n{self.log_tail(n)}\n{(self.base / 'log' / f'{n}.out').read_text()[-2000:]}"
-                                 for n, _ in self._procs)
+                logs = "\n".join(
+                    f"--- {n}:\n{self.log_tail(n)}\n{(self.base / 'log' / f'{n}.out').read_text()[-2000:]}"
+                    for n, _ in self._procs
+                )
                 raise RuntimeError(f"waiting for {what}: {reason}\n{logs}")
             time.sleep(0.2)

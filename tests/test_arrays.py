@@ -49,7 +49,10 @@ def test_mpta_78_pulsars_at_shipped_positions():
 def test_mpta_known_positions():
     """Independent check: J0437-4715 (04h37m15.9s, -47d15m09s) and J1909-3744 (19h09m47.4s, -37d44m14s)."""
     pta = mpta()
-    for name, ra_h, dec_d in (("J0437-4715", (4, 37, 15.9), (-47, 15, 9)), ("J1909-3744", (19, 9, 47.4), (-37, 44, 14))):
+    for name, ra_h, dec_d in (
+        ("J0437-4715", (4, 37, 15.9), (-47, 15, 9)),
+        ("J1909-3744", (19, 9, 47.4), (-37, 44, 14)),
+    ):
         k = pta.names.index(name)
         ra = 15 * (ra_h[0] + ra_h[1] / 60 + ra_h[2] / 3600)
         dec = -(abs(dec_d[0]) + dec_d[1] / 60 + dec_d[2] / 3600)
@@ -99,8 +102,11 @@ def test_mpta_noise_is_averaged_over_the_toas_of_an_epoch():
     efac, equad = table["wn_efac_mptagw"].to_numpy(), 10.0 ** table["wn_log10_tnequad_mptagw"].to_numpy()
     var_toa = np.where(np.isfinite(efac) & np.isfinite(equad), (efac * tres) ** 2 + equad**2, tres**2)
     rate = np.where(ok, rate, np.median(rate[ok]))
-    expected = {"per_toa": tres, "epoch": tres / np.sqrt(rate),
-                "epoch_ecorr": np.sqrt(var_toa / rate + np.where(np.isfinite(ecorr), ecorr**2, 0.0))}
+    expected = {
+        "per_toa": tres,
+        "epoch": tres / np.sqrt(rate),
+        "epoch_ecorr": np.sqrt(var_toa / rate + np.where(np.isfinite(ecorr), ecorr**2, 0.0)),
+    }
     for name, sigma in (("per_toa", mpta(epoch_average=False).sigma_w), ("epoch", pta.sigma_w), ("epoch_ecorr", ec)):
         np.testing.assert_allclose(sigma, expected[name], rtol=1e-12)
     assert (pta.sigma_w < 1e-6).sum() > 67 > (tres < 1e-6).sum()

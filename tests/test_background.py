@@ -43,13 +43,15 @@ def test_harmonics_go_to_floor_bin(rng):
     zeta, fk, e, inc = population(rng, 50)
     span, cad = 10 * YR, 14 * DAY
     seen = set()
-    for binary, b, hc2, f in harmonic_contributions(zeta, fk, e, inc, span, cad):
+    for binary, b, _hc2, f in harmonic_contributions(zeta, fk, e, inc, span, cad):
         np.testing.assert_array_equal(b, np.floor(f * span).astype(int))
         assert b.min() >= 0 and b.max() <= n_bins(span, cad)
         n = np.rint(f / fk[binary]).astype(int)
         assert np.all((n >= 1) & (n <= n_max(e[binary])))
         seen.update(zip(binary.tolist(), n.tolist()))
-    expected = {(j, n) for j in range(50) for n in range(1, n_max(e[j]) + 1) if n * fk[j] * span < n_bins(span, cad) + 1}
+    expected = {
+        (j, n) for j in range(50) for n in range(1, n_max(e[j]) + 1) if n * fk[j] * span < n_bins(span, cad) + 1
+    }
     assert seen == expected
 
 
@@ -70,9 +72,7 @@ def test_removing_a_source_restores_the_rest(rng):
 def test_chunking_does_not_change_the_background(rng):
     zeta, fk, e, inc = population(rng)
     span, cad = 30 * YR, 14 * DAY
-    pieces = [
-        (b, h) for _, b, h, _ in harmonic_contributions(zeta, fk, e, inc, span, cad, chunk=37)
-    ]
+    pieces = [(b, h) for _, b, h, _ in harmonic_contributions(zeta, fk, e, inc, span, cad, chunk=37)]
     small = np.zeros(391)
     for b, h in pieces:
         small += np.bincount(b, weights=h, minlength=391)
@@ -110,7 +110,9 @@ def test_one_eccentric_source_in_every_bin():
     b_n = jv(n - 2, x) - 2 * e * jv(n - 1, x) + (2 / n) * jv(n, x) + 2 * e * jv(n + 1, x) - jv(n + 2, x)
     g = n**4 / 32 * (b_n**2 + (1 - e**2) * a_n**2 + 4 / (3 * n**2) * jv(n, x) ** 2)
     c = np.cos(inc)
-    hc2 = 4 * ((1 + c**2) ** 2 + 4 * c**2) / 2 * zeta**2 * (2 * np.pi * fk) ** (4 / 3) * g * (2 / n) ** 2 * n * fk * span
+    hc2 = (
+        4 * ((1 + c**2) ** 2 + 4 * c**2) / 2 * zeta**2 * (2 * np.pi * fk) ** (4 / 3) * g * (2 / n) ** 2 * n * fk * span
+    )
     i = np.floor(n * fk * span).astype(int)
     assert np.unique(i).size == n.size and np.count_nonzero(bg.hc2) == n.size
     f_i = (i + 0.5) / span

@@ -22,13 +22,31 @@ def _draws_file(path, rng):
     rows = np.zeros(5, dtype=BINARY_DTYPE)
     for name in BINARY_DTYPE.names:
         rows[name] = rng.uniform(0.1, 1.0, 5)
-    table = pd.DataFrame({"model": [0, 1], "draw": [0, 0], "n_binaries": [3, 2], "h_cut": [6e-17, 6e-17],
-                          "start": [0, 3], "stop": [3, 5], "seed_entropy": ["11", "12"]})
+    table = pd.DataFrame(
+        {
+            "model": [0, 1],
+            "draw": [0, 0],
+            "n_binaries": [3, 2],
+            "h_cut": [6e-17, 6e-17],
+            "start": [0, 3],
+            "stop": [3, 5],
+            "seed_entropy": ["11", "12"],
+        }
+    )
     size = n_bins(SPAN, CADENCE) + 1
-    write_draws(path, e0=0.5, C=1.0, model_ids=[0, 1], table=table, binaries=[rows[:3], rows[3:]],
-                e_hist=np.ones((2, 4)), e_hist_edges=np.linspace(0, 1, 5),
-                backgrounds={"ska": (rng.random((2, size)), rng.random((2, size)))},
-                arrays={"ska": ArrayTiming(SPAN, CADENCE)}, provenance_record={"test": True})
+    write_draws(
+        path,
+        e0=0.5,
+        C=1.0,
+        model_ids=[0, 1],
+        table=table,
+        binaries=[rows[:3], rows[3:]],
+        e_hist=np.ones((2, 4)),
+        e_hist_edges=np.linspace(0, 1, 5),
+        backgrounds={"ska": (rng.random((2, size)), rng.random((2, size)))},
+        arrays={"ska": ArrayTiming(SPAN, CADENCE)},
+        provenance_record={"test": True},
+    )
     return rows
 
 

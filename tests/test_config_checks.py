@@ -34,8 +34,9 @@ def test_the_study_config_passes(study_config):
 
 
 def test_unknown_keys_name_the_nearest_valid_key():
-    messages = unknown_keys({"snr_treshold": {"mpta": 3.0}, "subsample": {"drawz": [0]}, "zzz": 1},
-                            schema("resolve"), "resolve")
+    messages = unknown_keys(
+        {"snr_treshold": {"mpta": 3.0}, "subsample": {"drawz": [0]}, "zzz": 1}, schema("resolve"), "resolve"
+    )
     assert messages[0] == "unknown config key 'resolve.snr_treshold'; did you mean 'snr_threshold'?"
     assert messages[1] == "unknown config key 'resolve.subsample.drawz'; did you mean 'draws'?"
     assert messages[2].startswith("unknown config key 'resolve.zzz'; valid keys: ") and "h_threshold" in messages[2]
@@ -54,21 +55,33 @@ def errors_with(config, **changes):
     return cross_key_errors(config)
 
 
-@pytest.mark.parametrize("changes, message", [
-    ({"populations.deep_e0_values": [0.45]}, "populations.deep_e0_values [0.45] are not in populations.e0_values"),
-    ({"populations.deep_C_values": [7.0]}, "populations.deep_C_values [7.0] are not in populations.C_values"),
-    ({"populations.deep_draws": [10]}, "populations.deep_draws [10] must lie in 0..populations.n_draws-1 = 9"),
-    ({"resolve.subsample.draws": [-1]}, "resolve.subsample.draws [-1] must lie in 0..populations.n_draws-1 = 9"),
-    ({"resolve.draws": [3, 12]}, "resolve.draws [12] must lie in 0..populations.n_draws-1 = 9"),
-    ({"resolve.threshold_study.h_thresholds": [1e-19]}, "resolve.threshold_study.h_thresholds minimum 1e-19 lies below"),
-    ({"resolve.h_threshold": 1e-30}, "resolve.h_threshold = 1e-30 lies below populations.storage_h_min"),
-    ({"populations.models": [0, 500], "populations.n_model_chunks": 1}, "populations.models [500] lie beyond the library"),
-    ({"populations.models": [0], "populations.n_model_chunks": 2}, "populations.n_model_chunks = 2 exceeds the 1 models"),
-    ({"arrays.ska.n_psr": 10**6}, "arrays.ska.n_psr = 1000000 exceeds the pool"),
-    ({"arrays.ska.red_log10_A_max": -20.0}, "arrays.ska.red_log10_A_min = "),
-    ({"arrays.ska.span_yr": 0.1}, "arrays.ska.span_yr = 0.1 is shorter than four cadences"),
-    ({"arrays.mpta.span_yr": 0.1}, "arrays.mpta.span_yr = 0.1 is shorter than four cadences"),
-])
+@pytest.mark.parametrize(
+    "changes, message",
+    [
+        ({"populations.deep_e0_values": [0.45]}, "populations.deep_e0_values [0.45] are not in populations.e0_values"),
+        ({"populations.deep_C_values": [7.0]}, "populations.deep_C_values [7.0] are not in populations.C_values"),
+        ({"populations.deep_draws": [10]}, "populations.deep_draws [10] must lie in 0..populations.n_draws-1 = 9"),
+        ({"resolve.subsample.draws": [-1]}, "resolve.subsample.draws [-1] must lie in 0..populations.n_draws-1 = 9"),
+        ({"resolve.draws": [3, 12]}, "resolve.draws [12] must lie in 0..populations.n_draws-1 = 9"),
+        (
+            {"resolve.threshold_study.h_thresholds": [1e-19]},
+            "resolve.threshold_study.h_thresholds minimum 1e-19 lies below",
+        ),
+        ({"resolve.h_threshold": 1e-30}, "resolve.h_threshold = 1e-30 lies below populations.storage_h_min"),
+        (
+            {"populations.models": [0, 500], "populations.n_model_chunks": 1},
+            "populations.models [500] lie beyond the library",
+        ),
+        (
+            {"populations.models": [0], "populations.n_model_chunks": 2},
+            "populations.n_model_chunks = 2 exceeds the 1 models",
+        ),
+        ({"arrays.ska.n_psr": 10**6}, "arrays.ska.n_psr = 1000000 exceeds the pool"),
+        ({"arrays.ska.red_log10_A_max": -20.0}, "arrays.ska.red_log10_A_min = "),
+        ({"arrays.ska.span_yr": 0.1}, "arrays.ska.span_yr = 0.1 is shorter than four cadences"),
+        ({"arrays.mpta.span_yr": 0.1}, "arrays.mpta.span_yr = 0.1 is shorter than four cadences"),
+    ],
+)
 def test_each_cross_key_constraint_names_its_keys(study_config, changes, message):
     errors = errors_with(study_config, **changes)
     assert len(errors) == 1 and errors[0].startswith(message)
@@ -76,5 +89,9 @@ def test_each_cross_key_constraint_names_its_keys(study_config, changes, message
 
 def test_limits_of_the_constraints_pass(study_config):
     """The last draw and a span of exactly four cadences (365.25 d / 4 = 91.3125 d) are allowed."""
-    assert errors_with(study_config, **{"resolve.draws": [0, 9], "arrays.ska.span_yr": 1.0,
-                                        "arrays.ska.cadence_days": 91.3125}) == []
+    assert (
+        errors_with(
+            study_config, **{"resolve.draws": [0, 9], "arrays.ska.span_yr": 1.0, "arrays.ska.cadence_days": 91.3125}
+        )
+        == []
+    )

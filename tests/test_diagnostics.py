@@ -49,8 +49,9 @@ def test_full_gamma_ddot_is_the_time_derivative_of_gamma_dot(e):
     dfdt_r, dedt_r = gw_rates(FK * (1 + Z), e, m, Q)
     dfdt, dedt = dfdt_r / (1 + Z) ** 2, dedt_r / (1 + Z)
     h = 1e-5 * FK / dfdt  # a 1e-5 relative change of f_k
-    numeric = (precession_rate(MC, Q, Z, FK + dfdt * h, e + dedt * h)
-               - precession_rate(MC, Q, Z, FK - dfdt * h, e - dedt * h)) / (2 * h)
+    numeric = (
+        precession_rate(MC, Q, Z, FK + dfdt * h, e + dedt * h) - precession_rate(MC, Q, Z, FK - dfdt * h, e - dedt * h)
+    ) / (2 * h)
     np.testing.assert_allclose(precession_acceleration(MC, Q, Z, FK, e), numeric, rtol=1e-7)
     if e > 0:
         assert np.all(np.abs(precession_acceleration(MC, Q, Z, FK, e, form="paper") / numeric - 1) > 0.3)
@@ -59,8 +60,9 @@ def test_full_gamma_ddot_is_the_time_derivative_of_gamma_dot(e):
 def test_circular_limit_is_the_papers_printed_form():
     """At e = 0 the full gamma'' equals 96 (2 pi)^(13/3) M_z^(2/3) Mc_z^(5/3) G^(7/3) f_k^(13/3) / c^7."""
     m_z, mc_z = total_mass(MC, Q) * MSUN * (1 + Z), MC * MSUN * (1 + Z)
-    printed = (96 * (2 * np.pi) ** (13 / 3) * m_z ** (2 / 3) * mc_z ** (5 / 3) * G ** (7 / 3) * FK ** (13 / 3)
-               / C_LIGHT**7)
+    printed = (
+        96 * (2 * np.pi) ** (13 / 3) * m_z ** (2 / 3) * mc_z ** (5 / 3) * G ** (7 / 3) * FK ** (13 / 3) / C_LIGHT**7
+    )
     np.testing.assert_allclose(precession_acceleration(MC, Q, Z, FK, 0.0), printed, rtol=1e-12)
     np.testing.assert_allclose(precession_acceleration(MC, Q, Z, FK, 0.0, form="paper"), printed, rtol=1e-12)
 
@@ -80,8 +82,11 @@ def test_drifts_broadcast_and_the_form_switch():
     d = precession_drift(MC[:, None], Q[:, None], Z[:, None], FK[:, None], e, T)
     assert d.shape == (3, 4)
     for form in ("full", "paper"):
-        np.testing.assert_allclose(precession_drift(MC, Q, Z, FK, 0.5, T, form=form),
-                                   precession_acceleration(MC, Q, Z, FK, 0.5, form=form) * T**2, rtol=1e-12)
+        np.testing.assert_allclose(
+            precession_drift(MC, Q, Z, FK, 0.5, T, form=form),
+            precession_acceleration(MC, Q, Z, FK, 0.5, form=form) * T**2,
+            rtol=1e-12,
+        )
     assert frequency_drift(MC[:, None], Z[:, None], FK[:, None], e, T).shape == (3, 4)
     with pytest.raises(ValueError, match="form"):
         precession_acceleration(MC, Q, Z, FK, 0.5, form="printed")

@@ -121,8 +121,12 @@ def test_stellar_hardening_raises_e_and_density_moves_the_transition():
 
 @pytest.mark.parametrize(
     "kwargs, match",
-    [(dict(e0=1.0), "e0 must"), (dict(density_norm=-1.0), "density_norm must"), (dict(q=2.0), "q must be <= 1"),
-     (dict(m_tot=-1.0), "m_tot must")],
+    [
+        (dict(e0=1.0), "e0 must"),
+        (dict(density_norm=-1.0), "density_norm must"),
+        (dict(q=2.0), "q must be <= 1"),
+        (dict(m_tot=-1.0), "m_tot must"),
+    ],
 )
 def test_evolve_validation(kwargs, match):
     args = dict(m_tot=1e9, q=0.5, density_norm=1.0, e0=0.3)

@@ -92,12 +92,14 @@ def test_snr_distribution_by_hand():
 
 def test_property_summary_by_hand():
     """Medians and percentiles, fraction with e < 0.6 and with f_2 < 1/T of the row's array."""
-    t = sources_table([
-        ("mpta", 0.9, 4.0, 1e9, 0.1, 0.5 / T_MPTA, 0.1, 1.0),
-        ("mpta", 0.9, 4.0, 2e9, 0.2, 2.0 / T_MPTA, 0.7, 1.0),
-        ("mpta", 0.9, 4.0, 3e9, 0.6, 3.0 / T_MPTA, 0.5, 1.0),
-        ("ska", 0.9, 6.0, 4e9, 0.3, 0.5 / T_MPTA, 0.1, 1.0),  # f_2 < 1/T_MPTA but > 1/T_SKA
-    ])
+    t = sources_table(
+        [
+            ("mpta", 0.9, 4.0, 1e9, 0.1, 0.5 / T_MPTA, 0.1, 1.0),
+            ("mpta", 0.9, 4.0, 2e9, 0.2, 2.0 / T_MPTA, 0.7, 1.0),
+            ("mpta", 0.9, 4.0, 3e9, 0.6, 3.0 / T_MPTA, 0.5, 1.0),
+            ("ska", 0.9, 6.0, 4e9, 0.3, 0.5 / T_MPTA, 0.1, 1.0),  # f_2 < 1/T_MPTA but > 1/T_SKA
+        ]
+    )
     s = property_summary(t, [0.0, 0.9], {"ska": T_SKA, "mpta": T_MPTA}).set_index(["array", "e0"])
     m = s.loc[("mpta", 0.9)]
     assert m["n_sources"] == 3 and m["mc_median"] == approx(2e9) and m["z_median"] == approx(0.2)
@@ -111,12 +113,14 @@ def test_property_summary_by_hand():
 
 def test_property_histograms_share_bins_and_normalise():
     """One bin set per quantity for every (array, e0); fractions sum to 1; a count by hand."""
-    t = sources_table([
-        ("ska", 0.0, 6.0, 10**9.05, 0.1, 1e-8, 0.1, np.radians(15)),
-        ("ska", 0.0, 6.0, 10**9.05, 0.3, 1e-8, 0.1, np.radians(25)),
-        ("ska", 0.5, 6.0, 10**9.55, 0.2, 2e-8, 0.1, np.radians(95)),
-        ("mpta", 0.0, 4.0, 10**9.95, 0.05, 4e-9, 0.1, np.radians(170)),
-    ])
+    t = sources_table(
+        [
+            ("ska", 0.0, 6.0, 10**9.05, 0.1, 1e-8, 0.1, np.radians(15)),
+            ("ska", 0.0, 6.0, 10**9.05, 0.3, 1e-8, 0.1, np.radians(25)),
+            ("ska", 0.5, 6.0, 10**9.55, 0.2, 2e-8, 0.1, np.radians(95)),
+            ("mpta", 0.0, 4.0, 10**9.95, 0.05, 4e-9, 0.1, np.radians(170)),
+        ]
+    )
     h = property_histograms(t, [0.0, 0.5])
     for _, g in h.groupby("quantity"):
         assert g.groupby(["array", "e0"])["lo"].apply(tuple).nunique() == 1
@@ -199,9 +203,23 @@ def steps(ax):
 @pytest.fixture(scope="module")
 def sources():
     rng = np.random.default_rng(5)
-    return sources_table([(a, e0, 5 + rng.exponential(5), 10 ** rng.uniform(8.5, 10), rng.uniform(0, 1),
-                           10 ** rng.uniform(-9, -7.5), rng.uniform(0, 0.9), rng.uniform(0, np.pi))
-                          for a in ("ska", "mpta") for e0 in (0.0, 0.5, 0.9) for _ in range(40)])
+    return sources_table(
+        [
+            (
+                a,
+                e0,
+                5 + rng.exponential(5),
+                10 ** rng.uniform(8.5, 10),
+                rng.uniform(0, 1),
+                10 ** rng.uniform(-9, -7.5),
+                rng.uniform(0, 0.9),
+                rng.uniform(0, np.pi),
+            )
+            for a in ("ska", "mpta")
+            for e0 in (0.0, 0.5, 0.9)
+            for _ in range(40)
+        ]
+    )
 
 
 def test_fig05_cdf_and_ratio_are_those_of_its_csv(sources, tmp_path):
@@ -234,7 +252,7 @@ def test_fig06_histograms_and_totals_are_those_of_the_tables(sources, tmp_path):
         for ax, quantity in zip(row, quantities):
             groups = hist[(hist["array"] == array) & (hist["quantity"] == quantity)].groupby("e0")
             assert len(steps(ax)) == len(groups) == 3
-            for (values, edges, _), (e0, g) in zip(steps(ax), groups):
+            for (values, edges, _), (_e0, g) in zip(steps(ax), groups):
                 np.testing.assert_allclose(values, g["fraction"].fillna(0), rtol=RTOL, atol=0)
                 np.testing.assert_allclose(edges, np.r_[g["lo"], g["hi"].iloc[-1]], rtol=RTOL)
         labels = row[2].get_legend_handles_labels()[1]
@@ -243,8 +261,11 @@ def test_fig06_histograms_and_totals_are_those_of_the_tables(sources, tmp_path):
 
 
 def test_fig07_harmonic_points_are_those_of_its_csv(tmp_path):
-    harmonics = harmonic_strain([{"mc": 1e9, "fk": 1e-8, "z": 0.1, "inc": 1.0},
-                                 {"mc": 3e9, "fk": 4e-9, "z": 0.3, "inc": 0.4}], [0.0, 0.5, 0.8], T_SKA)
+    harmonics = harmonic_strain(
+        [{"mc": 1e9, "fk": 1e-8, "z": 0.1, "inc": 1.0}, {"mc": 3e9, "fk": 4e-9, "z": 0.3, "inc": 0.4}],
+        [0.0, 0.5, 0.8],
+        T_SKA,
+    )
     csv = via_csv(harmonics, tmp_path / "fig.csv")
     bg = {"freqs": np.arange(1, 391) / T_SKA, "e0": np.array([0.0]), "hc_mean": np.full((1, 390), 1e-15)}
     curve = {"freqs": np.geomspace(1e-10, 4e-7, 40), "hc": np.geomspace(1e-16, 1e-13, 40), "label": "curve"}
@@ -299,8 +320,13 @@ def test_fig09_fig10_pdf_and_cdf_are_those_of_its_csv(sources, tmp_path, quantit
 
 def test_fig03_median_lines_are_those_of_its_csv(tmp_path, monkeypatch):
     """plot_threshold_study saves and closes its figure: the figure is kept open to read it."""
-    summary = pd.DataFrame([{"e0": e0, "h_threshold": h, "median": m * (1 + e0), "p16": m * 0.7, "p84": m * 1.4,
-                             "n_catalogues": 5} for e0 in (0.0, 0.5) for h, m in ((1e-17, 40.0), (6e-17, 31.0), (1e-16, 22.0))])
+    summary = pd.DataFrame(
+        [
+            {"e0": e0, "h_threshold": h, "median": m * (1 + e0), "p16": m * 0.7, "p84": m * 1.4, "n_catalogues": 5}
+            for e0 in (0.0, 0.5)
+            for h, m in ((1e-17, 40.0), (6e-17, 31.0), (1e-16, 22.0))
+        ]
+    )
     csv = via_csv(summary, tmp_path / "fig.csv")
     plt = resolve_figures.pyplot()
     monkeypatch.setattr(plt, "close", lambda fig: None)
@@ -317,18 +343,39 @@ def test_fig03_median_lines_are_those_of_its_csv(tmp_path, monkeypatch):
 def test_fig04_nres_and_eccentricity_steps_are_those_of_its_csvs(tmp_path):
     """Top: median and mean N_res of every (preset, population set) of nres_presets.csv; bottom: each
     e0's eccentricity distribution of e0_decomposition.csv over its peak."""
-    table = pd.DataFrame([{"conventions": c, "populations": p, "array": a, "e0": e0, "n_populations": 10,
-                           "median": base * (1 + e0), "p16": base * (1 + e0) * 0.6, "p84": base * (1 + e0) * 1.6,
-                           "mean": base * (1 + e0) * 1.1}
-                          for c, p in (("paper", "all"), ("corrected", "subsample"))
-                          for a, base in (("mpta", 4.0), ("ska", 30.0)) for e0 in (0.0, 0.5, 0.9)])
+    table = pd.DataFrame(
+        [
+            {
+                "conventions": c,
+                "populations": p,
+                "array": a,
+                "e0": e0,
+                "n_populations": 10,
+                "median": base * (1 + e0),
+                "p16": base * (1 + e0) * 0.6,
+                "p84": base * (1 + e0) * 1.6,
+                "mean": base * (1 + e0) * 1.1,
+            }
+            for c, p in (("paper", "all"), ("corrected", "subsample"))
+            for a, base in (("mpta", 4.0), ("ska", 30.0))
+            for e0 in (0.0, 0.5, 0.9)
+        ]
+    )
     rows = []
     for group in ("candidates", "ska", "mpta"):
         for e0 in (0.0, 0.9):
             for k, lo in enumerate(np.arange(0, 1, 0.1)):
-                rows.append({"binning": "e", "conventions": "" if group == "candidates" else "paper",
-                             "populations": "all", "array": group, "e0": e0, "bin": f"e {lo:.1f}..{lo + 0.1:.1f}",
-                             "mean_per_population": (k + 1) * (2 + e0) if group != "mpta" else 10.0 - k})
+                rows.append(
+                    {
+                        "binning": "e",
+                        "conventions": "" if group == "candidates" else "paper",
+                        "populations": "all",
+                        "array": group,
+                        "e0": e0,
+                        "bin": f"e {lo:.1f}..{lo + 0.1:.1f}",
+                        "mean_per_population": (k + 1) * (2 + e0) if group != "mpta" else 10.0 - k,
+                    }
+                )
     decomposition = pd.DataFrame(rows)
     csv, dec = via_csv(table, tmp_path / "fig.csv"), via_csv(decomposition, tmp_path / "decomposition.csv")
     fig = resolve_figures.plot_nres_vs_e0(table, NRES, decomposition, "paper")
@@ -357,5 +404,9 @@ def test_fig01_mpta_points_are_the_shipped_positions():
     m = mpta()
     fig = fig1_sky(m.psr_ra, m.psr_dec, np.array([0.1, 2.0]), np.array([0.3, -0.4]))
     lon = -np.radians((table["raj_deg"].to_numpy() + 180) % 360 - 180)
-    np.testing.assert_allclose(fig.axes[0].collections[0].get_offsets(),
-                               np.c_[lon, np.radians(table["decj_deg"].to_numpy())], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(
+        fig.axes[0].collections[0].get_offsets(),
+        np.c_[lon, np.radians(table["decj_deg"].to_numpy())],
+        rtol=0,
+        atol=1e-12,
+    )

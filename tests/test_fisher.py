@@ -17,8 +17,21 @@ from eccpta.signal.waveform import residuals
 from eccpta.snr import snr
 
 SPAN, CAD = 10 * YR, 14 * DAY
-KEYS = {"d_zeta_rel", "d_fk_rel", "d_e", "d_inc", "d_psi", "d_l0", "d_gamma", "sky_area_deg2", "snr", "cond", "flags",
-        "d_zeta_rel_inc_known", "d_l0_gamma_known"}
+KEYS = {
+    "d_zeta_rel",
+    "d_fk_rel",
+    "d_e",
+    "d_inc",
+    "d_psi",
+    "d_l0",
+    "d_gamma",
+    "sky_area_deg2",
+    "snr",
+    "cond",
+    "flags",
+    "d_zeta_rel_inc_known",
+    "d_l0_gamma_known",
+}
 
 
 @pytest.fixture
@@ -37,8 +50,9 @@ def loud():
 def test_zeta_element_is_snr_squared(loud, pta, conventions):
     """Gamma_zz zeta^2 = SNR^2 (I29), with a background and in both presets."""
     low = dict(loud, fk=0.7 / SPAN, e=0.6)  # harmonics below 1/T count in the paper preset
-    bg = Background.from_binaries(np.full(50, 1e-11), np.geomspace(2e-9, 5e-8, 50), np.full(50, 0.3),
-                                  np.full(50, 1.0), SPAN, CAD)
+    bg = Background.from_binaries(
+        np.full(50, 1e-11), np.geomspace(2e-9, 5e-8, 50), np.full(50, 0.3), np.full(50, 1.0), SPAN, CAD
+    )
     for src in (loud, low):
         gamma, names = fisher_matrix(src, pta, bg, **conventions)
         assert names == PARAMETERS
@@ -61,7 +75,9 @@ def test_derivative_steps():
     assert derivative_step("zeta", 3e-10) == approx(3e-15, rel=1e-12)
     assert derivative_step("fk", -4e-8) == approx(4e-13, rel=1e-12)
     assert derivative_step("e", 0.4) == approx(4e-6, rel=1e-12) and derivative_step("e", 0.0) == approx(1e-7, rel=1e-12)
-    assert derivative_step("psi", 0.3) == 1e-5 and derivative_step("theta", -2.5, rel_step=1e-3) == approx(2.5e-3, rel=1e-12)
+    assert derivative_step("psi", 0.3) == 1e-5 and derivative_step("theta", -2.5, rel_step=1e-3) == approx(
+        2.5e-3, rel=1e-12
+    )
 
 
 def test_diagonal_is_stable_against_the_step(loud, pta):
@@ -97,7 +113,11 @@ def brute_force_fisher(src, pta, sky="colatitude", dt_factor=8):
     base["theta"] = {"colatitude": theta, "latitude": src["dec"], "cos": np.cos(theta)}[sky]
     derivs = []
     for name in PARAMETERS:
-        h = 1e-6 * max(abs(base[name]), 1e-2 if name == "e" else 1.0) if name not in ("zeta", "fk") else 1e-6 * base[name]
+        h = (
+            1e-6 * max(abs(base[name]), 1e-2 if name == "e" else 1.0)
+            if name not in ("zeta", "fk")
+            else 1e-6 * base[name]
+        )
         hi, lo = dict(base), dict(base)
         hi[name] += h
         lo[name] -= h if base[name] - h >= 0 or name != "e" else 0.0  # forward difference at e = 0
@@ -186,8 +206,15 @@ def test_red_noise_variance_preserving_and_aliased_harmonics_match_the_brute_for
     cad = 200 * DAY  # N = 8 bins: harmonics n >= 4 of f_k T = 2.5 lie above them
     n_psr = 6
     red = np.where(np.arange(n_psr) % 2 == 0, -14.0, np.nan)
-    pta = PTA(rng.uniform(0, 2 * np.pi, n_psr), np.arcsin(rng.uniform(-1, 1, n_psr)), SPAN, cad, 1e-7,
-              red_log10_A=red, red_gamma=np.where(np.isfinite(red), 4.0, np.nan))
+    pta = PTA(
+        rng.uniform(0, 2 * np.pi, n_psr),
+        np.arcsin(rng.uniform(-1, 1, n_psr)),
+        SPAN,
+        cad,
+        1e-7,
+        red_log10_A=red,
+        red_gamma=np.where(np.isfinite(red), 4.0, np.nan),
+    )
     src = dict(zeta=2e-10, fk=2.5 / SPAN, e=0.3, inc=1.0, psi=0.7, l0=1.9, gamma=2.4, ra=2.2, dec=0.4)
     bg = Background.from_binaries([3e-11, 5e-11], [1.3 / SPAN, 3.1 / SPAN], [0.5, 0.2], [0.9, 2.0], SPAN, cad)
     n = np.arange(1, n_max(src["e"]) + 1)
@@ -240,9 +267,11 @@ def test_covariance_finds_the_degeneracies_from_the_matrix():
 def test_circular_face_on_flags_name_what_was_fixed(loud, pta):
     res = fisher_errors(dict(loud, e=0.0, inc=0.0), pta)
     assert res["flags"].split(";") == [
-        "unmeasured:inc", "e_degenerate: gamma fixed, d_l0 is the error on l0 + gamma",
+        "unmeasured:inc",
+        "e_degenerate: gamma fixed, d_l0 is the error on l0 + gamma",
         "face_on: gamma fixed, d_psi is the error on psi + gamma",
-        "circular_face_on: psi fixed too, d_l0 is the error on l0 + gamma + psi"]
+        "circular_face_on: psi fixed too, d_l0 is the error on l0 + gamma + psi",
+    ]
     assert np.isnan(res["d_psi"]) and np.isfinite(res["d_l0"]) and res["cond"] == np.inf
 
 
@@ -301,8 +330,10 @@ def test_circular_and_face_on_sources_are_flagged_with_finite_errors(loud, pta):
     face_on = fisher_errors(dict(loud, inc=0.0), pta)
     assert "face_on" in face_on["flags"] and "unmeasured:inc" in face_on["flags"]
     assert np.isnan(face_on["d_gamma"]) and np.isnan(face_on["d_inc"])
-    for res, measurable in ((circular, ("d_zeta_rel", "d_fk_rel", "d_e", "d_inc", "d_psi", "d_l0")),
-                            (face_on, ("d_zeta_rel", "d_fk_rel", "d_e", "d_psi", "d_l0"))):
+    for res, measurable in (
+        (circular, ("d_zeta_rel", "d_fk_rel", "d_e", "d_inc", "d_psi", "d_l0")),
+        (face_on, ("d_zeta_rel", "d_fk_rel", "d_e", "d_psi", "d_l0")),
+    ):
         assert all(np.isfinite(res[k]) and res[k] > 0 for k in measurable)
         assert np.isfinite(res["sky_area_deg2"]) and res["sky_area_deg2"] > 0
     # e -> 0: the reparametrised error on l0 + gamma equals the normalised pseudo-inverse's (I34)

@@ -57,7 +57,10 @@ def test_medians_and_figure(chunk, pool):
     table = fisher_chunk(chunk, StudySettings.parse({"populations": dict(SMALL)}, conventions="paper"), pool=pool)
     med = error_medians(table, "ska")
     assert list(med["snr_bin"].unique()) == ["SNR 5-10", "SNR 10-15", "SNR > 15"]
-    assert med["n_sources"].sum() == (table["array"] == "ska").sum() - (table.loc[table["array"] == "ska", "snr"] < 5).sum()
+    assert (
+        med["n_sources"].sum()
+        == (table["array"] == "ska").sum() - (table.loc[table["array"] == "ska", "snr"] < 5).sum()
+    )
     row = med[med["n_sources"] > 0].iloc[0]
     sel = table[(table["array"] == "ska") & (table["e"] >= row["e_lo"]) & (table["e"] < row["e_hi"])]
     lo, hi = {"SNR 5-10": (5, 10), "SNR 10-15": (10, 15), "SNR > 15": (15, np.inf)}[row["snr_bin"]]

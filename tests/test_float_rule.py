@@ -23,10 +23,11 @@ def test_no_test_uses_a_default_absolute_floor():
     offenders = []
     for path in sorted(TESTS.glob("*.py")):
         text = path.read_text()
-        offenders += [f"{path.name}: pytest.approx" for _ in re.finditer(r"pytest\.approx\(", text)
-                      if path.name != "helpers.py"]
+        offenders += [
+            f"{path.name}: pytest.approx" for _ in re.finditer(r"pytest\.approx\(", text) if path.name != "helpers.py"
+        ]
         for call in re.finditer(r"np\.(?:isclose|allclose)\(", text):
-            args = text[call.end():text.find("\n", call.end())]
+            args = text[call.end() : text.find("\n", call.end())]
             if "atol=" not in args:
                 offenders.append(f"{path.name}: {call.group(0)}{args[:40]}")
     assert offenders == []

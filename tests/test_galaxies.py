@@ -10,7 +10,6 @@ from scipy.integrate import quad
 
 from eccpta.population import galaxies as gal
 
-
 LN10 = np.log(10.0)
 
 
@@ -47,15 +46,14 @@ def test_tomczak_reproduces_table2_at_tabulated_points(lib, lit, kind, gtype):
         assert got == approx(expect, rel=1e-12)
         # half a dex above M*
         x = 0.5
-        expect = LN10 * np.exp(-(10.0**x)) * 10.0**x * (10.0 ** (lp1 + a1 * x)
-                                                        + 10.0 ** (lp2 + a2 * x))
+        expect = LN10 * np.exp(-(10.0**x)) * 10.0**x * (10.0 ** (lp1 + a1 * x) + 10.0 ** (lp2 + a2 * x))
         assert lib["tomczak2014"].phi(lms + x, zc, gtype) == approx(expect, rel=1e-12)
 
 
 def test_muzzin_reproduces_table_values(lib, lit):
     m = lit["gsmf"]["muzzin2013"]
     for rows, gtype in ((m["starforming"], "late"), (m["quiescent"], "early")):
-        for zlo, zhi, lms, p1, a1, p2, a2 in rows:
+        for zlo, zhi, lms, p1, _a1, p2, _a2 in rows:
             expect = LN10 * np.exp(-1.0) * (p1 + p2)
             got = lib["muzzin2013"].phi(lms, 0.5 * (zlo + zhi), gtype)
             assert got == approx(expect, rel=1e-12)
@@ -65,7 +63,7 @@ def test_muzzin_reproduces_table_values(lib, lit):
 
 
 def test_ilbert_slot_reproduces_ilbert2013_rows(lib, lit):
-    for zc, lms, p1, a1, p2, a2 in lit["gsmf"]["ilbert2010"]["closest_available"]["rows"]:
+    for zc, lms, p1, _a1, p2, _a2 in lit["gsmf"]["ilbert2010"]["closest_available"]["rows"]:
         got = lib["ilbert2010"].phi(lms, zc, "total")
         assert got == approx(LN10 * np.exp(-1.0) * (p1 + p2), rel=1e-12)
 
@@ -80,8 +78,7 @@ def test_chen2019_and_leja2020_substitutes(lib, lit):
     for z in (0.0, 0.7):
         ev = [np.polyval(lj[k][::-1], z) for k in ("log10_phi1", "log10_phi2", "log10_mstar")]
         got = lib["drory2009"].phi(ev[2], z, "total")
-        assert got == approx(LN10 * np.exp(-1.0) * (10.0 ** ev[0] + 10.0 ** ev[1]),
-                                    rel=1e-12)
+        assert got == approx(LN10 * np.exp(-1.0) * (10.0 ** ev[0] + 10.0 ** ev[1]), rel=1e-12)
 
 
 def test_bell2003_local_match_below_first_bin(lib, lit):
@@ -110,8 +107,7 @@ def test_variants_bracket_best_and_types_add_up(lib):
         np.testing.assert_allclose(g.phi(x, z, "early") + g.phi(x, z, "late"), tot, rtol=1e-12)
     # with no parameter errors and no systematic the variants collapse onto the best fit
     d = lib["drory2009"]
-    np.testing.assert_array_equal(d.phi(x, z, "late", "upper", sys_dex=0.0),
-                                  d.phi(x, z, "late", "best"))
+    np.testing.assert_array_equal(d.phi(x, z, "late", "upper", sys_dex=0.0), d.phi(x, z, "late", "best"))
     # the systematic alone moves the upper variant
     assert np.all(d.phi(11.5, 0.5, "late", "upper") > d.phi(11.5, 0.5, "late", "best"))
 
@@ -134,8 +130,7 @@ def test_gsmf_bad_input(lib):
 def test_pair_fraction_integrates_to_f0_1pz_gamma(key):
     pf = gal.pair_fraction_library()[key]
     for z in (0.0, 0.4, 1.25):
-        val, _ = quad(lambda q: float(pf.differential(z, q)), pf.q_min, 1.0, epsabs=0,
-                      epsrel=1e-12)
+        val, _ = quad(lambda q: float(pf.differential(z, q)), pf.q_min, 1.0, epsabs=0, epsrel=1e-12)
         assert val == approx(pf.f0 * (1 + z) ** pf.gamma, rel=1e-10)
     assert pf.differential(0.5, 0.5 * pf.q_min) == 0.0
     assert pf.differential(0.5, 1.5) == 0.0

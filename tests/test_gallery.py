@@ -25,15 +25,17 @@ def test_a_small_png_is_copied_unchanged(tmp_path):
 
 
 def _headline():
-    rows = [("n_res", "paper", "all", "mpta", 0.0, "", 4, 2, 7, np.nan),
-            ("n_res", "paper", "all", "ska", 0.0, "", 32, 24, 43, np.nan),
-            ("n_res", "timing", "subsample", "ska", 0.0, "", 18, 11, 25, np.nan),
-            ("median_z", "paper", "all", "ska", 0.0, "", 0.5, np.nan, np.nan, 120),
-            ("median_z", "paper", "all", "ska", 0.5, "", 0.4, np.nan, np.nan, 100),
-            ("white_excess", "timing", "subsample", "ska_white", np.nan, "median over e0", 0.31, np.nan, np.nan,
-             np.nan)]
-    return pd.DataFrame(rows, columns=["quantity", "conventions", "populations", "array", "e0", "selection", "value",
-                                       "p16", "p84", "n"])
+    rows = [
+        ("n_res", "paper", "all", "mpta", 0.0, "", 4, 2, 7, np.nan),
+        ("n_res", "paper", "all", "ska", 0.0, "", 32, 24, 43, np.nan),
+        ("n_res", "timing", "subsample", "ska", 0.0, "", 18, 11, 25, np.nan),
+        ("median_z", "paper", "all", "ska", 0.0, "", 0.5, np.nan, np.nan, 120),
+        ("median_z", "paper", "all", "ska", 0.5, "", 0.4, np.nan, np.nan, 100),
+        ("white_excess", "timing", "subsample", "ska_white", np.nan, "median over e0", 0.31, np.nan, np.nan, np.nan),
+    ]
+    return pd.DataFrame(
+        rows, columns=["quantity", "conventions", "populations", "array", "e0", "selection", "value", "p16", "p84", "n"]
+    )
 
 
 def test_nres_table_has_one_row_per_preset_and_e0():

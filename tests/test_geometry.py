@@ -17,7 +17,9 @@ def paper_latitude_vectors(lat, phi, psi):
 
 def test_basis_is_orthonormal(rng):
     """I5: {n, u, v} orthonormal with v = u x n, over random angles."""
-    for ra, dec, psi in zip(rng.uniform(0, 2 * np.pi, 200), np.arcsin(rng.uniform(-1, 1, 200)), rng.uniform(0, np.pi, 200)):
+    for ra, dec, psi in zip(
+        rng.uniform(0, 2 * np.pi, 200), np.arcsin(rng.uniform(-1, 1, 200)), rng.uniform(0, np.pi, 200)
+    ):
         n, u, v = polarisation_basis(ra, dec, psi)
         gram = np.array([n, u, v]) @ np.array([n, u, v]).T
         np.testing.assert_allclose(gram, np.eye(3), atol=1e-12)
@@ -42,7 +44,9 @@ def test_printed_u_is_not_orthogonal():
 
 def test_colatitude_vectors_equal_corrected_paper_vectors(rng):
     """I6: our colatitude basis equals the paper's latitude form at theta_lat = DEC."""
-    for ra, dec, psi in zip(rng.uniform(0, 2 * np.pi, 50), np.arcsin(rng.uniform(-1, 1, 50)), rng.uniform(0, np.pi, 50)):
+    for ra, dec, psi in zip(
+        rng.uniform(0, 2 * np.pi, 50), np.arcsin(rng.uniform(-1, 1, 50)), rng.uniform(0, np.pi, 50)
+    ):
         ours = polarisation_basis(ra, dec, psi)
         for a, b in zip(ours, paper_latitude_vectors(dec, ra, psi)):
             np.testing.assert_allclose(a, b, atol=1e-12)

@@ -8,7 +8,6 @@ from eccpta.population import galaxies as gal
 from eccpta.population import mbh_relations as mr
 
 
-
 @pytest.fixture(scope="module")
 def lib():
     return mr.mbh_relation_library()
@@ -19,8 +18,7 @@ def test_library_values_from_table(lib):
     assert list(lib) == ["kormendy_ho_2013", "mcconnell_ma_2013", "graham_scott_2013"]
     for key in ("kormendy_ho_2013", "mcconnell_ma_2013"):
         r = lib[key]
-        assert (r.alpha, r.beta, r.scatter_dex) == (lit[key]["alpha"], lit[key]["beta"],
-                                                    lit[key]["scatter_dex"])
+        assert (r.alpha, r.beta, r.scatter_dex) == (lit[key]["alpha"], lit[key]["beta"], lit[key]["scatter_dex"])
     assert lib["graham_scott_2013"].status == "substitute"
     assert lib["graham_scott_2013"].substitutes
 
@@ -75,8 +73,7 @@ def test_mbh_mass_kernel_zero_scatter_early_type(lib):
     lm = np.array([10.3, 10.9, 11.2, 11.8])
     k = mr.mbh_mass_kernel(r, y, lm, "early")
     fb = np.where(lm > 11.0, 1.0, 0.5)
-    np.testing.assert_allclose((k * y).sum(-1) * dy, r.alpha + r.beta * (lm + np.log10(fb) - 11),
-                               rtol=0, atol=1e-12)
+    np.testing.assert_allclose((k * y).sum(-1) * dy, r.alpha + r.beta * (lm + np.log10(fb) - 11), rtol=0, atol=1e-12)
     # late type: the mean over the uniform bulge fraction
     kl = mr.mbh_mass_kernel(r, y, lm, "late", 8)
     fbn, w = gal.bulge_fraction_nodes(lm, "late", 8)

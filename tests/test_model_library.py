@@ -11,14 +11,12 @@ from helpers import approx
 from scipy.special import roots_legendre
 
 from eccpta import settings
-from eccpta.schema import schema_defaults
 from eccpta.population import merger_rate as pop
 from eccpta.population import model_library as ml
-
+from eccpta.schema import schema_defaults
 
 ROOT = Path(__file__).resolve().parents[1]
-QUICK = {"n_z": 26, "n_log10_mstar": 40, "n_q_star": 12, "d_log10_mbh": 0.05,
-         "n_bulge_fraction_nodes": 4}
+QUICK = {"n_z": 26, "n_log10_mstar": 40, "n_q_star": 12, "d_log10_mbh": 0.05, "n_bulge_fraction_nodes": 4}
 
 
 def test_toy_merger_rate_matches_closed_form():
@@ -43,8 +41,7 @@ def test_toy_merger_rate_matches_closed_form():
     m1, m2 = 10 ** y[ia] * msun, 10 ** y[ib] * msun
     mc = (m1 * m2) ** 0.6 / (m1 + m2) ** 0.2
     zint = ((1 + Z) ** (p + 2 / 3) - 1) / (p + 2 / 3)
-    hc2 = 4 * G ** (5 / 3) / (3 * np.pi ** (1 / 3) * c**2) * f ** (-4 / 3) * (
-        N0 / mpc**3) * mc ** (5 / 3) * zint
+    hc2 = 4 * G ** (5 / 3) / (3 * np.pi ** (1 / 3) * c**2) * f ** (-4 / 3) * (N0 / mpc**3) * mc ** (5 / 3) * zint
     assert got == approx(np.sqrt(hc2), rel=1e-10)
 
 
@@ -67,13 +64,11 @@ def test_a_yr_scaling_and_bad_input():
 
 
 def test_library_fast_path_equals_pair_density():
-    m = pop.PopulationModel("muzzin2013", "upper", "deravel2009", "kitzbichler_white_2008",
-                            "graham_scott_2013")
+    m = pop.PopulationModel("muzzin2013", "upper", "deravel2009", "kitzbichler_white_2008", "graham_scott_2013")
     cfg = settings.population_models_settings(QUICK)
     a_fast = ml.candidate_a_yr([m], cfg)[0]
     d = pop.MergerRateDensity(m, cfg)
-    a_grid = ml.gwb_amplitude_from_pair_density(d.grids.z, d.grids.dz, d.grids.y,
-                                                d.pair_density(d.grids.z))
+    a_grid = ml.gwb_amplitude_from_pair_density(d.grids.z, d.grids.dz, d.grids.y, d.pair_density(d.grids.z))
     assert a_fast == approx(a_grid, rel=1e-10)
 
 
@@ -92,7 +87,8 @@ def test_merger_rate_density_integrates_to_pair_density():
     assert np.all(d(z0, 9.0, np.array([1.2, -0.1])) == 0.0)
     # the function form agrees with the class
     assert pop.merger_rate_density(m, z0, 9.0, 0.5, config=settings.population_models_settings(QUICK)) == approx(
-        float(d(z0, 9.0, 0.5)))
+        float(d(z0, 9.0, 0.5))
+    )
     with pytest.raises(ValueError, match="z"):
         d.pair_density([1.5])
 
@@ -137,8 +133,7 @@ def test_selection_picks_n_spread_over_range():
 
 
 def test_selection_when_too_few_qualify():
-    la = np.concatenate([np.linspace(-14.9, -14.6, 5), np.linspace(-16, -15.2, 20),
-                         [-14.3, -14.45]])
+    la = np.concatenate([np.linspace(-14.9, -14.6, 5), np.linspace(-16, -15.2, 20), [-14.3, -14.45]])
     sel, info = ml.select_models(la, (-15.0, -14.5), 10)
     assert info == {"n_in_range": 5, "n_selected": 10, "n_completed": 5}
     chosen_out = sorted(set(sel.tolist()) - set(range(5)))

@@ -13,9 +13,9 @@ from eccpta.arrays import msp_population as mp
 from eccpta.arrays.dm_grid import DMGrid
 
 ROOT = Path(__file__).resolve().parents[1]
-KS_TOLERANCE = yaml.safe_load((ROOT / "workflow/schemas/arrays.schema.yaml").read_text())["properties"][
-    "comparison"
-]["properties"]["ks_tolerance"]["default"]
+KS_TOLERANCE = yaml.safe_load((ROOT / "workflow/schemas/arrays.schema.yaml").read_text())["properties"]["comparison"][
+    "properties"
+]["ks_tolerance"]["default"]
 
 
 @pytest.fixture(scope="module")
@@ -62,9 +62,7 @@ def test_galactic_geometry():
 def test_scattering_and_radiometer():
     # Bhat et al. 2004 at 1 GHz, DM = 100: log10 tau = -6.46 + 0.308 + 4.28
     assert mp.scattering_time_ms(100.0, 1000.0) == approx(10 ** (-6.46 + 0.154 * 2 + 1.07 * 4))
-    assert mp.scattering_time_ms(100.0, 2000.0) == approx(
-        mp.scattering_time_ms(100.0, 1000.0) * 2**-3.86
-    )
+    assert mp.scattering_time_ms(100.0, 2000.0) == approx(mp.scattering_time_ms(100.0, 1000.0) * 2**-3.86)
     n = 40_000
     pop = {
         "period_ms": np.full(n, 5.0),

@@ -41,6 +41,7 @@ from eccpta.signal.harmonics import F_e, g_ne, n_max
 
 ROOT = Path(__file__).resolve().parents[1]
 
+
 @pytest.fixture(scope="module")
 def study():
     return small_study()
@@ -59,9 +60,16 @@ def test_defaults_match_schema_and_config():
     assert config["seed"] == SEED
 
 
-@pytest.mark.parametrize("bad, key", [({"fk_min": 1e-5}, "fk_min"), ({"n_draws": 0}, "n_draws"),
-                                      ({"e0_values": [1.0]}, "e0_values"), ({"bogus": 1}, "bogus"),
-                                      ({"log10_m_max": 7.0}, "log10_m_min")])
+@pytest.mark.parametrize(
+    "bad, key",
+    [
+        ({"fk_min": 1e-5}, "fk_min"),
+        ({"n_draws": 0}, "n_draws"),
+        ({"e0_values": [1.0]}, "e0_values"),
+        ({"bogus": 1}, "bogus"),
+        ({"log10_m_max": 7.0}, "log10_m_min"),
+    ],
+)
 def test_bad_config_is_rejected(bad, key):
     with pytest.raises(ValueError, match=key):
         populations_settings(bad)
@@ -95,8 +103,7 @@ def test_cell_counts_follow_comoving_merger_equation(study, tracks05):
     vol = np.trapezoid(_volume_factor(study, zs), zs)
     fr = np.exp(g.lnf[jf]) * (1 + g.z[iz])
     res = np.exp(np.interp(np.log(fr), tracks05.ln_f, np.log(tracks05.residence[:, im, iq])))
-    expect = (dens[iz, im, iq] * vol * res * np.diff(g.lm_edges)[im] * np.diff(g.q_edges)[iq]
-              * np.diff(g.lnf_edges)[jf])
+    expect = dens[iz, im, iq] * vol * res * np.diff(g.lm_edges)[im] * np.diff(g.q_edges)[iq] * np.diff(g.lnf_edges)[jf]
     assert dist.counts[iz, im, iq, jf] == approx(expect, rel=1e-3)  # 16-node trapezoid in z
 
 
@@ -136,8 +143,9 @@ def test_fast_background_matches_exact():
         assert np.all((bg.hc2 > 0) <= (exact.hc2 > 0))
     # a circular population is exact (only n = 2)
     circ = binned_backgrounds(zeta, fk, np.zeros(m), inc, spans[:1], cad, g_table=table)[0]
-    np.testing.assert_allclose(circ.hc2, Background.from_binaries(zeta, fk, np.zeros(m), inc, spans[0], cad).hc2,
-                               rtol=1e-12)
+    np.testing.assert_allclose(
+        circ.hc2, Background.from_binaries(zeta, fk, np.zeros(m), inc, spans[0], cad).hc2, rtol=1e-12
+    )
 
 
 def test_harmonics_conserve_emitted_power():
@@ -160,8 +168,7 @@ def test_harmonics_conserve_emitted_power():
     z = np.full(50, zeta)
     i = np.arccos(rng.uniform(-1, 1, 50))
     bg = binned_backgrounds(z, fk, e, i, [span], 14 * DAY, g_table=GTable(e_max=0.9, du=0.005))[0]
-    total = sum(np.sum(hc2_harmonic(z[k], fk[k], e[k], i[k], np.arange(1, n_max(e[k]) + 1), span))
-                for k in range(50))
+    total = sum(np.sum(hc2_harmonic(z[k], fk[k], e[k], i[k], np.arange(1, n_max(e[k]) + 1), span)) for k in range(50))
     assert bg.hc2.sum() == approx(total, rel=1e-4)
 
 
@@ -280,8 +287,7 @@ def test_draw_population_api(tmp_path, study, tracks05, monkeypatch):
     st = StudySettings.parse({"populations": dict(SMALL, models_csv=str(csv))}).draws
     a = draw_population(0, 0.5, 1.0, 1, study=st)
     b = draw_population(0, 0.5, 1.0, 1, study=st)
-    ref = Distribution(synthetic_density(st, 1e-5), tracks05, st).sample(
-        population_seed(st, 0, 0.5, 1.0, 1))
+    ref = Distribution(synthetic_density(st, 1e-5), tracks05, st).sample(population_seed(st, 0, 0.5, 1.0, 1))
     assert a.equals(b) and a.equals(ref) and len(a) > 100
     with pytest.raises(ValueError, match="model"):
         draw_population(1, 0.5, 1.0, 1, study=st)
@@ -346,8 +352,18 @@ def tiered(study, tracks05):
 @pytest.fixture(scope="module")
 def tiered_fine():
     """As ``tiered`` with the paper's cell widths (z, log10 M, q, ln f) on a reduced domain."""
-    st = StudySettings.parse({"populations": {"log10_m_min": 9.0, "log10_m_max": 9.5, "fk_min": 3e-10,
-                                              "fk_max": 2e-8, "e0_values": [0.5], "C_values": [1.0]}}).draws
+    st = StudySettings.parse(
+        {
+            "populations": {
+                "log10_m_min": 9.0,
+                "log10_m_max": 9.5,
+                "fk_min": 3e-10,
+                "fk_max": 2e-8,
+                "e0_values": [0.5],
+                "C_values": [1.0],
+            }
+        }
+    ).draws
     tracks = model_tracks(1.0, 0.5, st)
     return split_in_half(synthetic_density(st, 2e-6), tracks, st)
 

@@ -36,7 +36,8 @@ def test_every_cluster_rule_has_memory_and_runtime():
     requests = profile["set-resources"]
     assert set(requests) == rules - local, (
         f"rules without a request in {PROFILE.name} (add one or make them local): {rules - local - set(requests)}; "
-        f"requests for no cluster rule: {set(requests) - (rules - local)}")
+        f"requests for no cluster rule: {set(requests) - (rules - local)}"
+    )
     for rule, resources in requests.items():
         assert set(resources) == {"mem_mb", "runtime"}, rule
         for resource in resources:

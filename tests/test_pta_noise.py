@@ -51,8 +51,12 @@ def test_dm_noise_adds_its_power_law():
     """DM noise at the reference frequency is the same power law, added to white and red noise
     (docs/equations.md §7): S = S_w + A_red^2/(12 pi^2) (f/f_yr)^-g_red yr^3 + the same for DM."""
     f = np.geomspace(1e-9, 1e-7, 5)
-    pta = _pta(red_log10_A=[-14.0, np.nan, np.nan], red_gamma=[4.0, np.nan, np.nan],
-               dm_log10_A=[-13.5, -13.0, np.nan], dm_gamma=[2.0, 3.0, np.nan])
+    pta = _pta(
+        red_log10_A=[-14.0, np.nan, np.nan],
+        red_gamma=[4.0, np.nan, np.nan],
+        dm_log10_A=[-13.5, -13.0, np.nan],
+        dm_gamma=[2.0, 3.0, np.nan],
+    )
 
     def law(log10_a, gamma):
         return 10 ** (2 * log10_a) / (12 * np.pi**2) * (f * YR) ** -gamma * YR**3

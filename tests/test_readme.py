@@ -10,7 +10,7 @@ README = (ROOT / "README.md").read_text()
 def test_the_python_example_runs(capsys):
     (code,) = re.findall(r"```python\n(.*?)```", README, re.S)
     namespace = {}
-    exec(compile(code, "README.md", "exec"), namespace)  # noqa: S102 (the README's own example)
+    exec(compile(code, "README.md", "exec"), namespace)
     printed = [float(x) for x in capsys.readouterr().out.split()]
     assert len(printed) == 2 and all(x > 0 for x in printed)
     assert printed[1] <= printed[0] * (1 + 1e-6)  # a fitted timing model never adds SNR here

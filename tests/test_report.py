@@ -16,25 +16,45 @@ def _presets():
         for e0 in (0.0, 0.9):
             for array, med in (("mpta", 4), ("ska", 30 if e0 == 0 else 40), ("ska_white", 39 if e0 == 0 else 52)):
                 m = med * scale
-                rows.append({"conventions": preset, "populations": pops, "array": array, "e0": e0,
-                             "n_populations": 10, "median": m, "p16": m * 0.6, "p84": m * 1.4, "mean": m})
+                rows.append(
+                    {
+                        "conventions": preset,
+                        "populations": pops,
+                        "array": array,
+                        "e0": e0,
+                        "n_populations": 10,
+                        "median": m,
+                        "p16": m * 0.6,
+                        "p84": m * 1.4,
+                        "mean": m,
+                    }
+                )
     return pd.DataFrame(rows)
 
 
 def _sources(n=200, seed=1):
     rng = np.random.default_rng(seed)
-    return pd.DataFrame({
-        "array": np.repeat(["ska", "mpta"], n // 2), "e0": np.tile([0.0, 0.9], n // 2), "draw": np.arange(n) % 2,
-        "mc": 10 ** rng.uniform(8.5, 10, n), "z": rng.uniform(0, 1, n), "f2": np.tile([0.05, 0.2], n // 2),
-        "e": np.linspace(0, 0.99, n), "snr": np.tile([6.0, 20.0, 7.0, 8.0], n // 4),
-    })
+    return pd.DataFrame(
+        {
+            "array": np.repeat(["ska", "mpta"], n // 2),
+            "e0": np.tile([0.0, 0.9], n // 2),
+            "draw": np.arange(n) % 2,
+            "mc": 10 ** rng.uniform(8.5, 10, n),
+            "z": rng.uniform(0, 1, n),
+            "f2": np.tile([0.05, 0.2], n // 2),
+            "e": np.linspace(0, 0.99, n),
+            "snr": np.tile([6.0, 20.0, 7.0, 8.0], n // 4),
+        }
+    )
 
 
 def test_nres_rows_and_white_excess():
     rows = pd.DataFrame(nres_rows(_presets()))
     n = rows[(rows["quantity"] == "n_res") & (rows["conventions"] == "paper") & (rows["populations"] == "all")]
     assert len(n) == 6 and n[(n["array"] == "ska") & (n["e0"] == 0.9)]["value"].item() == 40
-    white = rows[(rows["quantity"] == "white_excess") & (rows["conventions"] == "paper") & (rows["populations"] == "all")]
+    white = rows[
+        (rows["quantity"] == "white_excess") & (rows["conventions"] == "paper") & (rows["populations"] == "all")
+    ]
     assert white[white["e0"] == 0.0]["value"].item() == approx(39 / 30 - 1)
     assert white[white["e0"].isna()]["value"].item() == approx(np.median([39 / 30, 52 / 40]) - 1)
 
@@ -65,18 +85,28 @@ def test_redshift_peak_is_the_fullest_bin():
 
 def _fisher(n=400, seed=2):
     rng = np.random.default_rng(seed)
-    return pd.DataFrame({"array": "ska", "snr": rng.uniform(5, 30, n), "e": rng.uniform(0, 0.9, n),
-                         "d_fk_rel": rng.uniform(1e-3, 5e-3, n), "sky_area_deg2": rng.uniform(10, 300, n),
-                         "d_zeta_rel": rng.uniform(0.1, 0.4, n), "d_l0": np.deg2rad(rng.uniform(0.5, 20, n)),
-                         "d_e": rng.uniform(0.01, 0.05, n), "flags": "",
-                         "d_zeta_rel_inc_known": rng.uniform(0.02, 0.1, n),
-                         "d_l0_gamma_known": np.deg2rad(rng.uniform(5, 15, n))})
+    return pd.DataFrame(
+        {
+            "array": "ska",
+            "snr": rng.uniform(5, 30, n),
+            "e": rng.uniform(0, 0.9, n),
+            "d_fk_rel": rng.uniform(1e-3, 5e-3, n),
+            "sky_area_deg2": rng.uniform(10, 300, n),
+            "d_zeta_rel": rng.uniform(0.1, 0.4, n),
+            "d_l0": np.deg2rad(rng.uniform(0.5, 20, n)),
+            "d_e": rng.uniform(0.01, 0.05, n),
+            "flags": "",
+            "d_zeta_rel_inc_known": rng.uniform(0.02, 0.1, n),
+            "d_l0_gamma_known": np.deg2rad(rng.uniform(5, 15, n)),
+        }
+    )
 
 
 def test_comparison_verdicts_follow_the_numbers():
     src, fisher = _sources(), _fisher()
-    headline = headline_table(_presets(), {"paper": src, "corrected": src[src["draw"] == 0]}, {"paper": fisher},
-                              T, subsample_draws=[0])
+    headline = headline_table(
+        _presets(), {"paper": src, "corrected": src[src["draw"] == 0]}, {"paper": fisher}, T, subsample_draws=[0]
+    )
     table = comparison_table(headline, {"headline_preset": "paper"}, ("paper", "corrected")).set_index("key")
     assert set(table.index) == {c.key for c in PAPER_CLAIMS}
     assert table.loc["nres_ska_0", "verdict_paper"] == "agrees"  # 30 [18, 42] against the paper's 30 [20, 41]
@@ -85,32 +115,57 @@ def test_comparison_verdicts_follow_the_numbers():
     assert table.loc["snr15", "verdict_paper"] == "differs"  # 0.75 against ~0.90
     assert table.loc["snr15", "cause"] == "not isolated by an experiment of the pipeline"
     assert table.loc["nres_ska_0", "ours_corrected"].startswith("15 [9, 21] (subsample")
-    md = comparison_markdown(table.reset_index(), headline_preset="paper", sources=["tables/headline.csv"],
-                             summary=comparison_summary(headline, ("paper", "corrected")))
+    md = comparison_markdown(
+        table.reset_index(),
+        headline_preset="paper",
+        sources=["tables/headline.csv"],
+        summary=comparison_summary(headline, ("paper", "corrected")),
+    )
     assert md.count("\n| ") == len(PAPER_CLAIMS) + 1 and "`tables/headline.csv`" in md
     assert "| published | ours: paper preset | ours: corrected preset |" in md
     assert "- **published** (Truant et al.): MPTA 4 [2, 7] → 4 [2, 7]" in md
-    assert "- **ours, corrected preset** (subsample populations): MPTA 2 [1.2, 2.8] → 2 [1.2, 2.8]; SKA 15 [9, 21]" in md
+    assert (
+        "- **ours, corrected preset** (subsample populations): MPTA 2 [1.2, 2.8] → 2 [1.2, 2.8]; SKA 15 [9, 21]" in md
+    )
 
 
 def test_convention_study_is_the_cause_of_the_preset_gap():
     headline = headline_table(_presets(), {"paper": _sources()}, {}, T, subsample_draws=[0])
-    conventions = pd.DataFrame({"array": "ska", "convention": ["corrected", "subtract_t0_only", "harmonics_below_band_only",
-                                                               "paper", "timing_quadratic", "timing"],
-                                "n_populations": 200, "mean_n_res": [14.0, 31.0, 14.2, 31.4, 12.5, 12.0]})
+    conventions = pd.DataFrame(
+        {
+            "array": "ska",
+            "convention": [
+                "corrected",
+                "subtract_t0_only",
+                "harmonics_below_band_only",
+                "paper",
+                "timing_quadratic",
+                "timing",
+            ],
+            "n_populations": 200,
+            "mean_n_res": [14.0, 31.0, 14.2, 31.4, 12.5, 12.0],
+        }
+    )
     table = comparison_table(headline, {"headline_preset": "paper", "conventions": conventions}).set_index("key")
     cause = table.loc["nres_ska_0", "cause"]
     assert "corrected 14 → paper 31.4; each switch alone: the s(t0) offset 31, the sub-band harmonics 14.2" in cause
-    assert ("corrected → timing 12 in steps: the exact span with the spin-down fitted (timing_quadratic) 12.5, "
-            "+ the astrometric fit 12") in cause
+    assert (
+        "corrected → timing 12 in steps: the exact span with the spin-down fitted (timing_quadratic) 12.5, "
+        "+ the astrometric fit 12"
+    ) in cause
     summary = comparison_summary(headline, ("paper",), conventions)
     assert summary[-1].startswith("Measured causes, on the same populations: SKA: convention study (")
 
 
 def test_drift_fractions_enter_the_headline_and_are_compared():
-    drift = pd.DataFrame({"sample": ["h_above_threshold", "ska_resolved", "ska_resolved"],
-                          "quantity": ["D_f", "D_f", "D_gamma"], "n_total": [1000, 50, 50],
-                          "frac_above_1": [0.0004, 0.02, 0.0]})
+    drift = pd.DataFrame(
+        {
+            "sample": ["h_above_threshold", "ska_resolved", "ska_resolved"],
+            "quantity": ["D_f", "D_f", "D_gamma"],
+            "n_total": [1000, 50, 50],
+            "frac_above_1": [0.0004, 0.02, 0.0],
+        }
+    )
     headline = headline_table(_presets(), {"paper": _sources()}, {}, T, subsample_draws=[0], drift={"paper": drift})
     rows = headline[headline["quantity"].str.startswith("frac_D")].set_index(["quantity", "array"])
     assert rows.loc[("frac_D_f_above_1", "candidates"), "populations"] == "subsample"
@@ -124,7 +179,11 @@ def test_drift_fractions_enter_the_headline_and_are_compared():
 def test_a_fraction_of_few_objects_agrees_within_its_binomial_error():
     drift = pd.DataFrame({"sample": ["ska_resolved"], "quantity": ["D_f"], "n_total": [200], "frac_above_1": [0.005]})
     headline = headline_table(_presets(), {"paper": _sources()}, {}, T, subsample_draws=[0], drift={"paper": drift})
-    verdict = comparison_table(headline, {"headline_preset": "paper"}).set_index("key").loc["D_f_ska_resolved", "verdict_paper"]
+    verdict = (
+        comparison_table(headline, {"headline_preset": "paper"})
+        .set_index("key")
+        .loc["D_f_ska_resolved", "verdict_paper"]
+    )
     assert verdict.startswith("agrees within statistics")  # 1 of 200 against 0.1%: 2 sigma = 0.0045
 
 
@@ -133,13 +192,16 @@ def test_conditional_fisher_errors_and_white_noise_f2_enter_the_causes():
     and Δζ/ζ, and the SKA's median f_2 beside the same populations' white-noise-only one."""
     src = _sources()
     white = src[src["array"] == "ska"].assign(array="ska_white", f2=0.1)
-    headline = headline_table(_presets(), {"paper": pd.concat([src, white])}, {"paper": _fisher()}, T,
-                              subsample_draws=[0])
+    headline = headline_table(
+        _presets(), {"paper": pd.concat([src, white])}, {"paper": _fisher()}, T, subsample_draws=[0]
+    )
     known = headline[headline["quantity"] == "fisher_d_l0_gamma_known_deg"].set_index("selection")["value"]
     assert 5 < known["SNR 10-15, e < 0.2"] < 15
     table = comparison_table(headline, {"headline_preset": "paper"}).set_index("key")
     assert "with γ known (fisher_d_l0_gamma_known_deg): median" in table.loc["l0_low_e", "cause"]
-    assert "within the paper's tolerance of its 10 deg: the paper's number is that error" in table.loc["l0_low_e", "cause"]
+    assert (
+        "within the paper's tolerance of its 10 deg: the paper's number is that error" in table.loc["l0_low_e", "cause"]
+    )
     assert "the difference is not isolated" in table.loc["zeta_15", "cause"]  # 0.06 with ι known, not ~0.25
     for key in ("zeta_15", "zeta_15_low_e", "zeta_15_high_e"):
         assert "with the inclination known (fisher_d_zeta_rel_inc_known)" in table.loc[key, "cause"]
@@ -152,20 +214,33 @@ def test_conditional_fisher_errors_and_white_noise_f2_enter_the_causes():
 def _decomposition(populations):
     """e0_decomposition rows: the paper preset's SKA and the candidates in two log10 f_k bins."""
     rows = []
-    for array, conventions, means in (("ska", "paper", {0.0: (3.0, 5.0), 0.9: (5.0, 4.0)}),
-                                      ("candidates", "", {0.0: (100.0, 50.0), 0.9: (110.0, 55.5)})):
+    for array, conventions, means in (
+        ("ska", "paper", {0.0: (3.0, 5.0), 0.9: (5.0, 4.0)}),
+        ("candidates", "", {0.0: (100.0, 50.0), 0.9: (110.0, 55.5)}),
+    ):
         for e0, values in means.items():
             for b, v in zip(("log10 f_k/Hz -8.5", "log10 f_k/Hz -8"), values):
-                rows.append({"binning": "fk", "conventions": conventions, "populations": populations, "array": array,
-                             "e0": e0, "bin": b, "mean_per_population": v})
+                rows.append(
+                    {
+                        "binning": "fk",
+                        "conventions": conventions,
+                        "populations": populations,
+                        "array": array,
+                        "e0": e0,
+                        "bin": b,
+                        "mean_per_population": v,
+                    }
+                )
     rows.append(dict(rows[0], binning="mc", mean_per_population=99.0))  # another binning: ignored
     return pd.DataFrame(rows)
 
 
 def test_e0_cause_states_the_change_per_frequency_bin():
     """The change from e0 = 0 to 0.9 of the mean per population, per f_k bin, resolved then candidates."""
-    expected = ("e0 trend: from e0 = 0 to 0.9 the mean number per population changes by log10 f_k bin "
-                "(e0_decomposition.csv): resolved -8.5: +2, -8: -1; candidates -8.5: +10, -8: +5.5")
+    expected = (
+        "e0 trend: from e0 = 0 to 0.9 the mean number per population changes by log10 f_k bin "
+        "(e0_decomposition.csv): resolved -8.5: +2, -8: -1; candidates -8.5: +10, -8: +5.5"
+    )
     for populations in ("all", "subsample"):
         assert _e0_cause(_decomposition(populations), "paper", "ska") == expected
     no_high_e0 = _decomposition("all")

@@ -13,10 +13,10 @@ from eccpta.resolve.iterate import (
     _own_contributions,
     _pair_levels,
     floor_snr2,
+    rank_strain,
     resolve_one_at_a_time,
     resolve_sources,
     resolve_sweep,
-    rank_strain,
     resolved_table,
 )
 from eccpta.signal.amplitude import threshold_amplitude
@@ -33,9 +33,14 @@ def array(rng, n=20):
 def population(rng, m, log_zeta=(-12.0, -9.8), fk=(1e-9, 2e-8), e_max=0.8):
     pop = pd.DataFrame(
         dict(
-            zeta=10 ** rng.uniform(*log_zeta, m), fk=10 ** rng.uniform(np.log10(fk[0]), np.log10(fk[1]), m),
-            e=rng.uniform(0, e_max, m), inc=np.arccos(rng.uniform(-1, 1, m)), psi=rng.uniform(0, np.pi, m),
-            l0=rng.uniform(0, 2 * np.pi, m), gamma=rng.uniform(0, 2 * np.pi, m), ra=rng.uniform(0, 2 * np.pi, m),
+            zeta=10 ** rng.uniform(*log_zeta, m),
+            fk=10 ** rng.uniform(np.log10(fk[0]), np.log10(fk[1]), m),
+            e=rng.uniform(0, e_max, m),
+            inc=np.arccos(rng.uniform(-1, 1, m)),
+            psi=rng.uniform(0, np.pi, m),
+            l0=rng.uniform(0, 2 * np.pi, m),
+            gamma=rng.uniform(0, 2 * np.pi, m),
+            ra=rng.uniform(0, 2 * np.pi, m),
             dec=np.arcsin(rng.uniform(-1, 1, m)),
         )
     )
@@ -73,8 +78,9 @@ def test_fast_form_equals_one_at_a_time_with_every_switch_on():
     batch = SourceBatch(pop, pta, **PAPER_ALIASED)
     assert np.any(batch.bins > bg.n_bins) and np.any(batch.bins == 0)
     res = resolve_sources(pop, bg, pta, snr_threshold=5.0, h_threshold=1e-16, nmax_factor=3.0, **PAPER_ALIASED)
-    reference = resolve_one_at_a_time(pop, bg, pta, snr_threshold=5.0, h_threshold=1e-16, nmax_factor=3.0,
-                                      **PAPER_ALIASED)
+    reference = resolve_one_at_a_time(
+        pop, bg, pta, snr_threshold=5.0, h_threshold=1e-16, nmax_factor=3.0, **PAPER_ALIASED
+    )
     assert len(reference) >= 3 and sorted(res.index.tolist()) == reference
 
 
@@ -264,7 +270,7 @@ def test_resolved_sources_round_trip(tmp_path, rng):
     back, split = read_resolved(tmp_path / "r.h5")
     assert len(back) == 2 * len(table) and list(back["array"].unique()) == ["ska"]
     np.testing.assert_allclose(back["snr"].to_numpy()[: len(table)], table["snr"])
-    for (n, s2), n0, s0, snr_value in zip(split, res.harmonics * 2, res.snr2 * 2, np.tile(res.snr, 2)):
+    for (n, s2), n0, _s0, snr_value in zip(split, res.harmonics * 2, res.snr2 * 2, np.tile(res.snr, 2)):
         np.testing.assert_array_equal(n, n0)
         assert np.sqrt(s2.sum()) == approx(snr_value)
 

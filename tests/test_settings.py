@@ -25,12 +25,24 @@ def test_presets_bundle_the_switches():
     paper = signal_settings({"signal": {"conventions": "paper"}})
     corrected = signal_settings({"signal": {"conventions": "corrected"}})
     timing = signal_settings({"signal": {"conventions": "timing"}})
-    assert paper.snr_conventions == {"subtract_t0": True, "harmonics_below_band": True,
-                                     "harmonics_above_nyquist": False, "timing_model": None}
-    assert corrected.snr_conventions == {"subtract_t0": False, "harmonics_below_band": False,
-                                          "harmonics_above_nyquist": False, "timing_model": None}
-    assert timing.snr_conventions == {"subtract_t0": False, "harmonics_below_band": True,
-                                       "harmonics_above_nyquist": False, "timing_model": "astrometric"}
+    assert paper.snr_conventions == {
+        "subtract_t0": True,
+        "harmonics_below_band": True,
+        "harmonics_above_nyquist": False,
+        "timing_model": None,
+    }
+    assert corrected.snr_conventions == {
+        "subtract_t0": False,
+        "harmonics_below_band": False,
+        "harmonics_above_nyquist": False,
+        "timing_model": None,
+    }
+    assert timing.snr_conventions == {
+        "subtract_t0": False,
+        "harmonics_below_band": True,
+        "harmonics_above_nyquist": False,
+        "timing_model": "astrometric",
+    }
     assert signal_settings().conventions == "corrected" == schema_defaults("signal")["conventions"]
     # an explicit switch overrides the preset; the argument overrides the config's preset
     mixed = signal_settings({"signal": {"conventions": "paper", "harmonics_below_band": False}})
@@ -54,14 +66,17 @@ def test_study_config_uses_the_paper_preset_and_schema_defaults_agree():
     assert hash(study) == hash(StudySettings.parse(config))
 
 
-@pytest.mark.parametrize("signal, key", [
-    ({"conventions": "literal"}, "signal.conventions"),
-    ({"subtract_t0": "yes"}, "signal.subtract_t0"),
-    ({"timing_model": "cubic"}, "signal.timing_model"),
-    ({"nmax_factor": 0}, "signal.nmax_factor"),
-    ({"background_psd": "centre"}, "signal.background_psd"),
-    ({"typo_key": 1}, "typo_key"),
-])
+@pytest.mark.parametrize(
+    "signal, key",
+    [
+        ({"conventions": "literal"}, "signal.conventions"),
+        ({"subtract_t0": "yes"}, "signal.subtract_t0"),
+        ({"timing_model": "cubic"}, "signal.timing_model"),
+        ({"nmax_factor": 0}, "signal.nmax_factor"),
+        ({"background_psd": "centre"}, "signal.background_psd"),
+        ({"typo_key": 1}, "typo_key"),
+    ],
+)
 def test_bad_signal_values_are_named(signal, key):
     with pytest.raises(ValueError, match=key):
         signal_settings({"signal": signal})

@@ -40,7 +40,9 @@ def kepler_quadrupole_waveform(t, e, inc, gamma, l0):
     v = VX[:, None] * p_hat + VY[:, None] * q_hat
     acc = -x / np.linalg.norm(x, axis=1)[:, None] ** 3
     mu = 0.25
-    hij = 2 * mu * (2 * v[:, :, None] * v[:, None, :] + x[:, :, None] * acc[:, None, :] + acc[:, :, None] * x[:, None, :])
+    hij = (
+        2 * mu * (2 * v[:, :, None] * v[:, None, :] + x[:, :, None] * acc[:, None, :] + acc[:, :, None] * x[:, None, :])
+    )
     u_hat = np.cross(n_hat, L) / np.linalg.norm(np.cross(n_hat, L))
     v_hat = np.cross(u_hat, n_hat)
     e_plus = np.outer(u_hat, u_hat) - np.outer(v_hat, v_hat)
@@ -150,7 +152,9 @@ def test_residuals_api(source, rng):
     n = np.arange(1, n_max(source["e"]) + 1)
     P, Q = harmonic_coefficients(source, unit_vector(ra, dec), n)
     phase = n[:, None] * (source["l0"] + 2 * np.pi * source["fk"] * t)
-    literal = np.array([[np.sum(P[k] * np.sin(phase[:, i]) + Q[k] * np.cos(phase[:, i])) for i in range(t.size)] for k in range(7)])
+    literal = np.array(
+        [[np.sum(P[k] * np.sin(phase[:, i]) + Q[k] * np.cos(phase[:, i])) for i in range(t.size)] for k in range(7)]
+    )
     np.testing.assert_allclose(s, literal, rtol=1e-10, atol=1e-12 * np.abs(s).max())
     s0 = residuals(t, source, ra, dec, subtract_t0=True)
     np.testing.assert_allclose(s0[:, 0], 0, atol=1e-12 * np.abs(s).max())
@@ -162,8 +166,14 @@ def test_residuals_api(source, rng):
 
 @pytest.mark.parametrize(
     "key, value, match",
-    [("e", 1.0, "e must"), ("e", -0.2, "e must"), ("fk", 0.0, "fk must"), ("zeta", -1.0, "zeta must"),
-     ("inc", np.nan, "inc must"), ("dec", 2.0, "dec must")],
+    [
+        ("e", 1.0, "e must"),
+        ("e", -0.2, "e must"),
+        ("fk", 0.0, "fk must"),
+        ("zeta", -1.0, "zeta must"),
+        ("inc", np.nan, "inc must"),
+        ("dec", 2.0, "dec must"),
+    ],
 )
 def test_bad_source_is_rejected(source, key, value, match):
     with pytest.raises(ValueError, match=match):

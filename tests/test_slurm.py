@@ -67,8 +67,11 @@ def cluster():
 def run_env(slurm: LocalSlurmCluster) -> dict:
     """The cluster's environment without the caller's own SLURM settings (sbatch options, a site
     profile), so that only what a test sets reaches sbatch; a fixed matplotlib backend."""
-    env = {key: val for key, val in slurm.env.items()
-           if not key.startswith(("SBATCH_", "SLURM_", "SNAKEMAKE_")) or key == "SLURM_CONF"}
+    env = {
+        key: val
+        for key, val in slurm.env.items()
+        if not key.startswith(("SBATCH_", "SLURM_", "SNAKEMAKE_")) or key == "SLURM_CONF"
+    }
     return {**env, "MPLBACKEND": "Agg"}
 
 
@@ -83,8 +86,14 @@ def tiny_workdir(path: Path) -> Path:
 def snakemake(args, cwd: Path, env: dict) -> tuple[subprocess.CompletedProcess, float]:
     """Run snakemake under a hard ``timeout -s KILL``; the process and its wall time [s]."""
     t0 = time.monotonic()
-    proc = subprocess.run(["timeout", "-s", "KILL", str(TIMEOUT), *SNAKEMAKE, *args], cwd=cwd, env=env, check=False,
-                          capture_output=True, text=True)
+    proc = subprocess.run(
+        ["timeout", "-s", "KILL", str(TIMEOUT), *SNAKEMAKE, *args],
+        cwd=cwd,
+        env=env,
+        check=False,
+        capture_output=True,
+        text=True,
+    )
     return proc, time.monotonic() - t0
 
 
@@ -111,12 +120,16 @@ def minutes(limit: str) -> float:
 def failure(what: str, proc: subprocess.CompletedProcess, slurm: LocalSlurmCluster, workdir: Path) -> str:
     """The message of a failed run: snakemake's output, the SLURM logs of failed jobs (the plugin
     deletes those of successful ones) and the daemons' logs."""
-    job_logs = "".join(f"--- {path.relative_to(workdir)}:\n{path.read_text(errors='replace')[-2000:]}\n"
-                       for path in sorted((workdir / ".snakemake" / "slurm_logs").rglob("*.log")))
+    job_logs = "".join(
+        f"--- {path.relative_to(workdir)}:\n{path.read_text(errors='replace')[-2000:]}\n"
+        for path in sorted((workdir / ".snakemake" / "slurm_logs").rglob("*.log"))
+    )
     killed = ", killed by the timeout" if proc.returncode == -9 else ""
-    return (f"{what} failed (exit {proc.returncode}{killed}):\n--- snakemake stdout (tail):\n{proc.stdout[-3000:]}\n"
-            f"--- snakemake stderr (tail):\n{proc.stderr[-6000:]}\n{job_logs}"
-            f"--- slurmctld.log (tail):\n{slurm.log_tail('slurmctld')}\n--- slurmd.log (tail):\n{slurm.log_tail('slurmd')}")
+    return (
+        f"{what} failed (exit {proc.returncode}{killed}):\n--- snakemake stdout (tail):\n{proc.stdout[-3000:]}\n"
+        f"--- snakemake stderr (tail):\n{proc.stderr[-6000:]}\n{job_logs}"
+        f"--- slurmctld.log (tail):\n{slurm.log_tail('slurmctld')}\n--- slurmd.log (tail):\n{slurm.log_tail('slurmd')}"
+    )
 
 
 def submitted_jobs(log: str, slurm: LocalSlurmCluster) -> list[dict]:
@@ -138,9 +151,19 @@ def test_tiny_config_on_slurm_matches_local_run(cluster, tmp_path, capsys):
     local, remote = tiny_workdir(tmp_path / "local"), tiny_workdir(tmp_path / "slurm")
     proc, t_local = snakemake(["--cores", "2", *CONFIG], local, env)
     assert proc.returncode == 0, failure("the local run", proc, cluster, local)
-    proc, t_slurm = snakemake(["--workflow-profile", str(PROFILE), *CONFIG,
-                               "--default-resources", "slurm_account=eccpta-cli", f"slurm_partition={PARTITION}",
-                               *NO_ACCOUNTING], remote, env)
+    proc, t_slurm = snakemake(
+        [
+            "--workflow-profile",
+            str(PROFILE),
+            *CONFIG,
+            "--default-resources",
+            "slurm_account=eccpta-cli",
+            f"slurm_partition={PARTITION}",
+            *NO_ACCOUNTING,
+        ],
+        remote,
+        env,
+    )
     assert proc.returncode == 0, failure("the SLURM run", proc, cluster, remote)
     with capsys.disabled():
         print(f"\ntiny config: local --cores 2 {t_local:.0f} s, SLURM {t_slurm:.0f} s")
@@ -181,13 +204,22 @@ def test_account_and_partition_from_the_environment(cluster, tmp_path, route):
     else:
         site = tmp_path / "site-profile"
         site.mkdir()
-        (site / "config.yaml").write_text(yaml.safe_dump({"default-resources": {
-            "slurm_account": "$ECCPTA_TEST_ACCOUNT", "slurm_partition": "$ECCPTA_TEST_PARTITION"}}))
+        (site / "config.yaml").write_text(
+            yaml.safe_dump(
+                {
+                    "default-resources": {
+                        "slurm_account": "$ECCPTA_TEST_ACCOUNT",
+                        "slurm_partition": "$ECCPTA_TEST_PARTITION",
+                    }
+                }
+            )
+        )
         env.update(SNAKEMAKE_PROFILE=str(site), ECCPTA_TEST_ACCOUNT="eccpta-site", ECCPTA_TEST_PARTITION=PARTITION)
         expected = ("eccpta-site", PARTITION)
     workdir = tiny_workdir(tmp_path / "run")
-    proc, _ = snakemake(["--workflow-profile", str(PROFILE), f"{RESULTS}/arrays/ska_pool.h5", *CONFIG,
-                         *NO_ACCOUNTING], workdir, env)
+    proc, _ = snakemake(
+        ["--workflow-profile", str(PROFILE), f"{RESULTS}/arrays/ska_pool.h5", *CONFIG, *NO_ACCOUNTING], workdir, env
+    )
     assert proc.returncode == 0, failure(f"the SLURM run ({route})", proc, cluster, workdir)
     [job] = submitted_jobs(proc.stderr, cluster)
     assert (job["rule"], job["state"], job["account"], job["partition"]) == ("arrays_ska_pool", "COMPLETED", *expected)

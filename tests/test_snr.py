@@ -39,7 +39,9 @@ def test_closed_form_matches_quadrature(nft, offset):
     """I17: the closed-form I_n (with and without the s(t0) offset) equals adaptive quadrature."""
     P, Q, x0, span = 1.3, -0.7, 2.1, 1.0
     omega = 2 * np.pi * nft / span
-    closed = harmonic_integrals(np.array([P]), np.array([Q]), np.array([x0]), np.array([omega]), span, subtract_t0=offset)[0]
+    closed = harmonic_integrals(
+        np.array([P]), np.array([Q]), np.array([x0]), np.array([omega]), span, subtract_t0=offset
+    )[0]
     assert closed == approx(quad_integral(P, Q, x0, omega, span, offset), rel=1e-12)
 
 
@@ -111,9 +113,17 @@ def test_harmonic_snr_matches_time_domain(fkt, e, rng):
     pta = PTA(ra, dec, T30, DT, 1e-7)
     toas = np.arange(int(np.floor(T30 / DT))) * DT
     for _ in range(5):
-        src = dict(zeta=1e-12, fk=fkt / T30, e=e, inc=rng.uniform(0, np.pi), psi=rng.uniform(0, np.pi),
-                   l0=rng.uniform(0, 2 * np.pi), gamma=rng.uniform(0, 2 * np.pi), ra=rng.uniform(0, 2 * np.pi),
-                   dec=np.arcsin(rng.uniform(-1, 1)))
+        src = dict(
+            zeta=1e-12,
+            fk=fkt / T30,
+            e=e,
+            inc=rng.uniform(0, np.pi),
+            psi=rng.uniform(0, np.pi),
+            l0=rng.uniform(0, 2 * np.pi),
+            gamma=rng.uniform(0, 2 * np.pi),
+            ra=rng.uniform(0, 2 * np.pi),
+            dec=np.arcsin(rng.uniform(-1, 1)),
+        )
         n, _ = snr2_per_harmonic(src, pta)
         np.testing.assert_array_equal(n, np.arange(1, n_max(e) + 1))  # every emitted harmonic is in band
         td = np.sqrt(np.sum(residuals(toas, src, ra, dec) ** 2) / 1e-14)
@@ -130,9 +140,17 @@ def test_harmonic_snr_is_not_time_domain_snr_below_one_cycle(rng):
     toas = np.arange(int(np.floor(T30 / DT))) * DT
     devs = []
     for _ in range(20):
-        src = dict(zeta=1e-12, fk=0.3 / T30, e=0.6, inc=rng.uniform(0, np.pi), psi=rng.uniform(0, np.pi),
-                   l0=rng.uniform(0, 2 * np.pi), gamma=rng.uniform(0, 2 * np.pi), ra=rng.uniform(0, 2 * np.pi),
-                   dec=np.arcsin(rng.uniform(-1, 1)))
+        src = dict(
+            zeta=1e-12,
+            fk=0.3 / T30,
+            e=0.6,
+            inc=rng.uniform(0, np.pi),
+            psi=rng.uniform(0, np.pi),
+            l0=rng.uniform(0, 2 * np.pi),
+            gamma=rng.uniform(0, 2 * np.pi),
+            ra=rng.uniform(0, 2 * np.pi),
+            dec=np.arcsin(rng.uniform(-1, 1)),
+        )
         td = np.sqrt(np.sum(residuals(toas, src, ra, dec) ** 2) / 1e-14)
         devs.append(snr(src, pta, harmonics_below_band=True) / td - 1)
         assert snr(src, pta) < snr(src, pta, harmonics_below_band=True)
@@ -145,9 +163,17 @@ def test_sky_averaged_snr_normalisation(rng):
     e, fk = 0.5, 10 / T30
     vals = []
     for _ in range(3000):
-        src = dict(zeta=1e-12, fk=fk, e=e, inc=np.arccos(rng.uniform(-1, 1)), psi=rng.uniform(0, np.pi),
-                   l0=rng.uniform(0, 2 * np.pi), gamma=rng.uniform(0, 2 * np.pi), ra=rng.uniform(0, 2 * np.pi),
-                   dec=np.arcsin(rng.uniform(-1, 1)))
+        src = dict(
+            zeta=1e-12,
+            fk=fk,
+            e=e,
+            inc=np.arccos(rng.uniform(-1, 1)),
+            psi=rng.uniform(0, np.pi),
+            l0=rng.uniform(0, 2 * np.pi),
+            gamma=rng.uniform(0, 2 * np.pi),
+            ra=rng.uniform(0, 2 * np.pi),
+            dec=np.arcsin(rng.uniform(-1, 1)),
+        )
         vals.append(snr(src, pta) ** 2)
     n = np.arange(1, 18)
     n = n[(n * fk * T30 >= 1) & (n * fk * T30 < pta.n_bins + 1)]
@@ -208,8 +234,17 @@ def test_timing_fit_absorbs_harmonics_below_one_cycle(nft, rng):
     x, w = np.polynomial.legendre.leggauss(64)
     legendre = np.array([np.sqrt(2 * k + 1) * np.polynomial.legendre.Legendre.basis(k)(x) for k in range(3)])
     for _ in range(3):
-        src = dict(zeta=1e-12, fk=nft / (2 * T30), e=0.0, inc=rng.uniform(0, np.pi), psi=rng.uniform(0, np.pi),
-                   l0=rng.uniform(0, 2 * np.pi), gamma=rng.uniform(0, 2 * np.pi), ra=rng.uniform(0, 2 * np.pi), dec=0.2)
+        src = dict(
+            zeta=1e-12,
+            fk=nft / (2 * T30),
+            e=0.0,
+            inc=rng.uniform(0, np.pi),
+            psi=rng.uniform(0, np.pi),
+            l0=rng.uniform(0, 2 * np.pi),
+            gamma=rng.uniform(0, 2 * np.pi),
+            ra=rng.uniform(0, 2 * np.pi),
+            dec=0.2,
+        )
         s = residuals(toas, src, pta.psr_ra, pta.psr_dec)[0]
         post_fit = np.sum((s - design @ np.linalg.lstsq(design, s, rcond=None)[0]) ** 2) / pta.sigma_w[0] ** 2
         s_gl = residuals(T30 * (x + 1) / 2, src, pta.psr_ra, pta.psr_dec)[0]
@@ -228,9 +263,15 @@ def test_batch_equals_single_source_snr(rng):
     pta = PTA(ra, dec, T30, DT, sigma, red_log10_A=red, red_gamma=np.where(np.isfinite(red), 4.5, np.nan))
     m = 12
     sources = {
-        "zeta": 10 ** rng.uniform(-11, -9, m), "fk": 10 ** rng.uniform(-9.5, -7.5, m), "e": rng.uniform(0, 0.9, m),
-        "inc": rng.uniform(0, np.pi, m), "psi": rng.uniform(0, np.pi, m), "l0": rng.uniform(0, 2 * np.pi, m),
-        "gamma": rng.uniform(0, 2 * np.pi, m), "ra": rng.uniform(0, 2 * np.pi, m), "dec": np.arcsin(rng.uniform(-1, 1, m)),
+        "zeta": 10 ** rng.uniform(-11, -9, m),
+        "fk": 10 ** rng.uniform(-9.5, -7.5, m),
+        "e": rng.uniform(0, 0.9, m),
+        "inc": rng.uniform(0, np.pi, m),
+        "psi": rng.uniform(0, np.pi, m),
+        "l0": rng.uniform(0, 2 * np.pi, m),
+        "gamma": rng.uniform(0, 2 * np.pi, m),
+        "ra": rng.uniform(0, 2 * np.pi, m),
+        "dec": np.arcsin(rng.uniform(-1, 1, m)),
     }
     for kwargs in ({}, {"subtract_t0": True, "harmonics_below_band": True}):
         batch = SourceBatch(sources, pta, **kwargs)
@@ -242,8 +283,10 @@ def test_snr2_bound_is_attained_by_a_face_on_circular_source():
     """Face-on and circular, over whole cycles, I_n = lambda |F|^2 exactly (circular polarisation), and
     |F|^2 = (1 + n.p)^2 / 4: with one white level the bound is the SNR^2 itself (times 1 + 1e-9)."""
     pta = PTA([0.3, 2.0, 4.1], [0.5, -0.2, 1.0], T30, DT, 1e-7)
-    src = {k: [v] for k, v in dict(zeta=1e-12, fk=10 / T30, e=0.0, inc=0.0, psi=0.4, l0=1.0, gamma=0.3,
-                                    ra=1.0, dec=0.2).items()}
+    src = {
+        k: [v]
+        for k, v in dict(zeta=1e-12, fk=10 / T30, e=0.0, inc=0.0, psi=0.4, l0=1.0, gamma=0.3, ra=1.0, dec=0.2).items()
+    }
     batch = SourceBatch(src, pta)
     assert batch.snr2_bound(pta)[0] == approx(batch.snr2()[0] * (1 + 1e-9), rel=1e-9)
 
@@ -261,22 +304,36 @@ def test_batch_subset_keeps_the_selected_sources(rng):
     pta = PTA(rng.uniform(0, 2 * np.pi, 10), np.arcsin(rng.uniform(-1, 1, 10)), T30, DT, 1e-7)
     m = 8
     sources = {
-        "zeta": 10 ** rng.uniform(-11, -9, m), "fk": 10 ** rng.uniform(-9.5, -7.5, m), "e": rng.uniform(0, 0.9, m),
-        "inc": rng.uniform(0, np.pi, m), "psi": rng.uniform(0, np.pi, m), "l0": rng.uniform(0, 2 * np.pi, m),
-        "gamma": rng.uniform(0, 2 * np.pi, m), "ra": rng.uniform(0, 2 * np.pi, m), "dec": np.arcsin(rng.uniform(-1, 1, m)),
+        "zeta": 10 ** rng.uniform(-11, -9, m),
+        "fk": 10 ** rng.uniform(-9.5, -7.5, m),
+        "e": rng.uniform(0, 0.9, m),
+        "inc": rng.uniform(0, np.pi, m),
+        "psi": rng.uniform(0, np.pi, m),
+        "l0": rng.uniform(0, 2 * np.pi, m),
+        "gamma": rng.uniform(0, 2 * np.pi, m),
+        "ra": rng.uniform(0, 2 * np.pi, m),
+        "dec": np.arcsin(rng.uniform(-1, 1, m)),
     }
     batch = SourceBatch(sources, pta)
     keep = np.array([True, False, True, True, False, False, True, False])
     sub = batch.subset(keep)
     np.testing.assert_allclose(sub.snr2(), batch.snr2()[keep], rtol=1e-13)
-    np.testing.assert_allclose(sub.snr2(), SourceBatch({k: v[keep] for k, v in sources.items()}, pta).snr2(), rtol=1e-13)
+    np.testing.assert_allclose(
+        sub.snr2(), SourceBatch({k: v[keep] for k, v in sources.items()}, pta).snr2(), rtol=1e-13
+    )
 
 
 def _random_sources(rng, m):
     return {
-        "zeta": 10 ** rng.uniform(-11, -9, m), "fk": 10 ** rng.uniform(-9.7, -7.5, m), "e": rng.uniform(0, 0.9, m),
-        "inc": rng.uniform(0, np.pi, m), "psi": rng.uniform(0, np.pi, m), "l0": rng.uniform(0, 2 * np.pi, m),
-        "gamma": rng.uniform(0, 2 * np.pi, m), "ra": rng.uniform(0, 2 * np.pi, m), "dec": np.arcsin(rng.uniform(-1, 1, m)),
+        "zeta": 10 ** rng.uniform(-11, -9, m),
+        "fk": 10 ** rng.uniform(-9.7, -7.5, m),
+        "e": rng.uniform(0, 0.9, m),
+        "inc": rng.uniform(0, np.pi, m),
+        "psi": rng.uniform(0, np.pi, m),
+        "l0": rng.uniform(0, 2 * np.pi, m),
+        "gamma": rng.uniform(0, 2 * np.pi, m),
+        "ra": rng.uniform(0, 2 * np.pi, m),
+        "dec": np.arcsin(rng.uniform(-1, 1, m)),
     }
 
 
@@ -287,8 +344,15 @@ def test_snr2_bound_is_an_upper_bound_and_not_loose(rng, kwargs):
     n = 40
     red = np.where(rng.random(n) < 0.3, rng.uniform(-15, -14, n), np.nan)
     sigma = 10 ** rng.uniform(-7.5, -6, n)
-    pta = PTA(rng.uniform(0, 2 * np.pi, n), np.arcsin(rng.uniform(-1, 1, n)), T30, DT, sigma,
-              red_log10_A=red, red_gamma=np.where(np.isfinite(red), 4.5, np.nan))
+    pta = PTA(
+        rng.uniform(0, 2 * np.pi, n),
+        np.arcsin(rng.uniform(-1, 1, n)),
+        T30,
+        DT,
+        sigma,
+        red_log10_A=red,
+        red_gamma=np.where(np.isfinite(red), 4.5, np.nan),
+    )
     sources = _random_sources(rng, 200)
     batch = SourceBatch(sources, pta, **kwargs)
     sh = 10 ** rng.uniform(-13, -11, batch.n.size)

@@ -81,7 +81,9 @@ def test_circular_strain_matches_sky_averaged_amplitude():
     hs = np.sqrt(32 / 5) * (G * mc) ** (5 / 3) * (np.pi * 2 * fk) ** (2 / 3) / (C**4 * dl)
     avg = sum(w / 2 * hc2_harmonic(zeta, fk, 0.0, np.arccos(c), 2, span) for c, w in zip(GL_NODES, GL_WEIGHTS))
     assert avg == approx(hs**2 * 2 * fk * span, rel=1e-12)
-    assert sum(w / 2 * 2 * orientation_factor(np.arccos(c)) for c, w in zip(GL_NODES, GL_WEIGHTS)) == approx(16 / 5, rel=1e-12)
+    assert sum(w / 2 * 2 * orientation_factor(np.arccos(c)) for c, w in zip(GL_NODES, GL_WEIGHTS)) == approx(
+        16 / 5, rel=1e-12
+    )
 
 
 @pytest.mark.parametrize("e", [0.0, 0.5, 0.8])
@@ -98,9 +100,14 @@ def test_residual_power_matches_strain(e, rng):
     power = np.zeros(n.size)
     for c, w in zip(GL_NODES, GL_WEIGHTS):
         for g in GAMMAS[::4]:
-            ph = polarisation_harmonics(dict(zeta=zeta, fk=fk, e=e, inc=np.arccos(c), psi=0.0, l0=0.0, gamma=g, ra=0.0, dec=0.0), n)
-            pq2 = (mpp * (ph.p_plus**2 + ph.q_plus**2) + 2 * mpx * (ph.p_plus * ph.p_cross + ph.q_plus * ph.q_cross)
-                   + mxx * (ph.p_cross**2 + ph.q_cross**2))
+            ph = polarisation_harmonics(
+                dict(zeta=zeta, fk=fk, e=e, inc=np.arccos(c), psi=0.0, l0=0.0, gamma=g, ra=0.0, dec=0.0), n
+            )
+            pq2 = (
+                mpp * (ph.p_plus**2 + ph.q_plus**2)
+                + 2 * mpx * (ph.p_plus * ph.p_cross + ph.q_plus * ph.q_cross)
+                + mxx * (ph.p_cross**2 + ph.q_cross**2)
+            )
             power += w / 2 * pq2 / 2 / (GAMMAS.size // 4)
     expected = mean_square_strain(zeta, fk, e, n) / (24 * np.pi**2 * (n * fk) ** 2)
     live = expected > 0

@@ -29,8 +29,9 @@ def small_pta(red=True, n=5, seed=3):
     rng = np.random.default_rng(seed)
     first = np.arange(n) < 2
     kw = dict(red_log10_A=np.where(first, -14.3, np.nan), red_gamma=np.where(first, 4.0, np.nan)) if red else {}
-    return PTA(rng.uniform(0, 2 * np.pi, n), np.arcsin(rng.uniform(-1, 1, n)), SPAN, CAD,
-               rng.uniform(0.5e-7, 2e-7, n), **kw)
+    return PTA(
+        rng.uniform(0, 2 * np.pi, n), np.arcsin(rng.uniform(-1, 1, n)), SPAN, CAD, rng.uniform(0.5e-7, 2e-7, n), **kw
+    )
 
 
 def powerlaw_background(pta, amplitude=2.4e-15):
@@ -161,9 +162,11 @@ def test_offset_never_matters_with_a_timing_model():
     bg = powerlaw_background(pta)
     for model in ("offset", "quadratic", "astrometric"):
         assert snr(src, pta, bg, timing_model=model, subtract_t0=True) == approx(
-            snr(src, pta, bg, timing_model=model), 1e-9)
+            snr(src, pta, bg, timing_model=model), 1e-9
+        )
     assert snr(src, pta, bg, timing_model="no_fit", subtract_t0=True) != approx(
-        snr(src, pta, bg, timing_model="no_fit"), 1e-3)
+        snr(src, pta, bg, timing_model="no_fit"), 1e-3
+    )
 
 
 def test_a_yearly_sinusoid_is_absorbed_by_the_astrometric_model():
@@ -232,11 +235,19 @@ def test_unknown_timing_model_is_named():
 
 
 def _population(rng, m):
-    pop = pd.DataFrame(dict(
-        zeta=10 ** rng.uniform(-12.0, -9.8, m), fk=10 ** rng.uniform(np.log10(5e-10), np.log10(2e-8), m),
-        e=rng.uniform(0, 0.8, m), inc=np.arccos(rng.uniform(-1, 1, m)), psi=rng.uniform(0, np.pi, m),
-        l0=rng.uniform(0, 2 * np.pi, m), gamma=rng.uniform(0, 2 * np.pi, m), ra=rng.uniform(0, 2 * np.pi, m),
-        dec=np.arcsin(rng.uniform(-1, 1, m))))
+    pop = pd.DataFrame(
+        dict(
+            zeta=10 ** rng.uniform(-12.0, -9.8, m),
+            fk=10 ** rng.uniform(np.log10(5e-10), np.log10(2e-8), m),
+            e=rng.uniform(0, 0.8, m),
+            inc=np.arccos(rng.uniform(-1, 1, m)),
+            psi=rng.uniform(0, np.pi, m),
+            l0=rng.uniform(0, 2 * np.pi, m),
+            gamma=rng.uniform(0, 2 * np.pi, m),
+            ra=rng.uniform(0, 2 * np.pi, m),
+            dec=np.arcsin(rng.uniform(-1, 1, m)),
+        )
+    )
     pop["h"] = threshold_amplitude(pop["zeta"], pop["fk"])
     return pop
 
@@ -246,10 +257,12 @@ def test_timing_resolve_equals_one_at_a_time(psd):
     rng = np.random.default_rng(11)
     pop, pta = _population(rng, 120), small_pta(n=12, seed=4)
     bg = Background.from_binaries(pop["zeta"], pop["fk"], pop["e"], pop["inc"], SPAN, CAD)
-    res = resolve_sources(pop, bg, pta, snr_threshold=3.0, h_threshold=1e-16, background_psd=psd,
-                          timing_model="astrometric")
-    reference = resolve_one_at_a_time(pop, bg, pta, snr_threshold=3.0, h_threshold=1e-16, background_psd=psd,
-                                      timing_model="astrometric")
+    res = resolve_sources(
+        pop, bg, pta, snr_threshold=3.0, h_threshold=1e-16, background_psd=psd, timing_model="astrometric"
+    )
+    reference = resolve_one_at_a_time(
+        pop, bg, pta, snr_threshold=3.0, h_threshold=1e-16, background_psd=psd, timing_model="astrometric"
+    )
     assert len(reference) >= 3 and res.n_iterations >= 3  # the subtraction matters
     assert sorted(res.index.tolist()) == reference
     assert np.all(res.snr > 3.0)
@@ -264,8 +277,8 @@ def test_timing_resolve_does_not_depend_on_the_bound():
     kw = dict(snr_threshold=3.0, h_thresholds=[1e-16], timing_model="quadratic")
     from eccpta.resolve.iterate import resolve_sweep
 
-    pruned, = resolve_sweep(pop, bg, pta, **kw)
-    full, = resolve_sweep(pop, bg, pta, bound_margin=np.inf, **kw)
+    (pruned,) = resolve_sweep(pop, bg, pta, **kw)
+    (full,) = resolve_sweep(pop, bg, pta, bound_margin=np.inf, **kw)
     assert pruned.index.tolist() == full.index.tolist() and len(full.index) >= 3
     assert pruned.snr == approx(full.snr, 1e-12)
 
@@ -283,8 +296,10 @@ def test_dirichlet_transform_equals_the_fft_of_the_series():
         x = dirichlet_transform(coef, phase, omega, owner, 3, n_t)
         for c in range(3):
             for a in range(2):
-                series = sum(coef[a, p] * np.sin(phase[p] + omega[p] * j) + coef[a + 2, p] * np.cos(phase[p] + omega[p] * j)
-                             for p in np.flatnonzero(owner == c))
+                series = sum(
+                    coef[a, p] * np.sin(phase[p] + omega[p] * j) + coef[a + 2, p] * np.cos(phase[p] + omega[p] * j)
+                    for p in np.flatnonzero(owner == c)
+                )
                 expected = np.fft.rfft(series)
                 assert np.abs(x[c, :, a] - expected).max() < 1e-12 * np.abs(expected).max()
 
@@ -292,9 +307,15 @@ def test_dirichlet_transform_equals_the_fft_of_the_series():
 def test_class_bound_bounds_the_exact_snr():
     """TimingBatch.snr2_bound (the lowest white level of each class, no red noise) >= snr2."""
     rng = np.random.default_rng(6)
-    pta = PTA(rng.uniform(0, 2 * np.pi, 30), np.arcsin(rng.uniform(-1, 1, 30)), SPAN, CAD,
-              rng.uniform(0.5e-7, 3e-7, 30), red_log10_A=np.where(np.arange(30) < 10, -14.5, np.nan),
-              red_gamma=np.where(np.arange(30) < 10, 4.0, np.nan))
+    pta = PTA(
+        rng.uniform(0, 2 * np.pi, 30),
+        np.arcsin(rng.uniform(-1, 1, 30)),
+        SPAN,
+        CAD,
+        rng.uniform(0.5e-7, 3e-7, 30),
+        red_log10_A=np.where(np.arange(30) < 10, -14.5, np.nan),
+        red_gamma=np.where(np.arange(30) < 10, 4.0, np.nan),
+    )
     sources = pd.DataFrame([source(v, e) for v, e in zip(10 ** rng.uniform(-0.5, 1.5, 20), rng.uniform(0, 0.9, 20))])
     batch = TimingBatch(sources, pta, timing_model="astrometric")
     sh = powerlaw_background(pta).bin_psd()[1:]

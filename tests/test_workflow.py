@@ -117,8 +117,11 @@ def tiny_workdir(path):
 
 def result_files(results):
     """Every output under a result tree except :data:`VOLATILE`, by relative path."""
-    return {p.relative_to(results): p for p in sorted(results.rglob("*"))
-            if p.is_file() and p.relative_to(results).parts[0] not in VOLATILE}
+    return {
+        p.relative_to(results): p
+        for p in sorted(results.rglob("*"))
+        if p.is_file() and p.relative_to(results).parts[0] not in VOLATILE
+    }
 
 
 @pytest.fixture(scope="module")
@@ -148,8 +151,10 @@ def test_tiny_config_end_to_end(tiny_run):
     assert len(h5) > 10 and all(verify_file(p) > 0 for p in h5)
     assert "Nothing to be done" in run(["-n", "--cores", "2", *TINY], cwd=wd).stdout
     # a change of pulsar noise or of an SNR convention reruns the resolving, never a population job
-    changes = {"arrays": {"ska": {"sigma_w_ns": 50.0}, "mpta": {"white_noise": "efac_equad"}},
-               "signal": {"subtract_t0": True}}
+    changes = {
+        "arrays": {"ska": {"sigma_w_ns": 50.0}, "mpta": {"white_noise": "efac_equad"}},
+        "signal": {"subtract_t0": True},
+    }
     (wd / "config" / "change.yaml").write_text(yaml.safe_dump(changes))
     counts = job_counts([*TINY, "config/change.yaml"], wd)
     assert counts.get("resolve_chunk", 0) >= 1, counts
@@ -207,8 +212,13 @@ def test_killed_run_resumes_with_identical_outputs(tiny_run, tmp_path):
     """SIGKILL the tiny workflow's whole process tree mid-run, unlock, rerun: every output is
     byte-identical to the uninterrupted run and every HDF5 file opens and verifies."""
     wd = tiny_workdir(tmp_path)
-    proc = subprocess.Popen(SNAKEMAKE + ["--cores", "2", *TINY], cwd=wd, stdout=subprocess.DEVNULL,
-                            stderr=subprocess.DEVNULL, start_new_session=True)
+    proc = subprocess.Popen(
+        SNAKEMAKE + ["--cores", "2", *TINY],
+        cwd=wd,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,
+    )
     draws = wd / "results" / "tiny" / "populations" / "draws"
     deadline = time.monotonic() + 600
     while not (draws.is_dir() and any(draws.glob("*.h5"))) and proc.poll() is None and time.monotonic() < deadline:

@@ -48,7 +48,9 @@ def open_hdf5(path):
     try:
         h5 = h5py.File(path, "r")
     except OSError as err:
-        raise CorruptFileError(f"cannot read {path} ({err}): the file is truncated or corrupt; {_rebuild(path)}") from None
+        raise CorruptFileError(
+            f"cannot read {path} ({err}): the file is truncated or corrupt; {_rebuild(path)}"
+        ) from None
     try:
         yield h5
     finally:
@@ -63,14 +65,20 @@ def read_dataset(h5, name):
         dset = h5[name]
         values = dset[()]
     except (OSError, KeyError) as err:
-        raise CorruptFileError(f"cannot read dataset {_full_name(h5, name)} of {path} ({err}); {_rebuild(path)}") from None
+        raise CorruptFileError(
+            f"cannot read dataset {_full_name(h5, name)} of {path} ({err}); {_rebuild(path)}"
+        ) from None
     recorded = dset.attrs.get(ATTR)
     if recorded is None:
-        raise CorruptFileError(f"dataset {dset.name} of {path} has no checksum (written by another tool or an "
-                               f"older eccpta); {_rebuild(path)}")
+        raise CorruptFileError(
+            f"dataset {dset.name} of {path} has no checksum (written by another tool or an "
+            f"older eccpta); {_rebuild(path)}"
+        )
     if digest(values) != (recorded.decode() if isinstance(recorded, bytes) else recorded):
-        raise CorruptFileError(f"dataset {dset.name} of {path} does not match the checksum recorded when it was "
-                               f"written: the file was changed or damaged; {_rebuild(path)}")
+        raise CorruptFileError(
+            f"dataset {dset.name} of {path} does not match the checksum recorded when it was "
+            f"written: the file was changed or damaged; {_rebuild(path)}"
+        )
     return values
 
 

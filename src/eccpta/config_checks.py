@@ -43,30 +43,42 @@ def cross_key_errors(config):
     pop, res, arr, lib = config["populations"], config["resolve"], config["arrays"], config["population_models"]
     errors = []
     e0s, cs = [float(v) for v in pop["e0_values"]], [float(v) for v in pop["C_values"]]
-    for key, values, grid in (("deep_e0_values", pop["deep_e0_values"], e0s), ("deep_C_values", pop["deep_C_values"], cs)):
+    for key, values, grid in (
+        ("deep_e0_values", pop["deep_e0_values"], e0s),
+        ("deep_C_values", pop["deep_C_values"], cs),
+    ):
         bad = [v for v in values if float(v) not in grid]
         if bad:
             other = key.replace("deep_", "")
             errors.append(f"populations.{key} {bad} are not in populations.{other} {grid}")
     n_draws = int(pop["n_draws"])
-    for key, draws in (("populations.deep_draws", pop["deep_draws"]), ("resolve.subsample.draws", res["subsample"]["draws"]),
-                       ("resolve.draws", res["draws"] or [])):
+    for key, draws in (
+        ("populations.deep_draws", pop["deep_draws"]),
+        ("resolve.subsample.draws", res["subsample"]["draws"]),
+        ("resolve.draws", res["draws"] or []),
+    ):
         bad = [d for d in draws if not 0 <= int(d) < n_draws]
         if bad:
             errors.append(f"{key} {bad} must lie in 0..populations.n_draws-1 = {n_draws - 1}")
     h_th = res["threshold_study"]["h_thresholds"]
     if min(h_th) < float(pop["deep_h_min"]) * (1 - 1e-12):
-        errors.append(f"resolve.threshold_study.h_thresholds minimum {min(h_th):g} lies below "
-                      f"populations.deep_h_min = {pop['deep_h_min']:g} (no population is stored that deep)")
+        errors.append(
+            f"resolve.threshold_study.h_thresholds minimum {min(h_th):g} lies below "
+            f"populations.deep_h_min = {pop['deep_h_min']:g} (no population is stored that deep)"
+        )
     if float(res["h_threshold"]) < float(pop["storage_h_min"]) * (1 - 1e-12):
-        errors.append(f"resolve.h_threshold = {res['h_threshold']:g} lies below populations.storage_h_min = "
-                      f"{pop['storage_h_min']:g} (the candidates below it are not stored)")
+        errors.append(
+            f"resolve.h_threshold = {res['h_threshold']:g} lies below populations.storage_h_min = "
+            f"{pop['storage_h_min']:g} (the candidates below it are not stored)"
+        )
     n_models = int(lib["n_models"])
     if pop["models"] is not None:
         bad = [m for m in pop["models"] if int(m) >= n_models]
         if bad:
-            errors.append(f"populations.models {bad} lie beyond the library (population_models.n_models = {n_models}: "
-                          f"ids 0..{n_models - 1})")
+            errors.append(
+                f"populations.models {bad} lie beyond the library (population_models.n_models = {n_models}: "
+                f"ids 0..{n_models - 1})"
+            )
     n_used = len(pop["models"]) if pop["models"] is not None else n_models
     if int(pop["n_model_chunks"]) > n_used:
         errors.append(f"populations.n_model_chunks = {pop['n_model_chunks']} exceeds the {n_used} models used")
@@ -75,11 +87,15 @@ def cross_key_errors(config):
         if n_psr is not None and int(n_psr) > int(pool["size"]):
             errors.append(f"{key} = {n_psr} exceeds the pool, arrays.ska_pool.size = {pool['size']}")
     if not float(ska["red_log10_A_min"]) < float(ska["red_log10_A_max"]):
-        errors.append(f"arrays.ska.red_log10_A_min = {ska['red_log10_A_min']} must be < "
-                      f"arrays.ska.red_log10_A_max = {ska['red_log10_A_max']}")
+        errors.append(
+            f"arrays.ska.red_log10_A_min = {ska['red_log10_A_min']} must be < "
+            f"arrays.ska.red_log10_A_max = {ska['red_log10_A_max']}"
+        )
     for name in ("mpta", "ska"):
         a = arr[name]
         if _span_days(a) < 4 * float(a["cadence_days"]):
-            errors.append(f"arrays.{name}.span_yr = {a['span_yr']} is shorter than four cadences "
-                          f"(arrays.{name}.cadence_days = {a['cadence_days']}): no frequency bin above 1/T")
+            errors.append(
+                f"arrays.{name}.span_yr = {a['span_yr']} is shorter than four cadences "
+                f"(arrays.{name}.cadence_days = {a['cadence_days']}): no frequency bin above 1/T"
+            )
     return errors

@@ -49,8 +49,9 @@ def config_digest(config) -> str:
 @cache
 def dependency_versions() -> dict:
     """{name: version} of eccpta's direct (non-optional) dependencies as installed."""
-    names = (re.match(r"[A-Za-z0-9_.-]+", req).group(0) for req in metadata.requires("eccpta") or ()
-             if "extra ==" not in req)
+    names = (
+        re.match(r"[A-Za-z0-9_.-]+", req).group(0) for req in metadata.requires("eccpta") or () if "extra ==" not in req
+    )
     return {name: metadata.version(name) for name in sorted(names, key=str.lower)}
 
 

@@ -4,7 +4,7 @@
 the one source of defaults: ``StudySettings.parse()`` is the paper's config/config.yaml), checks
 every section against its schema and the constraints the schemas cannot express, and raises
 ValueError naming the first bad key. The study-level functions (eccpta.resolve.study,
-eccpta.resolve.studies, eccpta.fisher.study) take the result; the physics below them takes explicit
+eccpta.resolve.experiments, eccpta.fisher.study) take the result; the physics below them takes explicit
 arguments or the population layer's own objects (eccpta.population.parameters).
 """
 
@@ -97,8 +97,10 @@ class SignalSettings:
     def variant(self, **changes) -> SignalSettings:
         """Settings of ``signal`` section keys ``changes`` on top of these, switches not in
         ``changes`` from the preset."""
-        keep = {k: getattr(self, k) for k in ("conventions", "harmonics_above_nyquist", "nmax_factor",
-                                              "threshold_definition", "background_psd")}
+        keep = {
+            k: getattr(self, k)
+            for k in ("conventions", "harmonics_above_nyquist", "nmax_factor", "threshold_definition", "background_psd")
+        }
         return self.parse({**keep, **changes})
 
     @property
@@ -205,10 +207,14 @@ class ResolveSettings:
     def parse(cls, section=None) -> ResolveSettings:
         """From the ``resolve`` section (None = the defaults)."""
         cfg = section_dict(section, "resolve")
-        return cls(float(cfg["h_threshold"]), tuple(cfg["snr_threshold"].items()),
-                   ThresholdStudy(**{k: frozen(v) for k, v in cfg["threshold_study"].items()}),
-                   ConventionStudy(**{k: frozen(v) for k, v in cfg["convention_study"].items()}),
-                   Subsample(**{k: frozen(v) for k, v in cfg["subsample"].items()}), frozen(cfg["draws"]))
+        return cls(
+            float(cfg["h_threshold"]),
+            tuple(cfg["snr_threshold"].items()),
+            ThresholdStudy(**{k: frozen(v) for k, v in cfg["threshold_study"].items()}),
+            ConventionStudy(**{k: frozen(v) for k, v in cfg["convention_study"].items()}),
+            Subsample(**{k: frozen(v) for k, v in cfg["subsample"].items()}),
+            frozen(cfg["draws"]),
+        )
 
     def threshold(self, array) -> float:
         """The SNR threshold of ``array``."""
@@ -235,10 +241,14 @@ class StudySettings:
         if seed < 0:
             raise ValueError("seed must be >= 0")
         populations = PopulationsSettings.parse(_full(config, "populations"))
-        return cls(seed, signal_settings(config, conventions), ArraysSettings.parse(_full(config, "arrays")),
-                   population_models_settings(_full(config, "population_models")),
-                   dataclasses.replace(populations, models_csv=results_models_csv(config)),
-                   resolve_settings(config))
+        return cls(
+            seed,
+            signal_settings(config, conventions),
+            ArraysSettings.parse(_full(config, "arrays")),
+            population_models_settings(_full(config, "population_models")),
+            dataclasses.replace(populations, models_csv=results_models_csv(config)),
+            resolve_settings(config),
+        )
 
     def with_conventions(self, conventions) -> StudySettings:
         """The same settings with signal preset ``conventions``."""
@@ -247,8 +257,14 @@ class StudySettings:
     @property
     def draws(self) -> DrawSettings:
         """What drawing a population needs (eccpta.population)."""
-        return DrawSettings(self.seed, self.populations, self.population_models, self.signal.nmax_factor,
-                            self.signal.threshold_definition, self.arrays.timing)
+        return DrawSettings(
+            self.seed,
+            self.populations,
+            self.population_models,
+            self.signal.nmax_factor,
+            self.signal.threshold_definition,
+            self.arrays.timing,
+        )
 
 
 def signal_settings(config=None, conventions=None) -> SignalSettings:

@@ -32,7 +32,7 @@ rule population_tracks:
         e0=lambda wc: E0[wc.e0],
         sections={k: _DRAW_SECTIONS[k] for k in ("populations", "population_models")},
     script:
-        "../scripts/populations_tracks.py"
+        "../scripts/population_tracks.py"
 
 
 rule population_density:
@@ -48,7 +48,7 @@ rule population_density:
         models=lambda wc: POP_CHUNKS[int(wc.pchunk)],
         sections={k: config[k] for k in ("populations", "population_models")},
     script:
-        "../scripts/populations_density.py"
+        "../scripts/population_density.py"
 
 
 rule population_draws:
@@ -67,7 +67,7 @@ rule population_draws:
         e0=lambda wc: E0[wc.e0],
         sections=_DRAW_SECTIONS,
     script:
-        "../scripts/populations_draws.py"
+        "../scripts/population_draws.py"
 
 
 rule population_summary:
@@ -83,7 +83,7 @@ rule population_summary:
     log:
         results("logs/populations/summary.log"),
     script:
-        "../scripts/populations_summary.py"
+        "../scripts/population_summary.py"
 
 
 ALL_TARGETS.extend(

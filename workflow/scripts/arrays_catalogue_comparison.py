@@ -2,21 +2,21 @@
 
 import sys
 
-sys.stderr = open(snakemake.log[0], "w")  # noqa: F821 (snakemake object)
+sys.stderr = open(snakemake.log[0], "w")
 
-import numpy as np  # noqa: E402
+import numpy as np
 
-from eccpta.arrays.msp_population import (  # noqa: E402
+from eccpta.arrays.msp_population import (
     MSPPool,
     catalogue_like_survey,
     compare_with_catalogue,
     read_galmsps,
 )
-from eccpta.figures.arrays import fig_catalogue_comparison  # noqa: E402
-from eccpta.figures.style import save  # noqa: E402
-from eccpta.provenance import atomic_output, provenance, write_json  # noqa: E402
+from eccpta.figures.arrays import fig_catalogue_comparison
+from eccpta.figures.style import save
+from eccpta.provenance import atomic_output, provenance, write_json
 
-sm = snakemake  # noqa: F821
+sm = snakemake
 cfg = sm.params.arrays["comparison"]
 pool = MSPPool.from_hdf5(sm.input.pool)
 cat = read_galmsps()
@@ -39,9 +39,12 @@ stats = {
     ),
     "provenance": provenance(config={"seed": sm.params.seed, "arrays": sm.params.arrays}),
 }
-print(f"best gain {fit['best_gain']:.4g} K/Jy: KS |b| {fit['best']['abs_b']['ks']:.3f}, "
-      f"log DM {fit['best']['log10_dm']['ks']:.3f}; pool KS |b| {stats['pool']['abs_b']['ks']:.3f}, "
-      f"log DM {stats['pool']['log10_dm']['ks']:.3f}", file=sys.stderr)
+print(
+    f"best gain {fit['best_gain']:.4g} K/Jy: KS |b| {fit['best']['abs_b']['ks']:.3f}, "
+    f"log DM {fit['best']['log10_dm']['ks']:.3f}; pool KS |b| {stats['pool']['abs_b']['ks']:.3f}, "
+    f"log DM {stats['pool']['log10_dm']['ks']:.3f}",
+    file=sys.stderr,
+)
 write_json(sm.output.json, stats)
 fig = fig_catalogue_comparison(cat, pool["b_deg"], pool["dm"], fit["b_deg"], fit["dm"], fit["best_gain"], stats)
 with atomic_output(sm.output.png) as png, atomic_output(sm.output.pdf) as pdf:

@@ -2,15 +2,15 @@
 
 import sys
 
-sys.stderr = open(snakemake.log[0], "w")  # noqa: F821 (snakemake object)
+sys.stderr = open(snakemake.log[0], "w")
 
-from eccpta.arrays.sensitivity import read_curves  # noqa: E402
-from eccpta.figures.arrays import fig2_sensitivity  # noqa: E402
-from eccpta.figures.style import save  # noqa: E402
-from eccpta.population.store import read_mean_background  # noqa: E402
-from eccpta.provenance import atomic_output  # noqa: E402
+from eccpta.arrays.sensitivity import read_curves
+from eccpta.figures.arrays import fig2_sensitivity
+from eccpta.figures.style import save
+from eccpta.population.store import read_mean_background
+from eccpta.provenance import atomic_output
 
-sm = snakemake  # noqa: F821
+sm = snakemake
 curves = {"mpta": read_curves(sm.input.mpta), "ska": read_curves(sm.input.ska)}
 bg_path = sm.input.get("background", None)
 background = read_mean_background(bg_path if isinstance(bg_path, str) else bg_path[0]) if bg_path else None

@@ -2,17 +2,17 @@
 
 import sys
 
-sys.stderr = open(snakemake.log[0], "w")  # noqa: F821 (snakemake object)
+sys.stderr = open(snakemake.log[0], "w")
 
-import json  # noqa: E402
+import json
 
-import numpy as np  # noqa: E402
+import numpy as np
 
-from eccpta.arrays.pta import array_from_config, red_noise_relation  # noqa: E402
-from eccpta.arrays.sensitivity import array_curves, write_curves  # noqa: E402
-from eccpta.provenance import atomic_output, provenance  # noqa: E402
+from eccpta.arrays.pta import array_from_config, red_noise_relation
+from eccpta.arrays.sensitivity import array_curves, write_curves
+from eccpta.provenance import atomic_output, provenance
 
-sm = snakemake  # noqa: F821
+sm = snakemake
 cfg = sm.params.arrays
 name = sm.wildcards.array
 if name == "mpta":
@@ -24,9 +24,14 @@ else:
         cfg = {**cfg, "ska": {**s, "n_psr": cfg["curves"]["n_psr"]}}
     pta = array_from_config("ska", cfg, seed=[sm.params.seed, s["curve_draw"]], pool=sm.input.pool)
     rel = red_noise_relation(gamma_min=s["red_fit_gamma_min"])
-    extra = {"curve_draw": s["curve_draw"], "red_relation": json.dumps({k: rel[k] for k in ("slope", "intercept", "n", "rms")})}
+    extra = {
+        "curve_draw": s["curve_draw"],
+        "red_relation": json.dumps({k: rel[k] for k in ("slope", "intercept", "n", "rms")}),
+    }
 curves = array_curves(pta, n_freq=cfg["curves"]["n_freq"], f_min_factor=cfg["curves"]["f_min_factor"])
-red_time = f"{curves['red']['seconds']:.1f} s" if curves["red_noise_available"] else "not computed (no red noise: = white)"
+red_time = (
+    f"{curves['red']['seconds']:.1f} s" if curves["red_noise_available"] else "not computed (no red noise: = white)"
+)
 print(f"{name}: {pta}; hasasia white {curves['white']['seconds']:.1f} s, white + red {red_time}", file=sys.stderr)
 with atomic_output(sm.output.h5) as tmp:
     write_curves(

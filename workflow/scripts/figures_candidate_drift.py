@@ -3,16 +3,16 @@ bins for the binaries with h > h_th of the subsample populations (every draws fi
 
 import sys
 
-sys.stderr = open(snakemake.log[0], "w")  # noqa: F821 (snakemake object)
+sys.stderr = open(snakemake.log[0], "w")
 
-import numpy as np  # noqa: E402
+import numpy as np
 
-from eccpta.constants import YR  # noqa: E402
-from eccpta.figures.evolution import combine_counts, drift_counts, drift_values  # noqa: E402
-from eccpta.population.store import DrawsFile  # noqa: E402
-from eccpta.provenance import write_csv  # noqa: E402
+from eccpta.constants import YR
+from eccpta.figures.evolution import combine_counts, drift_counts, drift_values
+from eccpta.population.store import DrawsFile
+from eccpta.provenance import write_csv
 
-sm = snakemake  # noqa: F821
+sm = snakemake
 span = float(sm.params.span_yr) * YR
 parts = []
 for path in sm.input.draws:

@@ -3,22 +3,29 @@ the SKA and the MPTA resolve per e0, and the summary numbers the paper quotes.""
 
 import sys
 
-sys.stderr = open(snakemake.log[0], "w")  # noqa: F821 (snakemake object)
+sys.stderr = open(snakemake.log[0], "w")
 
-import pandas as pd  # noqa: E402
+import pandas as pd
 
-from eccpta.constants import YR  # noqa: E402
-from eccpta.figures.sources import plot_source_properties, property_histograms, property_summary  # noqa: E402
-from eccpta.figures.style import save  # noqa: E402
-from eccpta.provenance import atomic_output, write_csv  # noqa: E402
-from eccpta.resolve.catalogue import read_resolved  # noqa: E402
+from eccpta.constants import YR
+from eccpta.figures.sources import plot_source_properties, property_histograms, property_summary
+from eccpta.figures.style import save
+from eccpta.provenance import atomic_output, write_csv
+from eccpta.resolve.catalogue import read_resolved
 
-sm = snakemake  # noqa: F821
+sm = snakemake
 sources = pd.concat([read_resolved(p)[0] for p in sm.input.resolved], ignore_index=True)
 spans = {array: float(years) * YR for array, years in sm.params.span_yr.items()}
 summary = property_summary(sources, sm.params.e0, spans)
 write_csv(sm.output.csv, summary, float_format="%.6g")
 print(summary.to_string(index=False), file=sys.stderr)
 with atomic_output(sm.output.png) as png, atomic_output(sm.output.pdf) as pdf:
-    save(plot_source_properties(property_histograms(sources, sm.params.e0), spans,
-                                f"resolved sources, {sm.wildcards.conventions} conventions"), png, pdf)
+    save(
+        plot_source_properties(
+            property_histograms(sources, sm.params.e0),
+            spans,
+            f"resolved sources, {sm.wildcards.conventions} conventions",
+        ),
+        png,
+        pdf,
+    )

@@ -3,24 +3,26 @@ chunk's draws files (all e0 at one C), in the SKA and the MPTA, for one conventi
 
 import sys
 
-sys.stderr = open(snakemake.log[0], "w")  # noqa: F821 (snakemake object)
+sys.stderr = open(snakemake.log[0], "w")
 
-import time  # noqa: E402
+import time
 
-import pandas as pd  # noqa: E402
+import pandas as pd
 
-from eccpta.arrays.msp_population import MSPPool  # noqa: E402
-from eccpta.fisher.study import fisher_chunk  # noqa: E402
-from eccpta.provenance import write_csv  # noqa: E402
-from eccpta.settings import StudySettings  # noqa: E402
+from eccpta.arrays.msp_population import MSPPool
+from eccpta.fisher.study import fisher_chunk
+from eccpta.provenance import write_csv
+from eccpta.settings import StudySettings
 
-sm = snakemake  # noqa: F821
+sm = snakemake
 settings = StudySettings.parse(sm.params.sections, conventions=sm.wildcards.conventions)
 pool = MSPPool.from_hdf5(sm.input.pool)
 t0 = time.perf_counter()
-table = pd.concat([fisher_chunk(path, settings, pool=pool)
-                   for path in sm.input.draws], ignore_index=True)
+table = pd.concat([fisher_chunk(path, settings, pool=pool) for path in sm.input.draws], ignore_index=True)
 dt = time.perf_counter() - t0
-print(f"{len(sm.input.draws)} draws files: {len(table)} resolved sources, {dt:.1f} s "
-      f"({1e3 * dt / max(len(table), 1):.1f} ms per source incl. resolving)", file=sys.stderr)
+print(
+    f"{len(sm.input.draws)} draws files: {len(table)} resolved sources, {dt:.1f} s "
+    f"({1e3 * dt / max(len(table), 1):.1f} ms per source incl. resolving)",
+    file=sys.stderr,
+)
 write_csv(sm.output.csv, table, float_format="%.7g")

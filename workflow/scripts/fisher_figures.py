@@ -2,15 +2,15 @@
 
 import sys
 
-sys.stderr = open(snakemake.log[0], "w")  # noqa: F821 (snakemake object)
+sys.stderr = open(snakemake.log[0], "w")
 
-import pandas as pd  # noqa: E402
+import pandas as pd
 
-from eccpta.figures.fisher import error_medians, plot_fisher_errors  # noqa: E402
-from eccpta.figures.style import save  # noqa: E402
-from eccpta.provenance import atomic_output, write_csv  # noqa: E402
+from eccpta.figures.fisher import error_medians, plot_fisher_errors
+from eccpta.figures.style import save
+from eccpta.provenance import atomic_output, write_csv
 
-sm = snakemake  # noqa: F821
+sm = snakemake
 table = pd.concat([pd.read_csv(p, keep_default_na=False, na_values=[""]) for p in sm.input.csv], ignore_index=True)
 medians = error_medians(table, sm.params.array)
 write_csv(sm.output.table, medians, float_format="%.4g")

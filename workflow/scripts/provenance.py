@@ -4,5 +4,5 @@ import sys
 
 from eccpta.provenance import provenance, write_json
 
-sys.stderr = open(snakemake.log[0], "w")  # noqa: F821 (snakemake object)
-write_json(snakemake.output[0], provenance(config=snakemake.params.config, environment=True))  # noqa: F821
+sys.stderr = open(snakemake.log[0], "w")
+write_json(snakemake.output[0], provenance(config=snakemake.params.config, environment=True))

@@ -2,21 +2,25 @@
 
 import sys
 
-sys.stderr = open(snakemake.log[0], "w")  # noqa: F821 (snakemake object)
+sys.stderr = open(snakemake.log[0], "w")
 
-import pandas as pd  # noqa: E402
+import pandas as pd
 
-from eccpta.constants import YR  # noqa: E402
-from eccpta.provenance import atomic_output, write_csv  # noqa: E402
-from eccpta.report.comparison import comparison_markdown, comparison_summary, comparison_table  # noqa: E402
-from eccpta.report.headline import headline_table  # noqa: E402
-from eccpta.resolve.catalogue import read_resolved  # noqa: E402
+from eccpta.constants import YR
+from eccpta.provenance import atomic_output, write_csv
+from eccpta.report.comparison import comparison_markdown, comparison_summary, comparison_table
+from eccpta.report.headline import headline_table
+from eccpta.resolve.catalogue import read_resolved
 
-sm = snakemake  # noqa: F821
+sm = snakemake
 presets = sm.params.presets
 sources = {p: pd.concat([read_resolved(f)[0] for f in sm.input[f"resolved_{p}"]], ignore_index=True) for p in presets}
-fisher = {p: pd.concat([pd.read_csv(f, keep_default_na=False, na_values=[""]) for f in sm.input[f"fisher_{p}"]],
-                       ignore_index=True) for p in presets}
+fisher = {
+    p: pd.concat(
+        [pd.read_csv(f, keep_default_na=False, na_values=[""]) for f in sm.input[f"fisher_{p}"]], ignore_index=True
+    )
+    for p in presets
+}
 spans = {a: float(t) * YR for a, t in sm.params.span_yr.items()}
 spans["ska_white"] = spans["ska"]
 drift = {p: pd.concat([pd.read_csv(f) for f in sm.input[f"drift_{p}"]], ignore_index=True) for p in presets}
@@ -26,14 +30,27 @@ n_fisher = sum(len(sm.input[f"fisher_{p}"]) for p in presets)
 headline = headline_table(pd.read_csv(sm.input.presets), sources, fisher, spans, sm.params.subsample_draws, drift)
 write_csv(sm.output.headline, headline, float_format="%.6g")
 conventions = pd.read_csv(sm.input.conventions)
-context = {"headline_preset": presets[0], "conventions": conventions,
-           "decomposition": pd.read_csv(sm.input.decomposition), "fisher": fisher[presets[0]]}
+context = {
+    "headline_preset": presets[0],
+    "conventions": conventions,
+    "decomposition": pd.read_csv(sm.input.decomposition),
+    "fisher": fisher[presets[0]],
+}
 table = comparison_table(headline, context, presets)
 write_csv(sm.output.table, table)
-cited = [sm.output.headline, sm.input.presets, sm.input.conventions, sm.input.decomposition, *drift_files,
-         f"{n_resolved} resolved catalogues (resolve/<preset>/chunk~*.h5)",
-         f"{n_fisher} Fisher tables (fisher/<preset>/fisher_chunk~*.csv)"]
+cited = [
+    sm.output.headline,
+    sm.input.presets,
+    sm.input.conventions,
+    sm.input.decomposition,
+    *drift_files,
+    f"{n_resolved} resolved catalogues (resolve/<preset>/chunk~*.h5)",
+    f"{n_fisher} Fisher tables (fisher/<preset>/fisher_chunk~*.csv)",
+]
 with atomic_output(sm.output.markdown) as tmp:
-    tmp.write_text(comparison_markdown(table, headline_preset=presets[0], sources=cited,
-                                       summary=comparison_summary(headline, presets, conventions)))
+    tmp.write_text(
+        comparison_markdown(
+            table, headline_preset=presets[0], sources=cited, summary=comparison_summary(headline, presets, conventions)
+        )
+    )
 print(table[["key", *(c for c in table.columns if c.startswith("verdict_"))]].to_string(index=False), file=sys.stderr)

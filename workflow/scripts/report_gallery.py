@@ -4,10 +4,10 @@ import json
 import sys
 from pathlib import Path
 
-sys.stderr = open(snakemake.log[0], "w")  # noqa: F821 (snakemake object)
+sys.stderr = open(snakemake.log[0], "w")
 
-from eccpta.provenance import atomic_output  # noqa: E402
-from eccpta.report.gallery import (  # noqa: E402
+from eccpta.provenance import atomic_output
+from eccpta.report.gallery import (
     gallery_markdown,
     headline_markdown,
     nres_markdown,
@@ -16,7 +16,7 @@ from eccpta.report.gallery import (  # noqa: E402
     summary_lines,
 )
 
-sm = snakemake  # noqa: F821
+sm = snakemake
 page = Path(sm.output.page)
 figures = []
 for source, target, title in zip(sm.input.figures, sm.output.figures, sm.params.titles, strict=True):

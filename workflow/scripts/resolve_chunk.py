@@ -3,28 +3,36 @@ in the three arrays; N_res per population (CSV) and the resolved sources (HDF5).
 
 import sys
 
-sys.stderr = open(snakemake.log[0], "w")  # noqa: F821 (snakemake object)
+sys.stderr = open(snakemake.log[0], "w")
 
-import time  # noqa: E402
+import time
 
-import pandas as pd  # noqa: E402
+import pandas as pd
 
-from eccpta.arrays.msp_population import MSPPool  # noqa: E402
-from eccpta.provenance import provenance, write_csv  # noqa: E402
-from eccpta.resolve.catalogue import write_resolved  # noqa: E402
-from eccpta.resolve.study import resolve_chunk  # noqa: E402
-from eccpta.settings import StudySettings  # noqa: E402
+from eccpta.arrays.msp_population import MSPPool
+from eccpta.provenance import provenance, write_csv
+from eccpta.resolve.catalogue import write_resolved
+from eccpta.resolve.study import resolve_chunk
+from eccpta.settings import StudySettings
 
-sm = snakemake  # noqa: F821
+sm = snakemake
 settings = StudySettings.parse(sm.params.sections, conventions=sm.wildcards.conventions)
 pool = MSPPool.from_hdf5(sm.input.pool)
 parts = []
 for path in sm.input.draws:
     t0 = time.perf_counter()
     parts.append(resolve_chunk(path, settings, draws=sm.params.draws, pool=pool))
-    print(f"{path}: {len(parts[-1][0])} (population, array) pairs, {len(parts[-1][1])} resolved, "
-          f"{time.perf_counter() - t0:.1f} s", file=sys.stderr, flush=True)
+    print(
+        f"{path}: {len(parts[-1][0])} (population, array) pairs, {len(parts[-1][1])} resolved, "
+        f"{time.perf_counter() - t0:.1f} s",
+        file=sys.stderr,
+        flush=True,
+    )
 nres = pd.concat([p[0] for p in parts], ignore_index=True)
 write_csv(sm.output.csv, nres, float_format="%.10g")
-write_resolved(sm.output.h5, [p[1] for p in parts], [p[2] for p in parts],
-               provenance(config=sm.params.sections, conventions=sm.wildcards.conventions, draws=sm.params.draws))
+write_resolved(
+    sm.output.h5,
+    [p[1] for p in parts],
+    [p[2] for p in parts],
+    provenance(config=sm.params.sections, conventions=sm.wildcards.conventions, draws=sm.params.draws),
+)

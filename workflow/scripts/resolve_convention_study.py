@@ -2,18 +2,23 @@
 
 import sys
 
-sys.stderr = open(snakemake.log[0], "w")  # noqa: F821 (snakemake object)
+sys.stderr = open(snakemake.log[0], "w")
 
-from eccpta.arrays.msp_population import MSPPool  # noqa: E402
-from eccpta.provenance import write_csv  # noqa: E402
-from eccpta.resolve.studies import convention_study, convention_summary  # noqa: E402
-from eccpta.settings import StudySettings  # noqa: E402
+from eccpta.arrays.msp_population import MSPPool
+from eccpta.provenance import write_csv
+from eccpta.resolve.experiments import convention_study, convention_summary
+from eccpta.settings import StudySettings
 
-sm = snakemake  # noqa: F821
+sm = snakemake
 settings = StudySettings.parse(sm.params.sections)
 study = settings.resolve.convention_study
-table = convention_study(sm.input.draws, settings, n_populations=study.n_populations, arrays=study.arrays,
-                         pool=MSPPool.from_hdf5(sm.input.pool))
+table = convention_study(
+    sm.input.draws,
+    settings,
+    n_populations=study.n_populations,
+    arrays=study.arrays,
+    pool=MSPPool.from_hdf5(sm.input.pool),
+)
 summary = convention_summary(table)
 print(summary.to_string(index=False), file=sys.stderr)
 write_csv(sm.output.table, table, float_format="%.10g")

@@ -3,19 +3,26 @@ and of Mc, per preset, array and e0 (where N_res changes with e0)."""
 
 import sys
 
-sys.stderr = open(snakemake.log[0], "w")  # noqa: F821 (snakemake object)
+sys.stderr = open(snakemake.log[0], "w")
 
-import pandas as pd  # noqa: E402
+import pandas as pd
 
-from eccpta.provenance import write_csv  # noqa: E402
-from eccpta.resolve.catalogue import read_resolved  # noqa: E402
-from eccpta.resolve.decomposition import e0_decomposition  # noqa: E402
+from eccpta.provenance import write_csv
+from eccpta.resolve.catalogue import read_resolved
+from eccpta.resolve.decomposition import e0_decomposition
 
-sm = snakemake  # noqa: F821
-resolved = {preset: pd.concat([read_resolved(path)[0] for path in sm.input[f"resolved_{preset}"]], ignore_index=True)
-            for preset in sm.params.presets}
-table = e0_decomposition(sm.input.draws, resolved, h_threshold=sm.params.h_threshold,
-                         subsample_draws=sm.params.subsample_draws)
+sm = snakemake
+resolved = {
+    preset: pd.concat([read_resolved(path)[0] for path in sm.input[f"resolved_{preset}"]], ignore_index=True)
+    for preset in sm.params.presets
+}
+table = e0_decomposition(
+    sm.input.draws, resolved, h_threshold=sm.params.h_threshold, subsample_draws=sm.params.subsample_draws
+)
 write_csv(sm.output.table, table, float_format="%.6g")
-print(table[table["binning"] == "fk"].pivot_table(index=["conventions", "populations", "array", "e0"], columns="bin",
-                                                    values="mean_per_population").to_string(), file=sys.stderr)
+print(
+    table[table["binning"] == "fk"]
+    .pivot_table(index=["conventions", "populations", "array", "e0"], columns="bin", values="mean_per_population")
+    .to_string(),
+    file=sys.stderr,
+)

@@ -3,17 +3,17 @@ the subsample) beside the paper's headline numbers; table and Fig. 4."""
 
 import sys
 
-sys.stderr = open(snakemake.log[0], "w")  # noqa: F821 (snakemake object)
+sys.stderr = open(snakemake.log[0], "w")
 
-import pandas as pd  # noqa: E402
+import pandas as pd
 
-from eccpta.figures.resolve import plot_nres_vs_e0  # noqa: E402
-from eccpta.figures.style import save  # noqa: E402
-from eccpta.provenance import atomic_output, write_csv  # noqa: E402
-from eccpta.paper import NRES  # noqa: E402
-from eccpta.resolve.study import preset_table  # noqa: E402
+from eccpta.figures.resolve import plot_nres_vs_e0
+from eccpta.figures.style import save
+from eccpta.paper import NRES
+from eccpta.provenance import atomic_output, write_csv
+from eccpta.resolve.study import preset_table
 
-sm = snakemake  # noqa: F821
+sm = snakemake
 decomposition = pd.read_csv(sm.input.decomposition)
 nres = {preset: pd.read_csv(path) for preset, path in zip(sm.params.presets, sm.input.nres)}
 table = preset_table(nres, sm.params.subsample_draws)

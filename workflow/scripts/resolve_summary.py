@@ -3,14 +3,14 @@
 
 import sys
 
-sys.stderr = open(snakemake.log[0], "w")  # noqa: F821 (snakemake object)
+sys.stderr = open(snakemake.log[0], "w")
 
-import pandas as pd  # noqa: E402
+import pandas as pd
 
-from eccpta.provenance import write_csv  # noqa: E402
-from eccpta.resolve.study import nres_summary  # noqa: E402
+from eccpta.provenance import write_csv
+from eccpta.resolve.study import nres_summary
 
-sm = snakemake  # noqa: F821
+sm = snakemake
 nres = pd.concat([pd.read_csv(p) for p in sm.input.csv], ignore_index=True)
 nres = nres.sort_values(["model", "e0", "C", "draw", "array"], kind="stable").reset_index(drop=True)
 summary = nres_summary(nres)

@@ -2,19 +2,25 @@
 
 import sys
 
-sys.stderr = open(snakemake.log[0], "w")  # noqa: F821 (snakemake object)
+sys.stderr = open(snakemake.log[0], "w")
 
-from eccpta.arrays.msp_population import MSPPool  # noqa: E402
-from eccpta.figures.resolve import plot_threshold_study  # noqa: E402
-from eccpta.provenance import atomic_output, write_csv  # noqa: E402
-from eccpta.resolve.studies import threshold_study, threshold_summary  # noqa: E402
-from eccpta.settings import StudySettings  # noqa: E402
+from eccpta.arrays.msp_population import MSPPool
+from eccpta.figures.resolve import plot_threshold_study
+from eccpta.provenance import atomic_output, write_csv
+from eccpta.resolve.experiments import threshold_study, threshold_summary
+from eccpta.settings import StudySettings
 
-sm = snakemake  # noqa: F821
+sm = snakemake
 settings = StudySettings.parse(sm.params.sections)
 study = settings.resolve.threshold_study
-table = threshold_study(sm.input.draws, settings, h_thresholds=study.h_thresholds, n_per_e0=study.n_per_e0,
-                        array=study.array, pool=MSPPool.from_hdf5(sm.input.pool))
+table = threshold_study(
+    sm.input.draws,
+    settings,
+    h_thresholds=study.h_thresholds,
+    n_per_e0=study.n_per_e0,
+    array=study.array,
+    pool=MSPPool.from_hdf5(sm.input.pool),
+)
 summary = threshold_summary(table)
 print(summary.to_string(index=False), file=sys.stderr)
 write_csv(sm.output.table, table, float_format="%.10g")

@@ -33,8 +33,33 @@ DEFAULT_GRID = {
     "l_step_deg": 4.0,
     # Galactic latitude nodes [deg], denser near the plane where DM changes fastest
     "b_nodes_deg": [
-        -90, -70, -50, -35, -25, -18, -12, -8, -5, -3, -2, -1, -0.5, 0,
-        0.5, 1, 2, 3, 5, 8, 12, 18, 25, 35, 50, 70, 90,
+        -90,
+        -70,
+        -50,
+        -35,
+        -25,
+        -18,
+        -12,
+        -8,
+        -5,
+        -3,
+        -2,
+        -1,
+        -0.5,
+        0,
+        0.5,
+        1,
+        2,
+        3,
+        5,
+        8,
+        12,
+        18,
+        25,
+        35,
+        50,
+        70,
+        90,
     ],
     # distance nodes [kpc]: 0 and 60 log-spaced nodes from 0.05 to 30 kpc
     "d_min_kpc": 0.05,
@@ -94,9 +119,7 @@ def _sightline_dm(args):
     smooth = np.array([m.density_2001_smooth_comps(xc[j], yc[j], zc[j]) for j in range(n_c)]).T
     ne_smooth = np.clip(CubicSpline(sc, smooth[7])(sf), 0.0, None)
     rel = m.relevant_clumps(lr, br, d_stop, m.rcmult)
-    small = np.array(
-        [m.density_2001_smallscale_comps(xf[j], yf[j], zf[j], inds_relevant=rel) for j in range(n_f)]
-    ).T
+    small = np.array([m.density_2001_smallscale_comps(xf[j], yf[j], zf[j], inds_relevant=rel) for j in range(n_f)]).T
     negc, nelism, necN, nevN = small[0], small[1], small[2], small[3]
     wlism, wvoid = small[8], small[15]
     ne_ex = (1.0 - m.wglism * wlism) * (ne_smooth + m.wggc * negc) + m.wglism * wlism * nelism
@@ -126,9 +149,7 @@ def build_dm_grid(path, grid=None, processes=1):
 
     g = dict(DEFAULT_GRID if grid is None else grid)
     l_deg, b_deg, d_kpc = grid_nodes(g)
-    jobs = [
-        (lv, bv, d_kpc, g["z_stop_kpc"], g["ds_coarse_kpc"], g["ds_fine_kpc"]) for lv in l_deg for bv in b_deg
-    ]
+    jobs = [(lv, bv, d_kpc, g["z_stop_kpc"], g["ds_coarse_kpc"], g["ds_fine_kpc"]) for lv in l_deg for bv in b_deg]
     if processes > 1:
         import multiprocessing
 

@@ -349,8 +349,17 @@ def survey_snr(pop, dm, survey=SKA_SURVEY, *, rng, tsky=sky_temperature_cmb, mod
 
 
 POOL_COLUMNS = (
-    "ra_deg", "dec_deg", "l_deg", "b_deg", "d_kpc", "dm", "period_ms",
-    "s1400_mjy", "spindex", "w_eff_ms", "snr",
+    "ra_deg",
+    "dec_deg",
+    "l_deg",
+    "b_deg",
+    "d_kpc",
+    "dm",
+    "period_ms",
+    "s1400_mjy",
+    "spindex",
+    "w_eff_ms",
+    "snr",
 )
 
 
@@ -405,8 +414,17 @@ class MSPPool:
         return cls(cols, meta)
 
 
-def build_pool(size, base_seed, *, chunk=200_000, model=MSPModel(), survey=SKA_SURVEY, dm_model=None,
-               tsky=sky_temperature_cmb, max_chunks=1000):
+def build_pool(
+    size,
+    base_seed,
+    *,
+    chunk=200_000,
+    model=MSPModel(),
+    survey=SKA_SURVEY,
+    dm_model=None,
+    tsky=sky_temperature_cmb,
+    max_chunks=1000,
+):
     """Simulate MSPs in seeded chunks until ``size`` of them are detected by ``survey``.
 
     Chunk k uses ``default_rng(SeedSequence([base_seed, POOL_SEED_KEY, k]))``; the detected
@@ -563,8 +581,17 @@ def _cached_default_pool(size, base_seed, chunk):
 COMPARISON_SEED_KEY = 314_003
 
 
-def catalogue_like_survey(base_seed, n_sim, gains, *, model=MSPModel(), survey=SKA_SURVEY, dm_model=None,
-                          tsky=sky_temperature_cmb, catalogue=None):
+def catalogue_like_survey(
+    base_seed,
+    n_sim,
+    gains,
+    *,
+    model=MSPModel(),
+    survey=SKA_SURVEY,
+    dm_model=None,
+    tsky=sky_temperature_cmb,
+    catalogue=None,
+):
     """Fit the effective depth of a survey whose detections resemble the known-MSP catalogue.
 
     The catalogue (PsrPopPy's ``galmsps.txt``) collects MSPs found by many shallower surveys,

@@ -300,8 +300,13 @@ def mpta_white_noise(table, white_noise="tres", *, epoch_average=True, cadence_d
     return np.sqrt(var)
 
 
-def mpta(*, span_yr=MPTA_DEFAULTS["span_yr"], cadence_days=MPTA_DEFAULTS["cadence_days"],
-         white_noise=MPTA_DEFAULTS["white_noise"], epoch_average=MPTA_DEFAULTS["epoch_average"]):
+def mpta(
+    *,
+    span_yr=MPTA_DEFAULTS["span_yr"],
+    cadence_days=MPTA_DEFAULTS["cadence_days"],
+    white_noise=MPTA_DEFAULTS["white_noise"],
+    epoch_average=MPTA_DEFAULTS["epoch_average"],
+):
     """The MeerKAT PTA: the 78 MPTA DR1 pulsars (Miles et al. 2023), 10 yr, 14-d cadence.
 
     Positions are the ICRS ``raj_deg``/``decj_deg`` of the shipped table. No red or DM noise:
@@ -404,11 +409,19 @@ def _seed_entropy(seed, name="seed"):
     return [int(v) for v in vals]
 
 
-def ska(seed, *, red_noise=True, pool=None, n_psr=SKA_DEFAULTS["n_psr"], span_yr=SKA_DEFAULTS["span_yr"],
-        cadence_days=SKA_DEFAULTS["cadence_days"], sigma_w_ns=SKA_DEFAULTS["sigma_w_ns"],
-        red_fraction=SKA_DEFAULTS["red_fraction"],
-        red_log10_A_range=(SKA_DEFAULTS["red_log10_A_min"], SKA_DEFAULTS["red_log10_A_max"]),
-        relation=None):
+def ska(
+    seed,
+    *,
+    red_noise=True,
+    pool=None,
+    n_psr=SKA_DEFAULTS["n_psr"],
+    span_yr=SKA_DEFAULTS["span_yr"],
+    cadence_days=SKA_DEFAULTS["cadence_days"],
+    sigma_w_ns=SKA_DEFAULTS["sigma_w_ns"],
+    red_fraction=SKA_DEFAULTS["red_fraction"],
+    red_log10_A_range=(SKA_DEFAULTS["red_log10_A_min"], SKA_DEFAULTS["red_log10_A_max"]),
+    relation=None,
+):
     """One 30-yr SKA PTA: ``n_psr`` pulsars drawn from the pool of SKA-detectable MSPs.
 
     The draw uses ``default_rng(SeedSequence([*seed, SKA_DRAW_SEED_KEY]))``: first the pulsars
@@ -504,8 +517,12 @@ def array_from_config(name, arrays=None, *, seed=None, pool=None):
     arrays = arrays or {}
     if name == "mpta":
         m = {**MPTA_DEFAULTS, **arrays.get("mpta", {})}
-        return mpta(span_yr=m["span_yr"], cadence_days=m["cadence_days"], white_noise=m["white_noise"],
-                    epoch_average=m["epoch_average"])
+        return mpta(
+            span_yr=m["span_yr"],
+            cadence_days=m["cadence_days"],
+            white_noise=m["white_noise"],
+            epoch_average=m["epoch_average"],
+        )
     if name not in ARRAY_NAMES:
         raise ValueError(f"array must be one of {ARRAY_NAMES}, got {name!r}")
     if seed is None:

@@ -41,12 +41,22 @@ def fig1_sky(mpta_ra, mpta_dec, pool_ra, pool_dec, ska_ra=None, ska_dec=None):
     axes[0].set_title(f"MPTA ({np.size(mpta_ra)} pulsars)", fontsize=10)
     lon_edges, lat_edges = np.radians(np.arange(-180, 181, 3)), np.radians(np.arange(-90, 91, 3))
     counts, _, _ = np.histogram2d(_mollweide_lon(pool_ra), np.asarray(pool_dec), bins=(lon_edges, lat_edges))
-    mesh = axes[1].pcolormesh(lon_edges, lat_edges, np.where(counts > 0, counts, np.nan).T, cmap="Oranges",
-                              norm=LogNorm(vmin=1, vmax=max(counts.max(), 2)), rasterized=True)
-    fig.colorbar(mesh, ax=axes[1], orientation="horizontal", fraction=0.05, pad=0.08, label="pool pulsars per 3° × 3° cell")
+    mesh = axes[1].pcolormesh(
+        lon_edges,
+        lat_edges,
+        np.where(counts > 0, counts, np.nan).T,
+        cmap="Oranges",
+        norm=LogNorm(vmin=1, vmax=max(counts.max(), 2)),
+        rasterized=True,
+    )
+    fig.colorbar(
+        mesh, ax=axes[1], orientation="horizontal", fraction=0.05, pad=0.08, label="pool pulsars per 3° × 3° cell"
+    )
     title = f"SKA pool ({np.size(pool_ra)} pulsars)"
     if ska_ra is not None:
-        axes[1].scatter(_mollweide_lon(ska_ra), ska_dec, s=7, c="k", linewidths=0, label=f"one SKA draw ({np.size(ska_ra)})")
+        axes[1].scatter(
+            _mollweide_lon(ska_ra), ska_dec, s=7, c="k", linewidths=0, label=f"one SKA draw ({np.size(ska_ra)})"
+        )
         axes[1].legend(loc="lower right", fontsize=7)
         title += " and one SKA PTA draw"
     axes[1].set_title(title, fontsize=10)
@@ -80,8 +90,14 @@ def fig2_sensitivity(curves, curve="gwb", background=None):
         c = curves[name]
         f = c["freqs"]
         span_yr = float(c["attrs"]["span_yr"])
-        ax.loglog(f, c["white"][f"hc_{curve}"], color=colour, alpha=0.4, lw=1.2,
-                  label=f"{label} {span_yr:.0f} yr, white noise")
+        ax.loglog(
+            f,
+            c["white"][f"hc_{curve}"],
+            color=colour,
+            alpha=0.4,
+            lw=1.2,
+            label=f"{label} {span_yr:.0f} yr, white noise",
+        )
         red_label = f"{label} {span_yr:.0f} yr, white + red noise"
         if not bool(c["attrs"]["red_noise_available"]):
             red_label += " (no red-noise values: = white)"
@@ -93,8 +109,13 @@ def fig2_sensitivity(curves, curve="gwb", background=None):
         for i, e in enumerate(e0):
             hc = np.asarray(background["hc_mean"][i], dtype=float)
             # bins without power are left out (on log axes they would draw vertical drops)
-            ax.loglog(background["freqs"], np.where(hc > 0, hc, np.nan), color=cmap(i / max(len(e0) - 1, 1)),
-                      lw=1.2, label=f"mean background, e0 = {e:g}")
+            ax.loglog(
+                background["freqs"],
+                np.where(hc > 0, hc, np.nan),
+                color=cmap(i / max(len(e0) - 1, 1)),
+                lw=1.2,
+                label=f"mean background, e0 = {e:g}",
+            )
         # bins that are empty in most populations fall far below every curve: keep them off the plot
         floor = min(np.nanmin(c["white"][f"hc_{curve}"]) for c in curves.values()) / 30
         ax.set_ylim(bottom=floor)

@@ -15,8 +15,16 @@ from .. import paper
 from ..population.diagnostics import frequency_drift, precession_drift
 from .style import pyplot
 
-__all__ = ["DRIFT_EDGES", "DRIFT_LABELS", "SAMPLE_LABELS", "drift_values", "drift_counts",
-           "combine_counts", "drift_distribution", "plot_drift"]
+__all__ = [
+    "DRIFT_EDGES",
+    "DRIFT_LABELS",
+    "SAMPLE_LABELS",
+    "drift_values",
+    "drift_counts",
+    "combine_counts",
+    "drift_distribution",
+    "plot_drift",
+]
 
 #: log10 D bin edges (0.1 dex; 0 is an edge, so the counts give the fraction with D > 1 exactly);
 #: values outside are counted in the first or last bin
@@ -47,11 +55,13 @@ def drift_values(binaries, span):
         Columns of :data:`DRIFT_LABELS`, one row per binary.
     """
     mc, q, z, fk, e = (binaries[c].to_numpy(float) for c in ("mc", "q", "z", "fk", "e"))
-    return pd.DataFrame({
-        "D_f": frequency_drift(mc, z, fk, e, span),
-        "D_gamma": precession_drift(mc, q, z, fk, e, span, form="full"),
-        "D_gamma_paper": precession_drift(mc, q, z, fk, e, span, form="paper"),
-    })
+    return pd.DataFrame(
+        {
+            "D_f": frequency_drift(mc, z, fk, e, span),
+            "D_gamma": precession_drift(mc, q, z, fk, e, span, form="full"),
+            "D_gamma_paper": precession_drift(mc, q, z, fk, e, span, form="paper"),
+        }
+    )
 
 
 def drift_counts(drifts, sample, edges=DRIFT_EDGES):
@@ -66,8 +76,17 @@ def drift_counts(drifts, sample, edges=DRIFT_EDGES):
     rows = []
     for quantity in drifts.columns:
         x = np.clip(np.log10(drifts[quantity].to_numpy(float)), edges[0], edges[-1])
-        rows.append(pd.DataFrame({"sample": sample, "quantity": quantity, "log10_lo": edges[:-1],
-                                  "log10_hi": edges[1:], "n_bin": np.histogram(x, edges)[0]}))
+        rows.append(
+            pd.DataFrame(
+                {
+                    "sample": sample,
+                    "quantity": quantity,
+                    "log10_lo": edges[:-1],
+                    "log10_hi": edges[1:],
+                    "n_bin": np.histogram(x, edges)[0],
+                }
+            )
+        )
     return pd.concat(rows, ignore_index=True)
 
 
@@ -135,8 +154,14 @@ def plot_drift(distribution, quantities, cdf_colour, title=""):
             ls = "-" if k == 0 else "--"
             frac = g["frac_above_1"].iloc[0]
             edges = np.concatenate([g["log10_lo"], g["log10_hi"].iloc[-1:]])
-            ax.stairs(g["pdf"].fillna(0).to_numpy(), edges, color="k", ls=ls, lw=1.1,
-                      label=f"{DRIFT_LABELS[quantity]}: {100 * frac:.2g}% above 1")
+            ax.stairs(
+                g["pdf"].fillna(0).to_numpy(),
+                edges,
+                color="k",
+                ls=ls,
+                lw=1.1,
+                label=f"{DRIFT_LABELS[quantity]}: {100 * frac:.2g}% above 1",
+            )
             cdf_ax.plot(g["log10_hi"], g["cdf"], color=cdf_colour, ls=ls, lw=1.4)
         ax.axvline(0.0, color="k", ls=":", lw=0.9)
         ax.set_xlim(x_lo, x_hi)

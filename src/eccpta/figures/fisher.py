@@ -82,7 +82,8 @@ def plot_fisher_errors(medians, array, title=""):
         ax.set_xlabel("$e_{rs}$")
         ax.set_ylabel(label)
     axes[0][0].legend(fontsize=7)
-    fig.suptitle(title or f"Fisher 1-sigma errors of the sources resolved by the {ARRAY_LABELS.get(array, array)}",
-                 fontsize=10)
+    fig.suptitle(
+        title or f"Fisher 1-sigma errors of the sources resolved by the {ARRAY_LABELS.get(array, array)}", fontsize=10
+    )
     fig.tight_layout()
     return fig

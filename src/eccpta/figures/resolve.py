@@ -11,9 +11,14 @@ from .style import ARRAY_LABELS, pyplot
 __all__ = ["plot_threshold_study", "plot_nres_vs_e0", "eccentricity_distributions"]
 
 #: line style of each (preset, population set)
-_PRESET_STYLE = {("paper", "all"): ("tab:red", "o-"), ("paper", "subsample"): ("tab:red", "s--"),
-                 ("corrected", "all"): ("tab:blue", "o-"), ("corrected", "subsample"): ("tab:blue", "s--"),
-                 ("timing", "all"): ("tab:green", "o-"), ("timing", "subsample"): ("tab:green", "s--")}
+_PRESET_STYLE = {
+    ("paper", "all"): ("tab:red", "o-"),
+    ("paper", "subsample"): ("tab:red", "s--"),
+    ("corrected", "all"): ("tab:blue", "o-"),
+    ("corrected", "subsample"): ("tab:blue", "s--"),
+    ("timing", "all"): ("tab:green", "o-"),
+    ("timing", "subsample"): ("tab:green", "s--"),
+}
 
 
 def plot_threshold_study(summary, path_png, path_pdf, *, h_default, array):
@@ -24,8 +29,13 @@ def plot_threshold_study(summary, path_png, path_pdf, *, h_default, array):
     for k, (e0, grp) in enumerate(groups):
         # curves that coincide stay visible: each e0 its own marker and a small offset in h_th
         shift = 10 ** (0.02 * (k - (len(groups) - 1) / 2))
-        line = ax.plot(grp["h_threshold"] * shift, grp["median"], ("o", "s", "^", "D", "v")[k % 5] + "-", ms=4,
-                       label=f"$e_0 = {e0:g}$ ({int(grp['n_catalogues'].iloc[0])} catalogues)")
+        line = ax.plot(
+            grp["h_threshold"] * shift,
+            grp["median"],
+            ("o", "s", "^", "D", "v")[k % 5] + "-",
+            ms=4,
+            label=f"$e_0 = {e0:g}$ ({int(grp['n_catalogues'].iloc[0])} catalogues)",
+        )
         ax.fill_between(grp["h_threshold"], grp["p16"], grp["p84"], color=line[0].get_color(), alpha=0.15)
     ax.axvline(h_default, color="k", ls="--", lw=1, label=f"$h^{{th}} = {h_default:.0e}$")
     ax.set_xscale("log")
@@ -63,16 +73,31 @@ def plot_nres_vs_e0(table, paper, decomposition=None, preset="paper"):
                 continue
             colour, style = _PRESET_STYLE.get((name, pops), ("k", "o-"))
             x = grp["e0"].to_numpy() + 0.012 * (k - (len(keys) - 1) / 2)  # offset so every curve shows
-            ax.errorbar(x, grp["median"], yerr=[grp["median"] - grp["p16"], grp["p84"] - grp["median"]],
-                        fmt=style, color=colour, ms=4, capsize=2, lw=1,
-                        label=f"{name}, {pops} ({int(grp['n_populations'].iloc[0])} per $e_0$)")
+            ax.errorbar(
+                x,
+                grp["median"],
+                yerr=[grp["median"] - grp["p16"], grp["p84"] - grp["median"]],
+                fmt=style,
+                color=colour,
+                ms=4,
+                capsize=2,
+                lw=1,
+                label=f"{name}, {pops} ({int(grp['n_populations'].iloc[0])} per $e_0$)",
+            )
             ax.plot(x, grp["mean"], ":", color=colour, lw=0.8)
         ref = [(e0, v) for (a, e0), v in paper.items() if a == array]
         if ref:
             e0s, vals = zip(*sorted(ref))
             vals = np.array(vals, dtype=float)
-            ax.errorbar(e0s, vals[:, 0], yerr=[vals[:, 0] - vals[:, 1], vals[:, 2] - vals[:, 0]], fmt="k*", ms=9,
-                        capsize=3, label="paper")
+            ax.errorbar(
+                e0s,
+                vals[:, 0],
+                yerr=[vals[:, 0] - vals[:, 1], vals[:, 2] - vals[:, 0]],
+                fmt="k*",
+                ms=9,
+                capsize=3,
+                label="paper",
+            )
         ax.set_xlabel("$e_0$")
         ax.set_ylabel("$N_{res}$ (median, 16-84%)")
         ax.set_title(ARRAY_LABELS.get(array, array))
@@ -98,8 +123,9 @@ def eccentricity_distributions(decomposition, preset):
     resolved = ecc[ecc["conventions"] == preset]
     pops = "all" if (resolved["populations"] == "all").any() else "subsample"
     parts = [ecc[(ecc["array"] == "candidates") & (ecc["populations"] == pops)].assign(group="candidates")]
-    parts += [resolved[(resolved["array"] == a) & (resolved["populations"] == pops)].assign(group=a)
-              for a in ("ska", "mpta")]
+    parts += [
+        resolved[(resolved["array"] == a) & (resolved["populations"] == pops)].assign(group=a) for a in ("ska", "mpta")
+    ]
     out = pd.concat(parts, ignore_index=True)
     bounds = out["bin"].str.removeprefix("e ").str.split("..", n=1, expand=True, regex=False).astype(float)
     out["e_lo"], out["e_hi"] = bounds[0], bounds[1]
@@ -113,15 +139,24 @@ def _eccentricity_panels(axes, decomposition, preset):
     dist = eccentricity_distributions(decomposition, preset)
     e0s = sorted(dist["e0"].unique())
     cmap = plt.get_cmap("viridis")
-    titles = {"candidates": r"binaries with $h > h_{th}$", "ska": f"resolved, SKA ({preset})",
-              "mpta": f"resolved, MPTA ({preset})"}
+    titles = {
+        "candidates": r"binaries with $h > h_{th}$",
+        "ska": f"resolved, SKA ({preset})",
+        "mpta": f"resolved, MPTA ({preset})",
+    }
     for ax, group in zip(axes, ("candidates", "ska", "mpta")):
         for i, e0 in enumerate(e0s):
             g = dist[(dist["group"] == group) & (dist["e0"] == e0)].sort_values("e_lo")
             if g.empty:
                 continue
-            ax.step(np.append(g["e_lo"], g["e_hi"].iloc[-1]), np.append(g["relative"], g["relative"].iloc[-1]),
-                    where="post", color=cmap(0.85 * i / max(len(e0s) - 1, 1)), lw=1, label=f"$e_0$ = {e0:g}")
+            ax.step(
+                np.append(g["e_lo"], g["e_hi"].iloc[-1]),
+                np.append(g["relative"], g["relative"].iloc[-1]),
+                where="post",
+                color=cmap(0.85 * i / max(len(e0s) - 1, 1)),
+                lw=1,
+                label=f"$e_0$ = {e0:g}",
+            )
         ax.set_xlabel("eccentricity $e$ of the binary")
         ax.set_ylabel("relative number (peak 1)")
         ax.set_title(titles[group], fontsize=9)

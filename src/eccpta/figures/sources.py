@@ -107,11 +107,21 @@ def snr_distribution(sources, e0_values, edges, array="ska"):
             cdf = np.cumsum(counts[e0]) / snr.size
             ratio = counts[e0] / counts[e0_values[0]]
         frac = float(np.mean(snr < SNR_SPLIT)) if snr.size else np.nan
-        rows.append(pd.DataFrame({
-            "e0": float(e0), "snr_lo": edges[:-1], "snr_hi": edges[1:], "n_bin": counts[e0], "cdf": cdf,
-            "ratio": np.where(counts[e0_values[0]] > 0, ratio, np.nan), "n_sources": snr.size,
-            "frac_snr_below_15": frac, "paper_frac_snr_below_15": paper.FRAC_SNR_BELOW_15,
-        }))
+        rows.append(
+            pd.DataFrame(
+                {
+                    "e0": float(e0),
+                    "snr_lo": edges[:-1],
+                    "snr_hi": edges[1:],
+                    "n_bin": counts[e0],
+                    "cdf": cdf,
+                    "ratio": np.where(counts[e0_values[0]] > 0, ratio, np.nan),
+                    "n_sources": snr.size,
+                    "frac_snr_below_15": frac,
+                    "paper_frac_snr_below_15": paper.FRAC_SNR_BELOW_15,
+                }
+            )
+        )
     return pd.concat(rows, ignore_index=True)
 
 
@@ -146,8 +156,20 @@ def property_histograms(sources, e0_values, arrays=("ska", "mpta")):
                 n = np.histogram(x, edges)[0]
                 with np.errstate(invalid="ignore"):
                     fraction = n / x.size
-                rows.append(pd.DataFrame({"array": array, "e0": float(e0), "quantity": quantity, "lo": edges[:-1],
-                                          "hi": edges[1:], "n_bin": n, "n_total": x.size, "fraction": fraction}))
+                rows.append(
+                    pd.DataFrame(
+                        {
+                            "array": array,
+                            "e0": float(e0),
+                            "quantity": quantity,
+                            "lo": edges[:-1],
+                            "hi": edges[1:],
+                            "n_bin": n,
+                            "n_total": x.size,
+                            "fraction": fraction,
+                        }
+                    )
+                )
     return pd.concat(rows, ignore_index=True)
 
 
@@ -193,9 +215,14 @@ def plot_snr_distribution(table, title=""):
     for k, (e0, g) in enumerate(groups):
         colour = E0_COLOURS[k % len(E0_COLOURS)]
         x = np.concatenate([[g["snr_lo"].iloc[0]], g["snr_hi"]])
-        top.plot(x, np.concatenate([[0.0], g["cdf"]]), "-", color=colour,
-                 label=f"$e_0 = {e0:g}$ ({int(g['n_sources'].iloc[0])} sources; "
-                       f"{100 * g['frac_snr_below_15'].iloc[0]:.0f}% below SNR 15)")
+        top.plot(
+            x,
+            np.concatenate([[0.0], g["cdf"]]),
+            "-",
+            color=colour,
+            label=f"$e_0 = {e0:g}$ ({int(g['n_sources'].iloc[0])} sources; "
+            f"{100 * g['frac_snr_below_15'].iloc[0]:.0f}% below SNR 15)",
+        )
         if k:
             bottom.stairs(g["ratio"].to_numpy(), x, baseline=None, color=colour, lw=1.4, label=f"$e_0 = {e0:g}$")
     top.axvline(SNR_SPLIT, color="k", ls=":", lw=0.9)
@@ -227,12 +254,17 @@ def plot_source_properties(histograms, spans, title=""):
         h = histograms[histograms["array"] == array]
         for ax, (quantity, label, _) in zip(row, PROPERTY_PANELS):
             for k, (e0, g) in enumerate(h[h["quantity"] == quantity].groupby("e0", sort=False)):
-                ax.stairs(g["fraction"].fillna(0).to_numpy(), np.concatenate([g["lo"], g["hi"].iloc[-1:]]),
-                          color=E0_COLOURS[k % len(E0_COLOURS)], lw=1.3,
-                          label=f"$e_0 = {e0:g}$ ($N_{{tot}}$ = {int(g['n_total'].iloc[0])})")
+                ax.stairs(
+                    g["fraction"].fillna(0).to_numpy(),
+                    np.concatenate([g["lo"], g["hi"].iloc[-1:]]),
+                    color=E0_COLOURS[k % len(E0_COLOURS)],
+                    lw=1.3,
+                    label=f"$e_0 = {e0:g}$ ($N_{{tot}}$ = {int(g['n_total'].iloc[0])})",
+                )
             if quantity == "log10_f2":
-                ax.axvline(np.log10(1 / spans[array]), color="k", ls="--", lw=0.9,
-                           label=f"1/T ({spans[array] / YR:.0f} yr)")
+                ax.axvline(
+                    np.log10(1 / spans[array]), color="k", ls="--", lw=0.9, label=f"1/T ({spans[array] / YR:.0f} yr)"
+                )
             ax.set_xlabel(label)
             ax.set_ylabel("$N_{bin}/N_{tot}$")
             ax.grid(True, lw=0.3, alpha=0.5)

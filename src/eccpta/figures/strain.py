@@ -12,8 +12,13 @@ from ..signal.amplitude import amplitude_parameter, hc2_harmonic
 from ..signal.harmonics import n_max
 from .style import E0_COLOURS, pyplot
 
-__all__ = ["AVERAGE_INCLINATION", "EXAMPLE_BINARIES", "EXAMPLE_ECCENTRICITIES", "harmonic_strain",
-           "plot_strain_examples"]
+__all__ = [
+    "AVERAGE_INCLINATION",
+    "EXAMPLE_BINARIES",
+    "EXAMPLE_ECCENTRICITIES",
+    "harmonic_strain",
+    "plot_strain_examples",
+]
 
 #: the inclination whose orientation factor (A^2 + B^2)/2 equals its average 8/5 over cos i
 #: (cos^2 i = sqrt(11.2) - 3), so h_c,n is the orientation-averaged strain (docs/equations.md §5a)
@@ -60,8 +65,21 @@ def harmonic_strain(binaries, eccentricities, span, cosmology=None, nmax_factor=
             n = np.arange(1, n_max(e, nmax_factor) + 1)
             hc = np.sqrt(hc2_harmonic(zeta, b["fk"], e, b["inc"], n, span))
             keep = hc > 0
-            rows.append(pd.DataFrame({"binary": k, "mc": b["mc"], "fk": b["fk"], "z": b["z"], "inc": b["inc"],
-                                      "e": float(e), "n": n[keep], "f": n[keep] * b["fk"], "hc": hc[keep]}))
+            rows.append(
+                pd.DataFrame(
+                    {
+                        "binary": k,
+                        "mc": b["mc"],
+                        "fk": b["fk"],
+                        "z": b["z"],
+                        "inc": b["inc"],
+                        "e": float(e),
+                        "n": n[keep],
+                        "f": n[keep] * b["fk"],
+                        "hc": hc[keep],
+                    }
+                )
+            )
     return pd.concat(rows, ignore_index=True)
 
 
@@ -87,16 +105,33 @@ def plot_strain_examples(harmonics, background, sensitivity, title=""):
     for ax, (_, h) in zip(axes[:, 0], groups):
         for k, e0 in enumerate(background["e0"]):
             hc = np.asarray(background["hc_mean"][k], dtype=float)
-            ax.loglog(background["freqs"], np.where(hc > 0, hc, np.nan), color=E0_COLOURS[k % len(E0_COLOURS)],
-                      lw=1.0, alpha=0.8, label=f"rms background, $e_0 = {e0:g}$")
+            ax.loglog(
+                background["freqs"],
+                np.where(hc > 0, hc, np.nan),
+                color=E0_COLOURS[k % len(E0_COLOURS)],
+                lw=1.0,
+                alpha=0.8,
+                label=f"rms background, $e_0 = {e0:g}$",
+            )
         ax.loglog(sensitivity["freqs"], sensitivity["hc"], "k-", lw=1.5, label=sensitivity["label"])
         for k, (e, g) in enumerate(h.groupby("e", sort=True)):
-            ax.loglog(g["f"], g["hc"], "o", ms=3.5, color=E0_COLOURS[k % len(E0_COLOURS)], mec="k", mew=0.3,
-                      label=f"harmonics, $e = {e:g}$")
+            ax.loglog(
+                g["f"],
+                g["hc"],
+                "o",
+                ms=3.5,
+                color=E0_COLOURS[k % len(E0_COLOURS)],
+                mec="k",
+                mew=0.3,
+                label=f"harmonics, $e = {e:g}$",
+            )
         b = h.iloc[0]
-        ax.set_title(rf"$\mathcal{{M}} = 10^{{{np.log10(b['mc']):.1f}}}\,M_\odot$, "
-                     rf"$f_k = 10^{{{np.log10(b['fk']):.1f}}}$ Hz, $z = {b['z']:g}$, "
-                     rf"$\iota = {np.degrees(b['inc']):.0f}^\circ$", fontsize=9)
+        ax.set_title(
+            rf"$\mathcal{{M}} = 10^{{{np.log10(b['mc']):.1f}}}\,M_\odot$, "
+            rf"$f_k = 10^{{{np.log10(b['fk']):.1f}}}$ Hz, $z = {b['z']:g}$, "
+            rf"$\iota = {np.degrees(b['inc']):.0f}^\circ$",
+            fontsize=9,
+        )
         ax.set_xlim(f_lo, f_hi)
         ax.set_ylim(floor, 3 * max(np.nanmax(background["hc_mean"]), h["hc"].max()))
         ax.set_xlabel("frequency f [Hz]")

@@ -32,20 +32,25 @@ def coefficient_derivatives(src, n, delta_e):
     A, B, J = (v[n - 1] for v in bessel_table(src["e"], int(n.max())))
     value = np.array(polarisation_coefficients(src["zeta"], src["fk"], src["e"], src["inc"], src["gamma"], n, A, B, J))
     e_hi, e_lo = src["e"] + delta_e, src["e"] - delta_e
-    hi = np.array(polarisation_coefficients(src["zeta"], src["fk"], e_hi, src["inc"], src["gamma"], n,
-                                            *bessel_terms(n, e_hi)))
+    hi = np.array(
+        polarisation_coefficients(src["zeta"], src["fk"], e_hi, src["inc"], src["gamma"], n, *bessel_terms(n, e_hi))
+    )
     # below e = 0 the series continues analytically: A_n, B_n, J_n(ne) at -e are (-1)^n times those at e
     sign = (-1.0) ** n if e_lo < 0 else 1.0
-    lo = np.array(polarisation_coefficients(src["zeta"], src["fk"], e_lo, src["inc"], src["gamma"], n,
-                                            *(sign * v for v in bessel_terms(n, abs(e_lo)))))
+    lo = np.array(
+        polarisation_coefficients(
+            src["zeta"], src["fk"], e_lo, src["inc"], src["gamma"], n, *(sign * v for v in bessel_terms(n, abs(e_lo)))
+        )
+    )
     # inc and gamma, analytic (docs/equations.md §2b with c = cos inc)
     amp = src["zeta"] * (2 * np.pi * src["fk"]) ** (-1.0 / 3.0)
     alpha, beta, kappa = -amp * B, amp * np.sqrt(1 - src["e"] ** 2) * A, (2.0 / n) * amp * J
     c, s_inc = np.cos(src["inc"]), np.sin(src["inc"])
     c2g, s2g = np.cos(2 * src["gamma"]), np.sin(2 * src["gamma"])
     d_c = np.array([-2 * c * alpha * c2g - 2 * c * kappa, 2 * alpha * s2g, 2 * c * beta * s2g, 2 * beta * c2g])
-    d_gamma = np.array([2 * (1 + c**2) * alpha * s2g, 4 * c * alpha * c2g, 2 * beta * (1 + c**2) * c2g,
-                        -4 * c * beta * s2g])
+    d_gamma = np.array(
+        [2 * (1 + c**2) * alpha * s2g, 4 * c * alpha * c2g, 2 * beta * (1 + c**2) * c2g, -4 * c * beta * s2g]
+    )
     return {"value": value, "e": (hi - lo) / (2 * delta_e), "inc": -s_inc * d_c, "gamma": d_gamma}
 
 

@@ -55,8 +55,9 @@ def _products(x0, omega, span):
     return out
 
 
-def fisher_matrix(source, pta, background=None, *, background_psd="bin_centre", rel_step=1e-5, timing_model=None,
-                  **conventions):
+def fisher_matrix(
+    source, pta, background=None, *, background_psd="bin_centre", rel_step=1e-5, timing_model=None, **conventions
+):
     """Fisher matrix of ``source`` in ``pta`` (module docstring).
 
     Parameters
@@ -86,8 +87,9 @@ def fisher_matrix(source, pta, background=None, *, background_psd="bin_centre", 
         check_timing_model(timing_model)
         sh = None if background is None else exact_background_psd(background, pta, background_psd)
         conventions.pop("harmonics_below_band", None)
-        return timing_fisher_matrix(src, pta, sh, timing_model=timing_model, rel_step=rel_step,
-                                    **conventions), PARAMETERS
+        return timing_fisher_matrix(
+            src, pta, sh, timing_model=timing_model, rel_step=rel_step, **conventions
+        ), PARAMETERS
     batch = SourceBatch({k: [v] for k, v in src.items()}, pta, **conventions)
     n = batch.n
     if n.size == 0:

@@ -20,8 +20,19 @@ from .errors import CONDITIONAL, fisher_errors
 __all__ = ["ERROR_COLUMNS", "fisher_chunk"]
 
 #: columns of :func:`eccpta.fisher.fisher_errors` in the output table (the SNR is ``snr``)
-ERROR_COLUMNS = ("d_zeta_rel", "d_fk_rel", "d_e", "d_inc", "d_psi", "d_l0", "d_gamma", "sky_area_deg2", "cond",
-                 "flags", *CONDITIONAL)
+ERROR_COLUMNS = (
+    "d_zeta_rel",
+    "d_fk_rel",
+    "d_e",
+    "d_inc",
+    "d_psi",
+    "d_l0",
+    "d_gamma",
+    "sky_area_deg2",
+    "cond",
+    "flags",
+    *CONDITIONAL,
+)
 
 
 def fisher_chunk(draws_h5, settings, *, draws=None, arrays=("ska", "mpta"), pool=None):
@@ -64,7 +75,19 @@ def fisher_chunk(draws_h5, settings, *, draws=None, arrays=("ska", "mpta"), pool
             for j, s in zip(res.index, res.snr):
                 source = pop.iloc[j]
                 err = fisher_errors(source.to_dict(), pta, res.background, **options)
-                rows.append({"model": model, "e0": chunk.e0, "C": chunk.C, "draw": draw, "array": array,
-                             **source.to_dict(), "snr": float(s), "snr_fisher": err["snr"],
-                             **{c: err[c] for c in ERROR_COLUMNS}})
-    return pd.DataFrame(rows, columns=["model", "e0", "C", "draw", "array", *COLUMNS, "snr", "snr_fisher", *ERROR_COLUMNS])
+                rows.append(
+                    {
+                        "model": model,
+                        "e0": chunk.e0,
+                        "C": chunk.C,
+                        "draw": draw,
+                        "array": array,
+                        **source.to_dict(),
+                        "snr": float(s),
+                        "snr_fisher": err["snr"],
+                        **{c: err[c] for c in ERROR_COLUMNS},
+                    }
+                )
+    return pd.DataFrame(
+        rows, columns=["model", "e0", "C", "draw", "array", *COLUMNS, "snr", "snr_fisher", *ERROR_COLUMNS]
+    )

@@ -42,8 +42,9 @@ def derivative_series(src, t, n_top, delta_e, *, subtract_t0=False):
     return stacked - stacked[:, :1] if subtract_t0 else stacked
 
 
-def timing_fisher_matrix(src, pta, sh=None, *, timing_model, nmax_factor=4.0, harmonics_above_nyquist=False,
-                         subtract_t0=False, rel_step=1e-5):
+def timing_fisher_matrix(
+    src, pta, sh=None, *, timing_model, nmax_factor=4.0, harmonics_above_nyquist=False, subtract_t0=False, rel_step=1e-5
+):
     """Fisher matrix of a checked source ``src`` in ``pta`` with ``timing_model`` marginalised.
 
     Parameters
@@ -66,8 +67,14 @@ def timing_fisher_matrix(src, pta, sh=None, *, timing_model, nmax_factor=4.0, ha
         Gamma in the order and units of :data:`eccpta.fisher.derivatives.PARAMETERS`.
     """
     grid = timing_grid(pta.span, pta.cadence, timing_model)
-    n_top = signal_harmonics(src["fk"], src["e"], pta.span, pta.cadence, nmax_factor=nmax_factor,
-                             harmonics_above_nyquist=harmonics_above_nyquist)
+    n_top = signal_harmonics(
+        src["fk"],
+        src["e"],
+        pta.span,
+        pta.cadence,
+        nmax_factor=nmax_factor,
+        harmonics_above_nyquist=harmonics_above_nyquist,
+    )
     if n_top == 0:
         return np.zeros((9, 9))
     series = derivative_series(src, grid.t, n_top, derivative_step("e", src["e"], rel_step), subtract_t0=subtract_t0)

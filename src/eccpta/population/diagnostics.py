@@ -100,8 +100,15 @@ def precession_acceleration(mc, q, z, fk, e, form="full"):
         _check(mc, z, fk, e)
         zp1, e = 1 + np.asarray(z, dtype=float), np.asarray(e, dtype=float)
         m_z, mc_z = total_mass(mc, q) * MSUN * zp1, np.asarray(mc, dtype=float) * MSUN * zp1
-        return (96 * (2 * np.pi) ** (13 / 3) * m_z ** (2 / 3) * mc_z ** (5 / 3) * G ** (7 / 3)
-                * np.asarray(fk, dtype=float) ** (13 / 3) / ((1 - e**2) * C_LIGHT**7))
+        return (
+            96
+            * (2 * np.pi) ** (13 / 3)
+            * m_z ** (2 / 3)
+            * mc_z ** (5 / 3)
+            * G ** (7 / 3)
+            * np.asarray(fk, dtype=float) ** (13 / 3)
+            / ((1 - e**2) * C_LIGHT**7)
+        )
     rate = precession_rate(mc, q, z, fk, e)
     dfdt, dedt = observed_gw_rates(mc, z, fk, e)
     e = np.asarray(e, dtype=float)

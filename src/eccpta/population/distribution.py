@@ -149,8 +149,15 @@ def model_tracks(C, e0, study: DrawSettings) -> Tracks:
     grid = cell_grid(study)
     lo, hi = _track_f_range(study, grid)
     # the track grid must start below the pairing frequency of every binary: start far lower
-    full = evolve(10.0 ** grid.lm[:, None], grid.q[None, :], float(C), float(e0),
-                  f_min=min(lo, 1e-14), f_max=hi, step=study.populations.track_step)
+    full = evolve(
+        10.0 ** grid.lm[:, None],
+        grid.q[None, :],
+        float(C),
+        float(e0),
+        f_min=min(lo, 1e-14),
+        f_max=hi,
+        step=study.populations.track_step,
+    )
     keep = slice(max(int(np.searchsorted(full.ln_f, np.log(lo))) - 1, 0), None)
     return Tracks(ln_f=full.ln_f[keep], e=full.e[keep], residence=full.residence[keep])
 
@@ -248,7 +255,7 @@ class Distribution:
             lres = np.log(tracks.residence)  # (n_tf, n_m, n_q), NaN below the start
         r = np.exp((1 - w)[..., None, None] * lres[i0] + w[..., None, None] * lres[i0 + 1])  # (n_z, n_f, n_m, n_q)
         r = np.where(np.isfinite(r), r, 0.0)
-        m = 10.0 ** g.lm
+        m = 10.0**g.lm
         f_isco = C_LIGHT**3 / (6**1.5 * 2 * np.pi * G * m * MSUN)
         r = np.where(np.exp(ln_fr)[:, :, None, None] < f_isco[None, None, :, None], r, 0.0)
         widths = np.diff(g.lm_edges)[:, None] * np.diff(g.q_edges)[None, :] * np.diff(g.lnf_edges)[0]
@@ -275,8 +282,9 @@ class Distribution:
     @classmethod
     def build(cls, model_key, e0, C, study, h_individual=None, density_scale=1.0):
         """A distribution computed from scratch (density x ``density_scale``, and tracks)."""
-        return cls(model_density(model_key, study) * float(density_scale), model_tracks(C, e0, study), study,
-                   h_individual)
+        return cls(
+            model_density(model_key, study) * float(density_scale), model_tracks(C, e0, study), study, h_individual
+        )
 
     def sample(self, seed, part="all") -> pd.DataFrame:
         """One Poisson realisation (see the module docstring); columns :data:`COLUMNS`.
@@ -326,7 +334,9 @@ class Distribution:
         out = {}
         for name, a in self.study.arrays.items():
             lo, hi = band_limits(a)
-            out[name] = min(float(per_f[(f >= lo) & (f < hi)].sum()) / self.total_faint, 1.0) if self.total_faint else 0.0
+            out[name] = (
+                min(float(per_f[(f >= lo) & (f < hi)].sum()) / self.total_faint, 1.0) if self.total_faint else 0.0
+            )
         return out
 
     @functools.cached_property
@@ -357,8 +367,9 @@ class Distribution:
         e_q = (0.5 * wq[None] * chirp_mass(1.0, qs) ** k).sum(axis=1)
         zs = g.z_edges[:-1, None] + np.diff(g.z_edges)[:, None] * (self._z_sub[None, 1:] + self._z_sub[None, :-1]) / 2
         with np.errstate(divide="ignore", invalid="ignore"):
-            e_z = (np.diff(self._z_cdf, axis=1) * (1 + zs) ** k / (luminosity_distance_mpc(self.study, zs) * MPC) ** 2
-                   ).sum(axis=1)
+            e_z = (
+                np.diff(self._z_cdf, axis=1) * (1 + zs) ** k / (luminosity_distance_mpc(self.study, zs) * MPC) ** 2
+            ).sum(axis=1)
         weight = lam * (G * MSUN) ** k / C_LIGHT**8 * e_m[im] * e_q[iq] * e_z[iz]
         # eccentricity at the cell centre (trilinear on the track nodes, as the sampler)
         tr = self.tracks
@@ -374,8 +385,13 @@ class Distribution:
         sub = (np.arange(n_sub) + 0.5) / n_sub
         lnf = g.lnf_edges[jf_g][:, None] + sub[None] * (g.lnf_edges[1] - g.lnf_edges[0])
         rep = np.repeat
-        return {"fk": np.exp(lnf).ravel(), "e": rep(e_mean, n_sub), "weight": rep(w_sum / n_sub, n_sub),
-                "e_cells": e, "count_cells": lam}
+        return {
+            "fk": np.exp(lnf).ravel(),
+            "e": rep(e_mean, n_sub),
+            "weight": rep(w_sum / n_sub, n_sub),
+            "e_cells": e,
+            "count_cells": lam,
+        }
 
     @functools.cached_property
     def faint_backgrounds(self) -> dict:
@@ -407,8 +423,7 @@ class Distribution:
         mc = chirp_mass(10.0 ** g.lm[:, None], g.q[None, :])  # (n_m, n_q) [Msun]
         dl = luminosity_distance_mpc(self.study, g.z) * MPC
         zeta = amplitude_parameter(mc[None], g.z[:, None, None], dl[:, None, None])
-        h = threshold_amplitude(zeta[..., None], np.exp(g.lnf)[None, None, None, :],
-                                self.study.threshold_definition)
+        h = threshold_amplitude(zeta[..., None], np.exp(g.lnf)[None, None, None, :], self.study.threshold_definition)
         return float(self.counts[h >= h_min].sum())
 
 
@@ -425,8 +440,7 @@ def population_seed(study, model, e0, C, draw) -> np.random.SeedSequence:
         raise ValueError(f"model must be a model id >= 0, got {model!r}")
     if int(draw) != draw or draw < 0:
         raise ValueError(f"draw must be an integer >= 0, got {draw!r}")
-    return np.random.SeedSequence([int(study.seed), int(model), e0s.index(float(e0)),
-                                   cs.index(float(C)), int(draw)])
+    return np.random.SeedSequence([int(study.seed), int(model), e0s.index(float(e0)), cs.index(float(C)), int(draw)])
 
 
 def _trilinear(table, x0, x1, x2):
@@ -505,11 +519,22 @@ def sample_population(dist: Distribution, rng, part="individual") -> pd.DataFram
     dl = luminosity_distance_mpc(dist.study, z) * MPC
     zeta = amplitude_parameter(mc, z, dl)
     h = threshold_amplitude(zeta, fk, dist.study.threshold_definition) if n else np.zeros(0)
-    return pd.DataFrame({
-        "mc": mc, "q": q, "z": z, "fk": fk, "e": e, "zeta": zeta,
-        "inc": np.arccos(1 - 2 * ang[0]), "psi": np.pi * ang[1], "l0": 2 * np.pi * ang[2],
-        "gamma": 2 * np.pi * ang[3], "ra": 2 * np.pi * ang[4], "dec": np.arcsin(2 * ang[5] - 1),
-    }).assign(h=h)[list(COLUMNS)]
+    return pd.DataFrame(
+        {
+            "mc": mc,
+            "q": q,
+            "z": z,
+            "fk": fk,
+            "e": e,
+            "zeta": zeta,
+            "inc": np.arccos(1 - 2 * ang[0]),
+            "psi": np.pi * ang[1],
+            "l0": 2 * np.pi * ang[2],
+            "gamma": 2 * np.pi * ang[3],
+            "ra": 2 * np.pi * ang[4],
+            "dec": np.arcsin(2 * ang[5] - 1),
+        }
+    ).assign(h=h)[list(COLUMNS)]
 
 
 @functools.lru_cache(maxsize=4)
@@ -529,9 +554,17 @@ def _backgrounds(zeta, fk, e, inc, study, orientation=None) -> dict:
     out = {}
     for cad in sorted({a.cadence for a in arrays.values()}):
         names = [k for k, a in arrays.items() if a.cadence == cad]
-        bgs = binned_backgrounds(zeta, fk, e, inc, [arrays[k].span for k in names], cad,
-                                 g_table=g_table_for(study), nmax_factor=study.nmax_factor,
-                                 orientation=orientation)
+        bgs = binned_backgrounds(
+            zeta,
+            fk,
+            e,
+            inc,
+            [arrays[k].span for k in names],
+            cad,
+            g_table=g_table_for(study),
+            nmax_factor=study.nmax_factor,
+            orientation=orientation,
+        )
         out.update(zip(names, bgs))
     return out
 

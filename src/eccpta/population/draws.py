@@ -46,8 +46,14 @@ def _cached_distribution(model, e0, C, h_cut, study):
     models = load_models(study.populations.models_csv)
     if model >= len(models):
         raise ValueError(f"model must be < {len(models)} (rows of {study.populations.models_csv}), got {model}")
-    return Distribution.build(models.loc[model, "model_key"], e0, C, study, h_individual=h_cut,
-                              density_scale=models.loc[model, "density_scale"])
+    return Distribution.build(
+        models.loc[model, "model_key"],
+        e0,
+        C,
+        study,
+        h_individual=h_cut,
+        density_scale=models.loc[model, "density_scale"],
+    )
 
 
 def load_models(path) -> pd.DataFrame:
@@ -56,8 +62,9 @@ def load_models(path) -> pd.DataFrame:
     where the table has none)."""
     path = Path(path)
     if not path.exists():
-        raise ValueError(f"populations.models_csv {str(path)!r} does not exist; build it with "
-                         f"`snakemake --cores 2 {path}`")
+        raise ValueError(
+            f"populations.models_csv {str(path)!r} does not exist; build it with `snakemake --cores 2 {path}`"
+        )
     models = pd.read_csv(path, index_col="model_id")
     if "density_scale" not in models:
         models["density_scale"] = 1.0
@@ -117,8 +124,7 @@ def chunk_models(populations: PopulationsSettings, n_models_default) -> list:
     """Model ids of each model chunk (``populations.models`` or all ``n_models_default``), split
     into ``populations.n_model_chunks`` contiguous chunks (empty chunks dropped)."""
     ids = list(populations.models) if populations.models is not None else list(range(int(n_models_default)))
-    return [list(map(int, c)) for c in np.array_split(np.asarray(ids, dtype=int), populations.n_model_chunks)
-            if c.size]
+    return [list(map(int, c)) for c in np.array_split(np.asarray(ids, dtype=int), populations.n_model_chunks) if c.size]
 
 
 def population_record(pop: pd.DataFrame, bgs: dict, study: DrawSettings, faint=None, faint_mean_e=float("nan")) -> dict:
@@ -158,8 +164,11 @@ def storage_cut(study, e0, C, draw) -> float:
     threshold-study subset (draw in ``deep_draws``, e0 in ``deep_e0_values``, C in
     ``deep_C_values``), ``storage_h_min`` otherwise."""
     p = study.populations
-    deep = (int(draw) in p.deep_draws and float(e0) in map(float, p.deep_e0_values)
-            and float(C) in map(float, p.deep_C_values))
+    deep = (
+        int(draw) in p.deep_draws
+        and float(e0) in map(float, p.deep_e0_values)
+        and float(C) in map(float, p.deep_C_values)
+    )
     return float(min(p.deep_h_min, p.storage_h_min) if deep else p.storage_h_min)
 
 
@@ -225,14 +234,38 @@ def draw_chunk(h5_path, model_ids, model_keys, densities, tracks, e0, C, study, 
                 bg_rows[name][0].append(bg.hc2)
                 bg_rows[name][1].append(bg.sh_vp)
             e_hist.append(np.histogram(pop["e"].to_numpy(), bins=edges)[0] + faint_hist[cut])
-            pop_rows.append({**base, "draw": draw, **rec, "h_cut": cut, "start": start,
-                             "stop": start + rows.size, "seed_entropy": "|".join(map(str, seed.entropy))})
+            pop_rows.append(
+                {
+                    **base,
+                    "draw": draw,
+                    **rec,
+                    "h_cut": cut,
+                    "start": start,
+                    "stop": start + rows.size,
+                    "seed_entropy": "|".join(map(str, seed.entropy)),
+                }
+            )
             start += rows.size
             if log is not None:
-                print(f"model {mid} e0 {e0:g} C {C:g} draw {draw}: {rec['n_binaries']} binaries, {len(pop)} drawn, "
-                      f"{rows.size} stored (h >= {cut:g}); distribution {t_dist:.2f} s, draw "
-                      f"{t2 - t1:.3f} s, backgrounds {t3 - t2:.3f} s", file=log, flush=True)
+                print(
+                    f"model {mid} e0 {e0:g} C {C:g} draw {draw}: {rec['n_binaries']} binaries, {len(pop)} drawn, "
+                    f"{rows.size} stored (h >= {cut:g}); distribution {t_dist:.2f} s, draw "
+                    f"{t2 - t1:.3f} s, backgrounds {t3 - t2:.3f} s",
+                    file=log,
+                    flush=True,
+                )
     table = pd.DataFrame(pop_rows).drop(columns=["model_key", "e0", "C"])
-    write_draws(h5_path, e0=e0, C=C, model_ids=model_ids, table=table, binaries=stored, e_hist=e_hist,
-                e_hist_edges=edges, backgrounds=bg_rows, arrays=study.arrays, provenance_record=provenance_record)
+    write_draws(
+        h5_path,
+        e0=e0,
+        C=C,
+        model_ids=model_ids,
+        table=table,
+        binaries=stored,
+        e_hist=e_hist,
+        e_hist_edges=edges,
+        backgrounds=bg_rows,
+        arrays=study.arrays,
+        provenance_record=provenance_record,
+    )
     return dist_rows, pop_rows

@@ -172,7 +172,9 @@ class BinaryRates:
         self.gm = G * m_tot * MSUN
         self.a_h = hardening_radius(m_tot, q)
         rho = np.asarray(density_norm, dtype=float) * influence_density(m_tot)
-        self.stellar_norm = G ** (4 / 3) * (m_tot * MSUN) ** (1 / 3) * rho / ((2 * np.pi) ** (2 / 3) * velocity_dispersion(m_tot))
+        self.stellar_norm = (
+            G ** (4 / 3) * (m_tot * MSUN) ** (1 / 3) * rho / ((2 * np.pi) ** (2 / 3) * velocity_dispersion(m_tot))
+        )
         self.gw_norm = (G * chirp_mass(m_tot, q) * MSUN) ** (5 / 3) / C_LIGHT**5
         self.h_params = _h_parameters(q)
         self.k_weights = _k_q_weights(q)

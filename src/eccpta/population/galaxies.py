@@ -163,8 +163,7 @@ class _ChenSchechter(_Component):
 
     def params(self, z):
         n = np.size(z)
-        return (np.broadcast_to(self.p, (n, 5)), np.broadcast_to(self.ep, (n, 5)),
-                np.broadcast_to(self.em, (n, 5)))
+        return (np.broadcast_to(self.p, (n, 5)), np.broadcast_to(self.ep, (n, 5)), np.broadcast_to(self.em, (n, 5)))
 
     def evaluate(self, log_m, z, p):
         log_phi = p[..., 0] + p[..., 1] * z
@@ -194,8 +193,9 @@ class _QuadraticDoubleSchechter(_Component):
         def quad(c):
             return c[..., 0] + c[..., 1] * z + c[..., 2] * z * z
 
-        return double_schechter(log_m, quad(p[..., 6:9]), quad(p[..., 0:3]), self.alpha1,
-                                quad(p[..., 3:6]), self.alpha2)
+        return double_schechter(
+            log_m, quad(p[..., 6:9]), quad(p[..., 0:3]), self.alpha1, quad(p[..., 3:6]), self.alpha2
+        )
 
 
 def _variant_phi(comp: _Component, log_m, z, variant: str, sys_dex: float):
@@ -235,8 +235,7 @@ def _tomczak_component(kind: str) -> _BinnedSchechter:
     errs = np.array(t[f"double_{kind}_errors"], dtype=float)  # [logM*, a1, logphi1, a2, logphi2]
     order = [cols.index(c) for c in ("logMstar", "logphi1", "alpha1", "logphi2", "alpha2")]
     err_order = [0, 2, 1, 4, 3]
-    return _BinnedSchechter(rows[:, 0], rows[:, 1], rows[:, order], errs[:, err_order],
-                            errs[:, err_order])
+    return _BinnedSchechter(rows[:, 0], rows[:, 1], rows[:, order], errs[:, err_order], errs[:, err_order])
 
 
 def _linear_phi_rows(rows, cols):
@@ -245,11 +244,9 @@ def _linear_phi_rows(rows, cols):
     r = np.array(rows, dtype=float)
     c = {k: cols.index(k) for k in cols}
     with np.errstate(divide="ignore"):
-        log_phi2 = np.where(r[:, c["phi2"]] > 0, np.log10(np.where(r[:, c["phi2"]] > 0,
-                                                                    r[:, c["phi2"]], 1.0)), -np.inf)
+        log_phi2 = np.where(r[:, c["phi2"]] > 0, np.log10(np.where(r[:, c["phi2"]] > 0, r[:, c["phi2"]], 1.0)), -np.inf)
     alpha2 = np.nan_to_num(r[:, c["alpha2"]], nan=0.0)
-    p = np.column_stack([r[:, c["logMstar"]], np.log10(r[:, c["phi1"]]), r[:, c["alpha1"]],
-                         log_phi2, alpha2])
+    p = np.column_stack([r[:, c["logMstar"]], np.log10(r[:, c["phi1"]]), r[:, c["alpha1"]], log_phi2, alpha2])
     return r[:, c["zlo"]], r[:, c["zhi"]], p
 
 
@@ -283,9 +280,15 @@ def _ilbert2013_component() -> _BinnedSchechter:
     mid = 0.5 * (zc[1:] + zc[:-1])
     zlo = np.concatenate([[zc[0] - (mid[0] - zc[0])], mid])
     zhi = np.concatenate([mid, [zc[-1] + (zc[-1] - mid[-1])]])
-    p = np.column_stack([r[:, cols.index("logMstar")], np.log10(r[:, cols.index("phi1")]),
-                         r[:, cols.index("alpha1")], np.log10(r[:, cols.index("phi2")]),
-                         r[:, cols.index("alpha2")]])
+    p = np.column_stack(
+        [
+            r[:, cols.index("logMstar")],
+            np.log10(r[:, cols.index("phi1")]),
+            r[:, cols.index("alpha1")],
+            np.log10(r[:, cols.index("phi2")]),
+            r[:, cols.index("alpha2")],
+        ]
+    )
     return _BinnedSchechter(zlo, zhi, p)
 
 
@@ -367,8 +370,7 @@ class GSMF:
     substitutes: tuple = field(default_factory=tuple)
     errors: str = "none (systematic only)"
 
-    def phi(self, log_m, z, galaxy_type: str = "total", variant: str = "best",
-            sys_dex: float = 0.1) -> np.ndarray:
+    def phi(self, log_m, z, galaxy_type: str = "total", variant: str = "best", sys_dex: float = 0.1) -> np.ndarray:
         """dn/dlog10 M* [Mpc^-3 dex^-1].
 
         Parameters
@@ -441,44 +443,57 @@ def gsmf_library() -> dict:
     q, sf = _tomczak_component("quiescent"), _tomczak_component("starforming")
     z0 = float(q.zlo[0])
     lib["tomczak2014"] = GSMF(
-        "tomczak2014", "gsmf.tomczak2014 (Table 2 double Schechter, SF/Q)",
+        "tomczak2014",
+        "gsmf.tomczak2014 (Table 2 double Schechter, SF/Q)",
         slots["tomczak2014"]["status"],
         (_Piece(0.0, z0, total=bell), _Piece(z0, float(q.zhi[-1]), early=q, late=sf)),
         substitutes=(bell_sub, split.format(f"(z<{z0:g})")),
-        errors="all fit parameters (z>=0.2)")
+        errors="all fit parameters (z>=0.2)",
+    )
 
     early, late, tot_hi = _muzzin_components()
     z0, z1 = float(late.zlo[0]), float(late.zhi[-1])
     lib["muzzin2013"] = GSMF(
-        "muzzin2013", "gsmf.muzzin2013 (SF/Q; total alpha-free above z=1)",
+        "muzzin2013",
+        "gsmf.muzzin2013 (SF/Q; total alpha-free above z=1)",
         slots["muzzin2013"]["status"],
-        (_Piece(0.0, z0, total=bell), _Piece(z0, z1, early=early, late=late),
-         _Piece(z1, float(tot_hi.zhi[-1]), total=tot_hi)),
+        (
+            _Piece(0.0, z0, total=bell),
+            _Piece(z0, z1, early=early, late=late),
+            _Piece(z1, float(tot_hi.zhi[-1]), total=tot_hi),
+        ),
         substitutes=(bell_sub, split.format(f"(z<{z0:g},z>={z1:g})")),
-        errors=f"star-forming fit only ({z0:g}<=z<{z1:g})")
+        errors=f"star-forming fit only ({z0:g}<=z<{z1:g})",
+    )
 
     il = _ilbert2013_component()
     lib["ilbert2010"] = GSMF(
-        "ilbert2010", "gsmf.ilbert2010.closest_available (Ilbert et al. 2013)",
+        "ilbert2010",
+        "gsmf.ilbert2010.closest_available (Ilbert et al. 2013)",
         slots["ilbert2010"]["status"],
-        (_Piece(0.0, float(il.zlo[0]), total=bell), _Piece(float(il.zlo[0]), float(il.zhi[-1]),
-                                                           total=il)),
-        substitutes=("gsmf:ilbert2013_for_ilbert2010", bell_sub, split.format("")))
+        (_Piece(0.0, float(il.zlo[0]), total=bell), _Piece(float(il.zlo[0]), float(il.zhi[-1]), total=il)),
+        substitutes=("gsmf:ilbert2013_for_ilbert2010", bell_sub, split.format("")),
+    )
 
     chen = _ChenSchechter(lit["substitutes"]["chen2019_redshift_schechter"])
     lib["borch2006"] = GSMF(
-        "borch2006", "gsmf.substitutes.chen2019_redshift_schechter (Chen et al. 2019)",
-        slots["borch2006"]["status"], (_Piece(0.0, np.inf, total=chen),),
+        "borch2006",
+        "gsmf.substitutes.chen2019_redshift_schechter (Chen et al. 2019)",
+        slots["borch2006"]["status"],
+        (_Piece(0.0, np.inf, total=chen),),
         substitutes=("gsmf:chen2019_for_borch2006", split.format("")),
-        errors="all fit parameters (90% intervals)")
+        errors="all fit parameters (90% intervals)",
+    )
 
     leja = _QuadraticDoubleSchechter(lit["substitutes"]["holodeck_double_schechter_leja2020"])
     lib["drory2009"] = GSMF(
-        "drory2009", "gsmf.substitutes.holodeck_double_schechter_leja2020 (Leja et al. 2020)",
-        slots["drory2009"]["status"], (_Piece(0.0, np.inf, total=leja),),
-        substitutes=("gsmf:leja2020_for_drory2009", split.format("")))
-    return {k: lib[k] for k in ("borch2006", "drory2009", "ilbert2010", "muzzin2013",
-                                "tomczak2014")}
+        "drory2009",
+        "gsmf.substitutes.holodeck_double_schechter_leja2020 (Leja et al. 2020)",
+        slots["drory2009"]["status"],
+        (_Piece(0.0, np.inf, total=leja),),
+        substitutes=("gsmf:leja2020_for_drory2009", split.format("")),
+    )
+    return {k: lib[k] for k in ("borch2006", "drory2009", "ilbert2010", "muzzin2013", "tomczak2014")}
 
 
 # ------------------------------------------------------------------------------------------------
@@ -565,8 +580,7 @@ def pair_fraction_library() -> dict:
             subs.append(f"pair_f0:{f0:.4g}(fit_to_abstract_fractions)")
         if c["gamma"]["status"] == "substitute":
             subs.append(f"pair_gamma:{gamma:g}(mundy2017)")
-        srcs = "; ".join(f"{k}: {c[k]['from']}" for k in ("f0", "gamma", "f0_fit_points")
-                         if k in c)
+        srcs = "; ".join(f"{k}: {c[k]['from']}" for k in ("f0", "gamma", "f0_fit_points") if k in c)
         out[key] = PairFraction(key, f0, gamma, qmin, tuple(subs), srcs)
     return out
 
@@ -605,8 +619,12 @@ class MergerTimescale:
         q = np.asarray(q_star, dtype=float)
         if np.any(q <= 0):
             raise ValueError("q_star must be > 0")
-        return (self.tau0_gyr * 10.0 ** (self.alpha * (lm - np.log10(self.m_ref)))
-                * (1.0 + z) ** self.beta * q**self.gamma_q)
+        return (
+            self.tau0_gyr
+            * 10.0 ** (self.alpha * (lm - np.log10(self.m_ref)))
+            * (1.0 + z) ** self.beta
+            * q**self.gamma_q
+        )
 
 
 @functools.lru_cache(maxsize=1)
@@ -619,17 +637,28 @@ def merger_timescale_library() -> dict:
     r25 = float(kw["r25"]["value"])
     out = {
         "kitzbichler_white_2008": MergerTimescale(
-            "kitzbichler_white_2008", float(kw["T0_Gyr"]["value"]) * r25,
-            float(kw["mass_pivot_h_inv_msun"]["value"]) / h, float(kw["mass_slope"]["value"]),
-            0.0, 0.0, (f"kw08_r25:{r25:g}",),
-            "merger_timescale.kitzbichler_white_2008 (abstract form, T0 for dv<300 km/s)"),
+            "kitzbichler_white_2008",
+            float(kw["T0_Gyr"]["value"]) * r25,
+            float(kw["mass_pivot_h_inv_msun"]["value"]) / h,
+            float(kw["mass_slope"]["value"]),
+            0.0,
+            0.0,
+            (f"kw08_r25:{r25:g}",),
+            "merger_timescale.kitzbichler_white_2008 (abstract form, T0 for dv<300 km/s)",
+        ),
     }
     hd = lit["merger_timescale"]["substitutes"]["holodeck_GMT_Power_Law_defaults"]
     h_an = float(lit["cosmology"]["h"])
     out["lotz2010"] = MergerTimescale(
-        "lotz2010", float(hd["time_norm_Gyr"]), 1e11 * 0.4 / h_an, float(hd["malpha"]),
-        float(hd["zbeta"]), float(hd["qgamma"]), ("timescale:holodeck_GMT_for_lotz2010",),
-        "merger_timescale.substitutes.holodeck_GMT_Power_Law_defaults")
+        "lotz2010",
+        float(hd["time_norm_Gyr"]),
+        1e11 * 0.4 / h_an,
+        float(hd["malpha"]),
+        float(hd["zbeta"]),
+        float(hd["qgamma"]),
+        ("timescale:holodeck_GMT_for_lotz2010",),
+        "merger_timescale.substitutes.holodeck_GMT_Power_Law_defaults",
+    )
     return out
 
 

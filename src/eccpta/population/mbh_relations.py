@@ -99,8 +99,10 @@ class BentMBHBulgeRelation(MBHBulgeRelation):
 
     @property
     def form(self) -> str:
-        return (f"log10 M_BH = min(log10({self.ratio:g} M_bulge), "
-                f"{self.alpha:g} + {self.beta:g} log10(M_bulge/{self.m_ref:.3g}))")
+        return (
+            f"log10 M_BH = min(log10({self.ratio:g} M_bulge), "
+            f"{self.alpha:g} + {self.beta:g} log10(M_bulge/{self.m_ref:.3g}))"
+        )
 
     def mean_log10_mbh(self, log10_mbulge) -> np.ndarray:
         lb = np.asarray(log10_mbulge, dtype=float)
@@ -117,18 +119,39 @@ def mbh_relation_library() -> dict:
     gs = ch["graham_scott_2013"]
     return {
         "kormendy_ho_2013": MBHBulgeRelation(
-            "kormendy_ho_2013", kh["alpha"], kh["beta"], kh["scatter_dex"], 1e11, kh["status"],
-            (), "mbh_bulge.kormendy_ho_2013"),
+            "kormendy_ho_2013",
+            kh["alpha"],
+            kh["beta"],
+            kh["scatter_dex"],
+            1e11,
+            kh["status"],
+            (),
+            "mbh_bulge.kormendy_ho_2013",
+        ),
         "mcconnell_ma_2013": MBHBulgeRelation(
-            "mcconnell_ma_2013", mm["alpha"], mm["beta"], mm["scatter_dex"], 1e11, mm["status"],
-            (), "mbh_bulge.mcconnell_ma_2013"),
+            "mcconnell_ma_2013",
+            mm["alpha"],
+            mm["beta"],
+            mm["scatter_dex"],
+            1e11,
+            mm["status"],
+            (),
+            "mbh_bulge.mcconnell_ma_2013",
+        ),
         "graham_scott_2013": BentMBHBulgeRelation(
-            "graham_scott_2013", gs["steep_branch"]["zero_point"], gs["steep_branch"]["slope"],
-            gs["scatter_dex"]["value"], gs["steep_branch"]["pivot_msun"], gs["status"],
-            ("relation:graham2012_bent_for_graham_scott_2013",
-             f"relation_scatter:{gs['scatter_dex']['value']:g}dex(paper_range_low_end)"),
+            "graham_scott_2013",
+            gs["steep_branch"]["zero_point"],
+            gs["steep_branch"]["slope"],
+            gs["scatter_dex"]["value"],
+            gs["steep_branch"]["pivot_msun"],
+            gs["status"],
+            (
+                "relation:graham2012_bent_for_graham_scott_2013",
+                f"relation_scatter:{gs['scatter_dex']['value']:g}dex(paper_range_low_end)",
+            ),
             "eccpta_model_choices.mbh_relation_slots.graham_scott_2013",
-            ratio=gs["linear_branch_ratio"]["value"]),
+            ratio=gs["linear_branch_ratio"]["value"],
+        ),
     }
 
 
@@ -169,8 +192,9 @@ def log_mass_kernel(y_grid, mu, sigma: float) -> np.ndarray:
     return np.clip(1.0 - np.abs(np.arange(y.size) - t), 0.0, None) / dy
 
 
-def mbh_mass_kernel(relation: MBHBulgeRelation, y_grid, log10_mstar, galaxy_type: str,
-                    n_bulge_nodes: int = 8) -> np.ndarray:
+def mbh_mass_kernel(
+    relation: MBHBulgeRelation, y_grid, log10_mstar, galaxy_type: str, n_bulge_nodes: int = 8
+) -> np.ndarray:
     """Density of log10 M_BH for galaxies of stellar mass M*: bulge fraction x relation x scatter.
 
     Parameters

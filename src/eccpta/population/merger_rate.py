@@ -53,6 +53,7 @@ __all__ = [
     "merger_rate_density",
 ]
 
+
 @dataclass(frozen=True)
 class Grids:
     """Quadrature grids (cell centres and widths).
@@ -90,8 +91,17 @@ def make_grids(cfg: PopulationModelsSettings, q_min: float) -> Grids:
     dy = float(cfg.d_log10_mbh)
     ny = int(round((cfg.log10_mbh_max - cfg.log10_mbh_min) / dy)) + 1
     y = cfg.log10_mbh_min + dy * np.arange(ny)
-    return Grids(0.5 * (ze[1:] + ze[:-1]), np.diff(ze), 0.5 * (xe[1:] + xe[:-1]), np.diff(xe),
-                 np.sqrt(qe[1:] * qe[:-1]), np.diff(qe), y, dy, float(q_min))
+    return Grids(
+        0.5 * (ze[1:] + ze[:-1]),
+        np.diff(ze),
+        0.5 * (xe[1:] + xe[:-1]),
+        np.diff(xe),
+        np.sqrt(qe[1:] * qe[:-1]),
+        np.diff(qe),
+        y,
+        dy,
+        float(q_min),
+    )
 
 
 @dataclass(frozen=True)
@@ -119,38 +129,41 @@ class PopulationModel:
     mbh_relation: str
 
     def __post_init__(self):
-        checks = (("gsmf", gsmf_library()), ("gsmf_variant", VARIANTS),
-                  ("pair_fraction", pair_fraction_library()),
-                  ("merger_timescale", merger_timescale_library()),
-                  ("mbh_relation", mbh_relation_library()))
+        checks = (
+            ("gsmf", gsmf_library()),
+            ("gsmf_variant", VARIANTS),
+            ("pair_fraction", pair_fraction_library()),
+            ("merger_timescale", merger_timescale_library()),
+            ("mbh_relation", mbh_relation_library()),
+        )
         for name, allowed in checks:
             if getattr(self, name) not in allowed:
-                raise ValueError(f"{name} must be one of {list(allowed)}, "
-                                 f"got {getattr(self, name)!r}")
+                raise ValueError(f"{name} must be one of {list(allowed)}, got {getattr(self, name)!r}")
 
     @property
     def key(self) -> str:
         """Unique text key, e.g. ``tomczak2014.upper+xu2012+lotz2010+kormendy_ho_2013``."""
-        return (f"{self.gsmf}.{self.gsmf_variant}+{self.pair_fraction}+{self.merger_timescale}"
-                f"+{self.mbh_relation}")
+        return f"{self.gsmf}.{self.gsmf_variant}+{self.pair_fraction}+{self.merger_timescale}+{self.mbh_relation}"
 
     @classmethod
-    def from_key(cls, key: str) -> "PopulationModel":
+    def from_key(cls, key: str) -> PopulationModel:
         """Inverse of :attr:`key`."""
         try:
             g, p, t, r = key.split("+")
             gsmf, variant = g.split(".")
         except ValueError:
-            raise ValueError(f"model key must look like 'gsmf.variant+pair+timescale+relation', "
-                             f"got {key!r}") from None
+            raise ValueError(f"model key must look like 'gsmf.variant+pair+timescale+relation', got {key!r}") from None
         return cls(gsmf, variant, p, t, r)
 
     @property
     def ingredients(self):
         """(GSMF, PairFraction, MergerTimescale, MBHBulgeRelation) objects."""
-        return (gsmf_library()[self.gsmf], pair_fraction_library()[self.pair_fraction],
-                merger_timescale_library()[self.merger_timescale],
-                mbh_relation_library()[self.mbh_relation])
+        return (
+            gsmf_library()[self.gsmf],
+            pair_fraction_library()[self.pair_fraction],
+            merger_timescale_library()[self.merger_timescale],
+            mbh_relation_library()[self.mbh_relation],
+        )
 
     @property
     def substitutes(self) -> tuple:
@@ -167,13 +180,15 @@ def _as_model(model) -> PopulationModel:
     if isinstance(model, str):
         return PopulationModel.from_key(model)
     if isinstance(model, dict):
-        return PopulationModel(*(model[k] for k in ("gsmf", "gsmf_variant", "pair_fraction",
-                                                    "merger_timescale", "mbh_relation")))
+        return PopulationModel(
+            *(model[k] for k in ("gsmf", "gsmf_variant", "pair_fraction", "merger_timescale", "mbh_relation"))
+        )
     raise ValueError(f"model must be a PopulationModel, key string or dict, got {type(model)}")
 
 
-def galaxy_merger_rate(model, z, log10_mstar, q_star, galaxy_type: str = "total", *,
-                       per: str = "mstar", config=None) -> np.ndarray:
+def galaxy_merger_rate(
+    model, z, log10_mstar, q_star, galaxy_type: str = "total", *, per: str = "mstar", config=None
+) -> np.ndarray:
     """Galaxy merger rate density of a model (paper eq. Galaxy_and_MBH_Merger_ratio).
 
     Parameters
@@ -203,8 +218,12 @@ def galaxy_merger_rate(model, z, log10_mstar, q_star, galaxy_type: str = "total"
     if np.any(z >= cfg.z_max) or np.any(z < 0):
         raise ValueError(f"z must lie in [0, z_max={cfg.z_max})")
     cosmo = make_cosmology(cfg.cosmology.H0, cfg.cosmology.Om0, cfg.cosmology.Ob0)
-    rate = (gsmf.phi(lm, z, galaxy_type, model.gsmf_variant, cfg.gsmf_systematic_dex)
-            * pair.differential(z, q) / tau.tau_gyr(z, lm, q) * dt_dz_gyr(z, cosmo))
+    rate = (
+        gsmf.phi(lm, z, galaxy_type, model.gsmf_variant, cfg.gsmf_systematic_dex)
+        * pair.differential(z, q)
+        / tau.tau_gyr(z, lm, q)
+        * dt_dz_gyr(z, cosmo)
+    )
     rate = np.where(lm >= cfg.log10_mstar_min, rate, 0.0)
     if per == "mstar":
         rate = rate / (10.0**lm * LN10)
@@ -220,8 +239,7 @@ def galaxy_merger_rate_grid(model, grids: Grids, cfg: PopulationModelsSettings, 
     gsmf, pair, tau, _ = model.ingredients
     z = grids.z if z is None else np.asarray(z, dtype=float)
     cosmo = make_cosmology(cfg.cosmology.H0, cfg.cosmology.Om0, cfg.cosmology.Ob0)
-    phi = gsmf.phi(grids.x[None, :], z[:, None], galaxy_type, model.gsmf_variant,
-                   cfg.gsmf_systematic_dex)  # (Nz, Nx)
+    phi = gsmf.phi(grids.x[None, :], z[:, None], galaxy_type, model.gsmf_variant, cfg.gsmf_systematic_dex)  # (Nz, Nx)
     F = pair.differential(z[:, None], grids.q[None, :])  # (Nz, Nq)
     t = tau.tau_gyr(z[:, None, None], grids.x[None, :, None], grids.q[None, None, :])
     return phi[:, :, None] * F[:, None, :] / t * dt_dz_gyr(z, cosmo)[:, None, None]
@@ -330,15 +348,16 @@ class MergerRateDensity:
         zu, inv = np.unique(z, return_inverse=True)
         chunk = max(1, int(2e7 // g.y.size**2))
         for start in range(0, zu.size, chunk):
-            nab = self.pair_density(zu[start:start + chunk])
+            nab = self.pair_density(zu[start : start + chunk])
             for j in range(nab.shape[0]):
                 sel = np.nonzero(inv == start + j)[0]
                 if sel.size == 0:
                     continue
                 c12 = np.vstack([ia[sel], ib[sel]])
                 c21 = np.vstack([ib[sel], ia[sel]])
-                val = (map_coordinates(nab[j], c12, order=1, mode="constant", cval=0.0)
-                       + map_coordinates(nab[j], c21, order=1, mode="constant", cval=0.0))
+                val = map_coordinates(nab[j], c12, order=1, mode="constant", cval=0.0) + map_coordinates(
+                    nab[j], c21, order=1, mode="constant", cval=0.0
+                )
                 out[sel] = val / (qs[sel] * LN10)
         return np.where(ok, out, 0.0).reshape(shape)
 
@@ -349,5 +368,3 @@ def merger_rate_density(model, z, log10_m, q, *, config=None) -> np.ndarray:
     Shorthand for ``MergerRateDensity(model, config)(z, log10_m, q)``.
     """
     return MergerRateDensity(model, config)(z, log10_m, q)
-
-

@@ -133,9 +133,12 @@ def chirp_moment_kernel(relation_key: str, galaxy_type: str, cfg: PopulationMode
 
 def enumerate_candidates() -> list:
     """All candidate models in a fixed order (GSMF, variant, pair, timescale, relation)."""
-    return [PopulationModel(*c) for c in itertools.product(
-        gsmf_library(), VARIANTS, pair_fraction_library(), merger_timescale_library(),
-        mbh_relation_library())]
+    return [
+        PopulationModel(*c)
+        for c in itertools.product(
+            gsmf_library(), VARIANTS, pair_fraction_library(), merger_timescale_library(), mbh_relation_library()
+        )
+    ]
 
 
 def candidate_a_yr(candidates, config=None) -> np.ndarray:
@@ -165,18 +168,15 @@ def candidate_a_yr(candidates, config=None) -> np.ndarray:
         for t in GALAXY_TYPES:
             kp = (m.gsmf, m.gsmf_variant, t)
             if kp not in phi_cache:
-                phi_cache[kp] = gsmf.phi(grids.x[None, :], grids.z[:, None], t, m.gsmf_variant,
-                                         sys_dex)
+                phi_cache[kp] = gsmf.phi(grids.x[None, :], grids.z[:, None], t, m.gsmf_variant, sys_dex)
             kk = (m.mbh_relation, t, pair.q_min)
             if kk not in kern_cache:
                 kern_cache[kk] = chirp_moment_kernel(m.mbh_relation, t, cfg, pair.q_min)
             kg = (m.pair_fraction, m.merger_timescale, m.mbh_relation, t)
             if kg not in g_cache:
                 F = pair.differential(grids.z[:, None], grids.q[None, :])
-                tt = tau.tau_gyr(grids.z[:, None, None], grids.x[None, :, None],
-                                 grids.q[None, None, :])
-                g_cache[kg] = np.einsum("zq,zxq,xq,q->zx", F, 1.0 / tt, kern_cache[kk],
-                                        grids.dq)
+                tt = tau.tau_gyr(grids.z[:, None, None], grids.x[None, :, None], grids.q[None, None, :])
+                g_cache[kg] = np.einsum("zq,zxq,xq,q->zx", F, 1.0 / tt, kern_cache[kk], grids.dq)
             moment += np.einsum("zx,zx,z,x->", phi_cache[kp], g_cache[kg], cz, grids.dx)
         out[i] = a_yr_from_moment(moment)
     return out
@@ -229,8 +229,7 @@ def select_models(log10_a, log10_range, n_models: int, complete_if_short: bool =
             extra = list(outside[order[: int(n_models) - inside.size]])
     sel = np.array(chosen + extra, dtype=int)
     sel = sel[np.lexsort((sel, la[sel]))]
-    return sel, {"n_in_range": int(inside.size), "n_selected": int(sel.size),
-                 "n_completed": len(extra)}
+    return sel, {"n_in_range": int(inside.size), "n_selected": int(sel.size), "n_completed": len(extra)}
 
 
 def measured_log10_quantiles(measured, q):
@@ -349,9 +348,14 @@ def build_library(config=None):
     selected = set(sel.tolist())
     rows = []
     for i, (m, ai) in enumerate(zip(cands, a)):
-        row = {"candidate_id": i, **_describe(m), "A_yr": f"{ai:.6e}",
-               "log10_A_yr": f"{la[i]:.5f}", "in_range": bool(lo <= la[i] <= hi),
-               "selected": i in selected}
+        row = {
+            "candidate_id": i,
+            **_describe(m),
+            "A_yr": f"{ai:.6e}",
+            "log10_A_yr": f"{la[i]:.5f}",
+            "in_range": bool(lo <= la[i] <= hi),
+            "selected": i in selected,
+        }
         rows.append(row)
     scales = calibration_scales(la[sel], measured) if cfg.calibration == "measured" else np.ones(sel.size)
     models = []
@@ -359,20 +363,38 @@ def build_library(config=None):
         r = dict(rows[i])
         r.pop("selected")
         # A_yr: the amplitude the populations are drawn with (density x density_scale)
-        r.update({"A_yr": f"{a[i] * np.sqrt(k):.6e}", "log10_A_yr": f"{la[i] + 0.5 * np.log10(k):.5f}",
-                  "A_yr_built": f"{a[i]:.6e}", "density_scale": f"{k:.9g}"})
+        r.update(
+            {
+                "A_yr": f"{a[i] * np.sqrt(k):.6e}",
+                "log10_A_yr": f"{la[i] + 0.5 * np.log10(k):.5f}",
+                "A_yr_built": f"{a[i]:.6e}",
+                "density_scale": f"{k:.9g}",
+            }
+        )
         models.append({"model_id": j, **r})
     a_drawn = np.array([float(r["A_yr"]) for r in models])
     pct = [5, 16, 50, 84, 95]
 
     def stats(v):
         v = np.asarray(v)
-        return {"n": int(v.size), "min": float(v.min()), "max": float(v.max()),
-                **{f"p{p}": float(np.percentile(v, p)) for p in pct}}
+        return {
+            "n": int(v.size),
+            "min": float(v.min()),
+            "max": float(v.max()),
+            **{f"p{p}": float(np.percentile(v, p)) for p in pct},
+        }
 
-    summary = {"n_candidates": len(cands), **info, "selection": cfg.selection, "calibration": cfg.calibration,
-               "log10_a_yr_range": [lo, hi], "candidates_A_yr": stats(a), "selected_A_yr_built": stats(a[sel]),
-               "selected_A_yr": stats(a_drawn), "density_scale": stats(scales)}
+    summary = {
+        "n_candidates": len(cands),
+        **info,
+        "selection": cfg.selection,
+        "calibration": cfg.calibration,
+        "log10_a_yr_range": [lo, hi],
+        "candidates_A_yr": stats(a),
+        "selected_A_yr_built": stats(a[sel]),
+        "selected_A_yr": stats(a_drawn),
+        "density_scale": stats(scales),
+    }
     return rows, models, summary
 
 

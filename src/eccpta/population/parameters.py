@@ -16,8 +16,18 @@ from ..cosmology import make_cosmology
 from ..schema import check_section, schema_defaults
 from ..validation import merge_defaults
 
-__all__ = ["Cosmology", "MeasuredAmplitude", "PopulationModelsSettings", "PopulationsSettings", "ArrayTiming",
-           "DrawSettings", "array_timing", "results_models_csv", "section_dict", "frozen"]
+__all__ = [
+    "Cosmology",
+    "MeasuredAmplitude",
+    "PopulationModelsSettings",
+    "PopulationsSettings",
+    "ArrayTiming",
+    "DrawSettings",
+    "array_timing",
+    "results_models_csv",
+    "section_dict",
+    "frozen",
+]
 
 
 def frozen(value):
@@ -90,8 +100,13 @@ class PopulationModelsSettings:
         if not 0 < m["low"] < m["median"] < m["high"]:
             raise ValueError(f"population_models.measured_a_yr needs 0 < low < median < high, got {m}")
         make_cosmology(**cfg["cosmology"])  # validates
-        return cls(**{**{k: frozen(v) for k, v in cfg.items()}, "cosmology": Cosmology(**cfg["cosmology"]),
-                      "measured_a_yr": MeasuredAmplitude(**m)})
+        return cls(
+            **{
+                **{k: frozen(v) for k, v in cfg.items()},
+                "cosmology": Cosmology(**cfg["cosmology"]),
+                "measured_a_yr": MeasuredAmplitude(**m),
+            }
+        )
 
 
 @dataclass(frozen=True)
@@ -153,8 +168,10 @@ class ArrayTiming:
 def array_timing(arrays) -> tuple:
     """``((name, ArrayTiming), ...)`` of the ``mpta`` and ``ska`` entries (``span_yr``,
     ``cadence_days``) of an ``arrays`` section dict."""
-    return tuple((name, ArrayTiming(float(arrays[name]["span_yr"]) * YR, float(arrays[name]["cadence_days"]) * DAY))
-                 for name in ("mpta", "ska"))
+    return tuple(
+        (name, ArrayTiming(float(arrays[name]["span_yr"]) * YR, float(arrays[name]["cadence_days"]) * DAY))
+        for name in ("mpta", "ska")
+    )
 
 
 def results_models_csv(config=None) -> str:
@@ -202,6 +219,11 @@ class DrawSettings:
         """The draw settings of the schemas' defaults (= config/config.yaml)."""
         signal = schema_defaults("signal")
         populations = PopulationsSettings.parse()
-        return cls(schema_defaults("config")["seed"], replace(populations, models_csv=results_models_csv()),
-                   PopulationModelsSettings.parse(), signal["nmax_factor"], signal["threshold_definition"],
-                   array_timing(schema_defaults("arrays")))
+        return cls(
+            schema_defaults("config")["seed"],
+            replace(populations, models_csv=results_models_csv()),
+            PopulationModelsSettings.parse(),
+            signal["nmax_factor"],
+            signal["threshold_definition"],
+            array_timing(schema_defaults("arrays")),
+        )

@@ -85,19 +85,28 @@ def load_tracks(path) -> Tracks:
 
 def save_densities(path, model_ids, model_keys, densities, attrs=None):
     """Write the merger-rate densities (n_models, n_z, n_m, n_q) [Mpc^-3] of a model chunk."""
-    save_arrays(path, attrs, density=densities, model=np.asarray(model_ids, dtype=np.int64),
-                model_key=np.asarray(model_keys, dtype="S"))
+    save_arrays(
+        path,
+        attrs,
+        density=densities,
+        model=np.asarray(model_ids, dtype=np.int64),
+        model_key=np.asarray(model_keys, dtype="S"),
+    )
 
 
 def read_densities(path):
     """Model ids, model keys and densities (n_models, n_z, n_m, n_q) [Mpc^-3] of a density file."""
     with open_hdf5(path) as h5:
-        return ([int(i) for i in read_dataset(h5, "model")], [k.decode() for k in read_dataset(h5, "model_key")],
-                read_dataset(h5, "density"))
+        return (
+            [int(i) for i in read_dataset(h5, "model")],
+            [k.decode() for k in read_dataset(h5, "model_key")],
+            read_dataset(h5, "density"),
+        )
 
 
-def write_draws(path, *, e0, C, model_ids, table, binaries, e_hist, e_hist_edges, backgrounds, arrays,
-                provenance_record):
+def write_draws(
+    path, *, e0, C, model_ids, table, binaries, e_hist, e_hist_edges, backgrounds, arrays, provenance_record
+):
     """Write a draws chunk file (layout: module docstring).
 
     Parameters
@@ -117,8 +126,9 @@ def write_draws(path, *, e0, C, model_ids, table, binaries, e_hist, e_hist_edges
         ``{array: ArrayTiming}`` (span, cadence [s]).
     provenance_record : dict
     """
-    rec_dtype = [(c, "S64" if c == "seed_entropy" else ("f8" if table[c].dtype.kind == "f" else "i8"))
-                 for c in table.columns]
+    rec_dtype = [
+        (c, "S64" if c == "seed_entropy" else ("f8" if table[c].dtype.kind == "f" else "i8")) for c in table.columns
+    ]
     records = np.empty(len(table), dtype=rec_dtype)
     for c, _ in rec_dtype:
         records[c] = table[c].to_numpy().astype("S64") if c == "seed_entropy" else table[c].to_numpy()
@@ -160,13 +170,22 @@ class DrawsFile:
             self.e0, self.C = float(h5.attrs["e0"]), float(h5.attrs["C"])
             self.records = read_dataset(h5, "populations")
             self._binaries = read_dataset(h5, "binaries")
-            self._bg = {name: (read_dataset(grp, "hc2"), read_dataset(grp, "sh_vp"), read_dataset(grp, "f_centres"),
-                               float(grp.attrs["span"]), float(grp.attrs["cadence"]))
-                        for name, grp in h5["bg"].items()}
+            self._bg = {
+                name: (
+                    read_dataset(grp, "hc2"),
+                    read_dataset(grp, "sh_vp"),
+                    read_dataset(grp, "f_centres"),
+                    float(grp.attrs["span"]),
+                    float(grp.attrs["cadence"]),
+                )
+                for name, grp in h5["bg"].items()
+            }
         stops = self.records["stop"]
         if stops.size and int(stops.max()) > self._binaries.size:
-            raise CorruptFileError(f"{self.path}: the populations table ends at row {int(stops.max())} but the file "
-                                   f"holds {self._binaries.size} binaries")
+            raise CorruptFileError(
+                f"{self.path}: the populations table ends at row {int(stops.max())} but the file "
+                f"holds {self._binaries.size} binaries"
+            )
 
     def arrays(self):
         """Names of the arrays whose binned backgrounds the file holds."""
@@ -190,7 +209,7 @@ class DrawsFile:
     def binaries(self, row) -> pd.DataFrame:
         """Stored binaries of population ``row`` (file order), columns :data:`COLUMNS`."""
         rec = self.records[row]
-        rows = self._binaries[int(rec["start"]):int(rec["stop"])]
+        rows = self._binaries[int(rec["start"]) : int(rec["stop"])]
         return pd.DataFrame({c: rows[c].astype(float) for c in COLUMNS})
 
     def row(self, model, draw) -> int:

@@ -52,58 +52,231 @@ def _interval(array, e0):
 
 #: the paper's headline numbers (values from :mod:`eccpta.paper`)
 PAPER_CLAIMS = (
-    Claim("nres_mpta_0", "MPTA (SNR > 3) resolves 4 (+3/-2) sources", "Conclusions; Sect. 5.1", "n_res", "mpta", 0.0,
-          "", *_interval("mpta", 0.0)),
-    Claim("nres_mpta_09", "MPTA: 4 sources, independent of e0", "Sect. 5.1", "n_res", "mpta", 0.9, "",
-          *_interval("mpta", 0.9)),
-    Claim("nres_ska_0", "SKA (SNR > 5) resolves 30 (+11/-10) for circular populations", "Conclusions", "n_res", "ska",
-          0.0, "", *_interval("ska", 0.0)),
-    Claim("nres_ska_09", "SKA: 40 (+15/-15) at e0 = 0.9", "Conclusions", "n_res", "ska", 0.9, "",
-          *_interval("ska", 0.9)),
-    Claim("white_excess", "SKA with white noise only resolves ~30% more", "Sect. 5.1", "white_excess", "ska_white",
-          NAN, "median over e0", paper.WHITE_EXCESS, "approx", tolerance=0.10),
-    Claim("snr15", "90% of the SKA detections have SNR < 15", "Sect. 5.1", "frac_snr_below_15", "ska", NAN, "",
-          paper.FRAC_SNR_BELOW_15, "approx", tolerance=0.05),
-    *(Claim(f"{q}_{array}", f"median {label} ~10^{np.log10(m[key]):g} {unit} ({array.upper()})", "Conclusions",
-            f"median_log10_{key}", array, NAN, "", float(np.log10(m[key])), "approx", tolerance=0.25)
-      for array, m in paper.SOURCE_MEDIANS.items()
-      for q, key, label, unit in (("mc", "mc", "chirp mass", "Msun"), ("f2", "f2", "f_2", "Hz"))),
-    *(Claim(f"z_peak_{array}", f"the redshift distribution of the {array.upper()} detections peaks at z < 0.25",
-            "Sect. 5.2", "peak_z", array, NAN, "", paper.REDSHIFT_PEAK_BELOW, "upper")
-      for array in ("ska", "mpta")),
-    *(Claim(f"f2_below_T_{array}", f"up to half of the {array.upper()} detections at e0 = {e0:g} have f_2 < 1/T",
-            "Sect. 5.2", "frac_f2_below_1_over_T", array, e0, "", v, "approx", tolerance=0.15)
-      for (array, e0), v in paper.FRAC_F2_BELOW_1_OVER_T.items()),
-    Claim("dfk", "Δf_k/f_k always < 1% (SKA)", "Sect. 5.3", "fisher_d_fk_rel", "ska", NAN, "SNR 5-10",
-          _F["d_fk_rel_max"], "upper"),
-    Claim("zeta_15", "Δζ/ζ 0.2-0.3 at SNR > 15 (SKA)", "Sect. 5.3", "fisher_d_zeta_rel", "ska", NAN, "SNR > 15",
-          _F["d_zeta_rel_snr15"], "approx", tolerance=0.05),
-    Claim("zeta_15_low_e", "Δζ/ζ ~30% at SNR > 15 for e < 0.1 (SKA)", "Sect. 5.3", "fisher_d_zeta_rel", "ska", NAN,
-          "SNR > 15, e < 0.1", _F["d_zeta_rel_snr15_low_e"], "approx", tolerance=0.05),
-    Claim("zeta_15_high_e", "Δζ/ζ ~20% at SNR > 15 for high e (SKA; read as e > 0.6)", "Sect. 5.3",
-          "fisher_d_zeta_rel", "ska", NAN, "SNR > 15, e > 0.6", _F["d_zeta_rel_snr15_high_e"], "approx",
-          tolerance=0.05),
-    Claim("sky_5_10", "ΔΩ ~200 deg^2 at 5 < SNR < 10 (SKA)", "Sect. 5.3; Conclusions", "fisher_sky_area_deg2", "ska",
-          NAN, "SNR 5-10", _F["sky_area_deg2_snr5_10"], "approx", tolerance=60),
-    Claim("sky_15", "ΔΩ ~20 deg^2 at SNR > 15 (SKA)", "Sect. 5.3; Conclusions", "fisher_sky_area_deg2", "ska", NAN,
-          "SNR > 15", _F["sky_area_deg2_snr15"], "approx", tolerance=6),
-    Claim("l0_low_e", "Δl_0 ~10 deg at 10 < SNR < 15 for e < 0.2 (SKA)", "Sect. 5.3", "fisher_d_l0_deg", "ska", NAN,
-          "SNR 10-15, e < 0.2", _F["d_l0_deg_low_e"], "approx", tolerance=3),
-    Claim("l0_high_e", "Δl_0 ~1 deg at 10 < SNR < 15 for e > 0.6 (SKA)", "Sect. 5.3", "fisher_d_l0_deg", "ska", NAN,
-          "SNR 10-15, e > 0.6", _F["d_l0_deg_high_e"], "approx", tolerance=0.5),
-    *(Claim(f"{quantity}_{sample}", f"{quantity} > 1 for {'< ' if sample == 'h_above_threshold' else ''}"
+    Claim(
+        "nres_mpta_0",
+        "MPTA (SNR > 3) resolves 4 (+3/-2) sources",
+        "Conclusions; Sect. 5.1",
+        "n_res",
+        "mpta",
+        0.0,
+        "",
+        *_interval("mpta", 0.0),
+    ),
+    Claim(
+        "nres_mpta_09",
+        "MPTA: 4 sources, independent of e0",
+        "Sect. 5.1",
+        "n_res",
+        "mpta",
+        0.9,
+        "",
+        *_interval("mpta", 0.9),
+    ),
+    Claim(
+        "nres_ska_0",
+        "SKA (SNR > 5) resolves 30 (+11/-10) for circular populations",
+        "Conclusions",
+        "n_res",
+        "ska",
+        0.0,
+        "",
+        *_interval("ska", 0.0),
+    ),
+    Claim(
+        "nres_ska_09", "SKA: 40 (+15/-15) at e0 = 0.9", "Conclusions", "n_res", "ska", 0.9, "", *_interval("ska", 0.9)
+    ),
+    Claim(
+        "white_excess",
+        "SKA with white noise only resolves ~30% more",
+        "Sect. 5.1",
+        "white_excess",
+        "ska_white",
+        NAN,
+        "median over e0",
+        paper.WHITE_EXCESS,
+        "approx",
+        tolerance=0.10,
+    ),
+    Claim(
+        "snr15",
+        "90% of the SKA detections have SNR < 15",
+        "Sect. 5.1",
+        "frac_snr_below_15",
+        "ska",
+        NAN,
+        "",
+        paper.FRAC_SNR_BELOW_15,
+        "approx",
+        tolerance=0.05,
+    ),
+    *(
+        Claim(
+            f"{q}_{array}",
+            f"median {label} ~10^{np.log10(m[key]):g} {unit} ({array.upper()})",
+            "Conclusions",
+            f"median_log10_{key}",
+            array,
+            NAN,
+            "",
+            float(np.log10(m[key])),
+            "approx",
+            tolerance=0.25,
+        )
+        for array, m in paper.SOURCE_MEDIANS.items()
+        for q, key, label, unit in (("mc", "mc", "chirp mass", "Msun"), ("f2", "f2", "f_2", "Hz"))
+    ),
+    *(
+        Claim(
+            f"z_peak_{array}",
+            f"the redshift distribution of the {array.upper()} detections peaks at z < 0.25",
+            "Sect. 5.2",
+            "peak_z",
+            array,
+            NAN,
+            "",
+            paper.REDSHIFT_PEAK_BELOW,
+            "upper",
+        )
+        for array in ("ska", "mpta")
+    ),
+    *(
+        Claim(
+            f"f2_below_T_{array}",
+            f"up to half of the {array.upper()} detections at e0 = {e0:g} have f_2 < 1/T",
+            "Sect. 5.2",
+            "frac_f2_below_1_over_T",
+            array,
+            e0,
+            "",
+            v,
+            "approx",
+            tolerance=0.15,
+        )
+        for (array, e0), v in paper.FRAC_F2_BELOW_1_OVER_T.items()
+    ),
+    Claim(
+        "dfk",
+        "Δf_k/f_k always < 1% (SKA)",
+        "Sect. 5.3",
+        "fisher_d_fk_rel",
+        "ska",
+        NAN,
+        "SNR 5-10",
+        _F["d_fk_rel_max"],
+        "upper",
+    ),
+    Claim(
+        "zeta_15",
+        "Δζ/ζ 0.2-0.3 at SNR > 15 (SKA)",
+        "Sect. 5.3",
+        "fisher_d_zeta_rel",
+        "ska",
+        NAN,
+        "SNR > 15",
+        _F["d_zeta_rel_snr15"],
+        "approx",
+        tolerance=0.05,
+    ),
+    Claim(
+        "zeta_15_low_e",
+        "Δζ/ζ ~30% at SNR > 15 for e < 0.1 (SKA)",
+        "Sect. 5.3",
+        "fisher_d_zeta_rel",
+        "ska",
+        NAN,
+        "SNR > 15, e < 0.1",
+        _F["d_zeta_rel_snr15_low_e"],
+        "approx",
+        tolerance=0.05,
+    ),
+    Claim(
+        "zeta_15_high_e",
+        "Δζ/ζ ~20% at SNR > 15 for high e (SKA; read as e > 0.6)",
+        "Sect. 5.3",
+        "fisher_d_zeta_rel",
+        "ska",
+        NAN,
+        "SNR > 15, e > 0.6",
+        _F["d_zeta_rel_snr15_high_e"],
+        "approx",
+        tolerance=0.05,
+    ),
+    Claim(
+        "sky_5_10",
+        "ΔΩ ~200 deg^2 at 5 < SNR < 10 (SKA)",
+        "Sect. 5.3; Conclusions",
+        "fisher_sky_area_deg2",
+        "ska",
+        NAN,
+        "SNR 5-10",
+        _F["sky_area_deg2_snr5_10"],
+        "approx",
+        tolerance=60,
+    ),
+    Claim(
+        "sky_15",
+        "ΔΩ ~20 deg^2 at SNR > 15 (SKA)",
+        "Sect. 5.3; Conclusions",
+        "fisher_sky_area_deg2",
+        "ska",
+        NAN,
+        "SNR > 15",
+        _F["sky_area_deg2_snr15"],
+        "approx",
+        tolerance=6,
+    ),
+    Claim(
+        "l0_low_e",
+        "Δl_0 ~10 deg at 10 < SNR < 15 for e < 0.2 (SKA)",
+        "Sect. 5.3",
+        "fisher_d_l0_deg",
+        "ska",
+        NAN,
+        "SNR 10-15, e < 0.2",
+        _F["d_l0_deg_low_e"],
+        "approx",
+        tolerance=3,
+    ),
+    Claim(
+        "l0_high_e",
+        "Δl_0 ~1 deg at 10 < SNR < 15 for e > 0.6 (SKA)",
+        "Sect. 5.3",
+        "fisher_d_l0_deg",
+        "ska",
+        NAN,
+        "SNR 10-15, e > 0.6",
+        _F["d_l0_deg_high_e"],
+        "approx",
+        tolerance=0.5,
+    ),
+    *(
+        Claim(
+            f"{quantity}_{sample}",
+            f"{quantity} > 1 for {'< ' if sample == 'h_above_threshold' else ''}"
             f"{100 * v:g}% of the {'binaries with h > h_th' if sample == 'h_above_threshold' else 'SKA-resolved'}"
-            + (" (the paper's printed γ'')" if quantity == "D_gamma_paper" else ""), "Sect. 6",
-            f"frac_{quantity}_above_1", "ska" if sample == "ska_resolved" else "candidates", NAN, "", v,
-            "upper" if sample == "h_above_threshold" else "approx", tolerance=v)
-      for (sample, quantity), v in paper.FRAC_DRIFT_ABOVE_1.items()),
+            + (" (the paper's printed γ'')" if quantity == "D_gamma_paper" else ""),
+            "Sect. 6",
+            f"frac_{quantity}_above_1",
+            "ska" if sample == "ska_resolved" else "candidates",
+            NAN,
+            "",
+            v,
+            "upper" if sample == "h_above_threshold" else "approx",
+            tolerance=v,
+        )
+        for (sample, quantity), v in paper.FRAC_DRIFT_ABOVE_1.items()
+    ),
 )
 
 
 def _ours(headline, claim, preset):
     """Our row for a claim in a preset: its own population set if it resolved all, else the subsample."""
-    h = headline[(headline["quantity"] == claim.quantity) & (headline["conventions"] == preset)
-                 & (headline["array"] == claim.array) & (headline["selection"] == claim.selection)]
+    h = headline[
+        (headline["quantity"] == claim.quantity)
+        & (headline["conventions"] == preset)
+        & (headline["array"] == claim.array)
+        & (headline["selection"] == claim.selection)
+    ]
     h = h[h["e0"].isna()] if np.isnan(claim.e0) else h[np.isclose(h["e0"], claim.e0)]
     for pops in ("all", "subsample"):
         if (h["populations"] == pops).any():
@@ -137,7 +310,9 @@ def _fmt(row):
     text = f"{v:.3g}"
     if np.isfinite(row["p16"]) and row["quantity"] == "n_res":
         text += f" [{row['p16']:.3g}, {row['p84']:.3g}]"
-    return text + (f" ({row['populations']}, n = {int(row['n'])})" if np.isfinite(row["n"]) else f" ({row['populations']})")
+    return text + (
+        f" ({row['populations']}, n = {int(row['n'])})" if np.isfinite(row["n"]) else f" ({row['populations']})"
+    )
 
 
 def _convention_cause(conventions, array):
@@ -147,13 +322,17 @@ def _convention_cause(conventions, array):
     if not {"corrected", "paper"} <= set(c.index):
         return ""
     mean = {name: c.loc[name, "mean_n_res"] for name in c.index}
-    text = (f"convention study (convention_summary.csv, {int(c.loc['paper', 'n_populations'])} populations, mean "
-            f"N_res): corrected {mean['corrected']:.3g} → paper {mean['paper']:.3g}; each switch alone: the s(t0) "
-            f"offset {mean.get('subtract_t0_only', np.nan):.3g}, the sub-band harmonics "
-            f"{mean.get('harmonics_below_band_only', np.nan):.3g}")
+    text = (
+        f"convention study (convention_summary.csv, {int(c.loc['paper', 'n_populations'])} populations, mean "
+        f"N_res): corrected {mean['corrected']:.3g} → paper {mean['paper']:.3g}; each switch alone: the s(t0) "
+        f"offset {mean.get('subtract_t0_only', np.nan):.3g}, the sub-band harmonics "
+        f"{mean.get('harmonics_below_band_only', np.nan):.3g}"
+    )
     if {"timing_quadratic", "timing"} <= set(c.index):
-        text += (f"; corrected → timing {mean['timing']:.3g} in steps: the exact span with the spin-down fitted "
-                 f"(timing_quadratic) {mean['timing_quadratic']:.3g}, + the astrometric fit {mean['timing']:.3g}")
+        text += (
+            f"; corrected → timing {mean['timing']:.3g} in steps: the exact span with the spin-down fitted "
+            f"(timing_quadratic) {mean['timing_quadratic']:.3g}, + the astrometric fit {mean['timing']:.3g}"
+        )
     return text
 
 
@@ -162,16 +341,20 @@ def _e0_cause(decomposition, preset, array):
     d = decomposition[(decomposition["binning"] == "fk")]
     pops = "all" if ((d["conventions"] == preset) & (d["populations"] == "all")).any() else "subsample"
     out = []
-    for who, sel in (("resolved", (d["conventions"] == preset) & (d["array"] == array)),
-                     ("candidates", d["array"] == "candidates")):
+    for who, sel in (
+        ("resolved", (d["conventions"] == preset) & (d["array"] == array)),
+        ("candidates", d["array"] == "candidates"),
+    ):
         g = d[sel & (d["populations"] == pops)]
         lo, hi = g[np.isclose(g["e0"], 0.0)].set_index("bin"), g[np.isclose(g["e0"], 0.9)].set_index("bin")
         if lo.empty or hi.empty:
             return ""
         change = (hi["mean_per_population"] - lo["mean_per_population"]).reindex(lo.index)
         out.append(f"{who} " + ", ".join(f"{b.removeprefix('log10 f_k/Hz ')}: {v:+.3g}" for b, v in change.items()))
-    return ("e0 trend: from e0 = 0 to 0.9 the mean number per population changes by log10 f_k bin "
-            "(e0_decomposition.csv): " + "; ".join(out))
+    return (
+        "e0 trend: from e0 = 0 to 0.9 the mean number per population changes by log10 f_k bin "
+        "(e0_decomposition.csv): " + "; ".join(out)
+    )
 
 
 def _conditional_cause(claim, headline, preset, quantity, label, unit=""):
@@ -191,6 +374,7 @@ def _conditional_cause(claim, headline, preset, quantity, label, unit=""):
 def _white_cause(claim, headline, preset):
     """Median log10 f_2 of the same populations resolved by the SKA with white noise only, and of the
     MPTA (the paper's Sect. 5.2 calls the SKA's f_2 systematically higher than the MPTA's)."""
+
     def median(array):
         row = _ours(headline, replace(claim, array=array), preset)
         return np.nan if row is None else float(row["value"])
@@ -198,15 +382,20 @@ def _white_cause(claim, headline, preset):
     ska, white, mpta = median("ska"), median("ska_white"), median("mpta")
     if not np.all(np.isfinite([ska, white, mpta])):
         return ""
-    accounts = ("" if abs(white - claim.value) <= claim.tolerance
-                else ", so the red noise does not account for the difference")
+    accounts = (
+        "" if abs(white - claim.value) <= claim.tolerance else ", so the red noise does not account for the difference"
+    )
     printed = {a: f"~10^{np.log10(m['f2']):g}" for a, m in paper.SOURCE_MEDIANS.items()}
-    order = (f"above the MPTA's {mpta:.3g}, as Sect. 5.2 states ('systematically higher for SKA'); the conclusions' "
-             f"{printed['ska']} for the SKA, below their {printed['mpta']} for the MPTA, contradicts Sect. 5.2"
-             if ska > mpta else
-             f"below the MPTA's {mpta:.3g}, as the conclusions' numbers have it (Sect. 5.2 says the opposite)")
-    return (f"red noise: the SKA with white noise only (same populations) gives median log10 f_2 {white:.3g} "
-            f"against {ska:.3g} with red noise{accounts}; ours is {order}")
+    order = (
+        f"above the MPTA's {mpta:.3g}, as Sect. 5.2 states ('systematically higher for SKA'); the conclusions' "
+        f"{printed['ska']} for the SKA, below their {printed['mpta']} for the MPTA, contradicts Sect. 5.2"
+        if ska > mpta
+        else f"below the MPTA's {mpta:.3g}, as the conclusions' numbers have it (Sect. 5.2 says the opposite)"
+    )
+    return (
+        f"red noise: the SKA with white noise only (same populations) gives median log10 f_2 {white:.3g} "
+        f"against {ska:.3g} with red noise{accounts}; ours is {order}"
+    )
 
 
 def _cause(claim, verdict, context):
@@ -223,14 +412,22 @@ def _cause(claim, verdict, context):
         g = f[(f["array"] == claim.array) & (f["e"] < 0.2) & (f["snr"] > 10) & (f["snr"] <= 15)]
         if len(g):
             flagged = g["flags"].fillna("").str.contains("degenerate").mean()
-            notes.append(f"e → 0 degeneracy: {flagged:.0%} of these {len(g)} sources are flagged (only l_0 + γ is "
-                         "measured; docs/fisher.md; their Δl_0 is the error on l_0 + γ)")
+            notes.append(
+                f"e → 0 degeneracy: {flagged:.0%} of these {len(g)} sources are flagged (only l_0 + γ is "
+                "measured; docs/fisher.md; their Δl_0 is the error on l_0 + γ)"
+            )
     if headline is not None and claim.key == "l0_low_e":
-        notes.append(_conditional_cause(claim, headline, preset, "fisher_d_l0_gamma_known_deg",
-                                        "l_0-γ correlation: with γ known", " deg"))
+        notes.append(
+            _conditional_cause(
+                claim, headline, preset, "fisher_d_l0_gamma_known_deg", "l_0-γ correlation: with γ known", " deg"
+            )
+        )
     if headline is not None and claim.key.startswith("zeta_15"):
-        notes.append(_conditional_cause(claim, headline, preset, "fisher_d_zeta_rel_inc_known",
-                                        "ζ-ι correlation: with the inclination known"))
+        notes.append(
+            _conditional_cause(
+                claim, headline, preset, "fisher_d_zeta_rel_inc_known", "ζ-ι correlation: with the inclination known"
+            )
+        )
     if headline is not None and claim.key == "f2_ska":
         notes.append(_white_cause(claim, headline, preset))
     if verdict == "differs" and not notes:
@@ -266,11 +463,18 @@ def comparison_table(headline, context, presets=("paper", "timing")):
         verdicts = {p: _agrees(claim, ours[p]) for p in presets}
         published = f"{claim.value:g}" + (f" [{claim.low:g}, {claim.high:g}]" if claim.kind == "interval" else "")
         published = ("< " if claim.kind == "upper" else ("~" if claim.kind == "approx" else "")) + published
-        rows.append({"key": claim.key, "claim": claim.text, "where": claim.where, "published": published,
-                     **{f"ours_{p}": _fmt(ours[p]) for p in presets},
-                     **{f"verdict_{p}": verdicts[p] for p in presets},
-                     "difference": (f"{float(main['value']) - claim.value:+.3g}" if main is not None else "–"),
-                     "cause": _cause(claim, verdicts.get(context["headline_preset"], "no value"), context)})
+        rows.append(
+            {
+                "key": claim.key,
+                "claim": claim.text,
+                "where": claim.where,
+                "published": published,
+                **{f"ours_{p}": _fmt(ours[p]) for p in presets},
+                **{f"verdict_{p}": verdicts[p] for p in presets},
+                "difference": (f"{float(main['value']) - claim.value:+.3g}" if main is not None else "–"),
+                "cause": _cause(claim, verdicts.get(context["headline_preset"], "no value"), context),
+            }
+        )
     return pd.DataFrame(rows)
 
 
@@ -289,19 +493,37 @@ def comparison_summary(headline, presets, conventions=None):
     """The report's opening lines: N_res at e0 = 0 and 0.9 per array as published, in each of our
     presets, and the measured steps between the presets (Markdown lines)."""
     arrays = ("mpta", "ska")
-    published = {a: " → ".join(f"{paper.NRES[(a, e0)][0]:g} [{paper.NRES[(a, e0)][1]:g}, {paper.NRES[(a, e0)][2]:g}]"
-                               for e0 in (0.0, 0.9)) for a in arrays}
-    lines = ["N_res, median [16-84%] at e0 = 0 → e0 = 0.9:", "",
-             "- **published** (Truant et al.): " + "; ".join(f"{a.upper()} {published[a]}" for a in arrays)]
+    published = {
+        a: " → ".join(
+            f"{paper.NRES[(a, e0)][0]:g} [{paper.NRES[(a, e0)][1]:g}, {paper.NRES[(a, e0)][2]:g}]" for e0 in (0.0, 0.9)
+        )
+        for a in arrays
+    }
+    lines = [
+        "N_res, median [16-84%] at e0 = 0 → e0 = 0.9:",
+        "",
+        "- **published** (Truant et al.): " + "; ".join(f"{a.upper()} {published[a]}" for a in arrays),
+    ]
     for p in presets:
-        pops = next((r["populations"] for r in [_ours(headline, Claim("", "", "", "n_res", "ska", 0.0, "", NAN,
-                                                                      "interval"), p)] if r is not None), "")
-        lines.append(f"- **ours, {p} preset** ({pops} populations): "
-                     + "; ".join(f"{a.upper()} {_nres_text(headline, p, a)}" for a in arrays))
+        pops = next(
+            (
+                r["populations"]
+                for r in [_ours(headline, Claim("", "", "", "n_res", "ska", 0.0, "", NAN, "interval"), p)]
+                if r is not None
+            ),
+            "",
+        )
+        lines.append(
+            f"- **ours, {p} preset** ({pops} populations): "
+            + "; ".join(f"{a.upper()} {_nres_text(headline, p, a)}" for a in arrays)
+        )
     causes = {a: _convention_cause(conventions, a) for a in arrays} if conventions is not None else {}
     causes = {a: c for a, c in causes.items() if c}
     if causes:
-        lines += ["", "Measured causes, on the same populations: " + " ".join(f"{a.upper()}: {c}." for a, c in causes.items())]
+        lines += [
+            "",
+            "Measured causes, on the same populations: " + " ".join(f"{a.upper()}: {c}." for a, c in causes.items()),
+        ]
     return lines
 
 
@@ -320,14 +542,19 @@ def comparison_markdown(table, *, headline_preset, sources, summary=()):
         f"Difference: ours in the `{headline_preset}` preset minus the published value. Every number comes from the "
         "files listed at the end.",
         "",
-        "| claim (where) | published | " + " | ".join(f"ours: {p} preset" for p in presets) + " | "
-        + " | ".join(f"verdict ({p} preset)" for p in presets) + " | difference | cause |",
+        "| claim (where) | published | "
+        + " | ".join(f"ours: {p} preset" for p in presets)
+        + " | "
+        + " | ".join(f"verdict ({p} preset)" for p in presets)
+        + " | difference | cause |",
         "|---|---|" + "---|" * (2 * len(presets)) + "---|---|",
     ]
     for r in table.to_dict("records"):
         ours = " | ".join(r[f"ours_{p}"] for p in presets)
         verdicts = " | ".join(r[f"verdict_{p}"] for p in presets)
-        lines.append(f"| {r['claim']} ({r['where']}) | {r['published']} | {ours} | {verdicts} | {r['difference']} | "
-                     f"{r['cause'] or '–'} |")
+        lines.append(
+            f"| {r['claim']} ({r['where']}) | {r['published']} | {ours} | {verdicts} | {r['difference']} | "
+            f"{r['cause'] or '–'} |"
+        )
     lines += ["", "## Files", ""] + [f"- `{s}`" for s in sources] + [""]
     return "\n".join(lines)

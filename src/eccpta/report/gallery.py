@@ -11,8 +11,16 @@ import numpy as np
 import pandas as pd
 from PIL import Image
 
-__all__ = ["GALLERY_FIGURES", "MAX_PNG_BYTES", "shrink_png", "nres_markdown", "headline_markdown",
-           "summary_lines", "gallery_markdown", "read_headline"]
+__all__ = [
+    "GALLERY_FIGURES",
+    "MAX_PNG_BYTES",
+    "shrink_png",
+    "nres_markdown",
+    "headline_markdown",
+    "summary_lines",
+    "gallery_markdown",
+    "read_headline",
+]
 
 #: largest PNG the gallery keeps [bytes]
 MAX_PNG_BYTES = 300_000
@@ -74,17 +82,22 @@ def nres_markdown(headline):
 
 def headline_markdown(headline, e0_values):
     """Every other headline quantity at the given e0 (and those without an e0), one column per preset."""
-    rest = headline[(headline["quantity"] != "n_res")
-                    & (headline["e0"].isna() | headline["e0"].isin(list(e0_values)))].copy()
+    rest = headline[
+        (headline["quantity"] != "n_res") & (headline["e0"].isna() | headline["e0"].isin(list(e0_values)))
+    ].copy()
     rest["column"] = rest["conventions"] + " (" + rest["populations"] + ")"
     rest["e0"] = [f"{e0:g}" if np.isfinite(e0) else "" for e0 in rest["e0"]]
     columns = list(dict.fromkeys(rest["column"]))
     keys = ["quantity", "array", "e0", "selection"]
-    lines = ["| quantity | array | e0 | selection | " + " | ".join(columns) + " |",
-             "|---|---|---|---|" + "---|" * len(columns)]
+    lines = [
+        "| quantity | array | e0 | selection | " + " | ".join(columns) + " |",
+        "|---|---|---|---|" + "---|" * len(columns),
+    ]
     for key, group in rest.groupby(keys, sort=False):
-        values = {r["column"]: (f"{r['value']:.3g}" + ("" if np.isnan(r["n"]) else f" (n = {r['n']:.0f})"))
-                  for r in group.to_dict("records")}
+        values = {
+            r["column"]: (f"{r['value']:.3g}" + ("" if np.isnan(r["n"]) else f" (n = {r['n']:.0f})"))
+            for r in group.to_dict("records")
+        }
         lines.append("| " + " | ".join(key) + " | " + " | ".join(values.get(c, "–") for c in columns) + " |")
     return "\n".join(lines)
 
@@ -130,5 +143,6 @@ def gallery_markdown(*, provenance, provenance_path, config_name, summary, nres,
 
 def read_headline(path):
     """The headline table with the empty strings of its key columns kept (not read as NaN)."""
-    return pd.read_csv(path, keep_default_na=False, na_values={"value": [""], "p16": [""], "p84": [""], "n": [""],
-                                                                "e0": [""]})
+    return pd.read_csv(
+        path, keep_default_na=False, na_values={"value": [""], "p16": [""], "p84": [""], "n": [""], "e0": [""]}
+    )

@@ -21,8 +21,18 @@ _FISHER_SNR = {"ska": (5.0, 10.0, 15.0, np.inf), "mpta": (3.0, 10.0, 15.0, np.in
 
 
 def _row(quantity, preset, pops, array, e0, value, *, selection="", p16=np.nan, p84=np.nan, n=np.nan):
-    return {"quantity": quantity, "conventions": preset, "populations": pops, "array": array, "e0": e0,
-            "selection": selection, "value": value, "p16": p16, "p84": p84, "n": n}
+    return {
+        "quantity": quantity,
+        "conventions": preset,
+        "populations": pops,
+        "array": array,
+        "e0": e0,
+        "selection": selection,
+        "value": value,
+        "p16": p16,
+        "p84": p84,
+        "n": n,
+    }
 
 
 def nres_rows(presets):
@@ -34,16 +44,37 @@ def nres_rows(presets):
     presets : pandas.DataFrame
         :func:`eccpta.resolve.study.preset_table` (``nres_presets.csv``).
     """
-    rows = [_row("n_res", r.conventions, r.populations, r.array, float(r.e0), float(r.median), p16=float(r.p16),
-                 p84=float(r.p84), n=int(r.n_populations)) for r in presets.itertuples()]
+    rows = [
+        _row(
+            "n_res",
+            r.conventions,
+            r.populations,
+            r.array,
+            float(r.e0),
+            float(r.median),
+            p16=float(r.p16),
+            p84=float(r.p84),
+            n=int(r.n_populations),
+        )
+        for r in presets.itertuples()
+    ]
     for (preset, pops), grp in presets.groupby(["conventions", "populations"], sort=False):
         wide = grp.pivot(index="e0", columns="array", values="median")
         if not {"ska", "ska_white"} <= set(wide.columns):
             continue
         for e0, r in wide.iterrows():
             rows.append(_row("white_excess", preset, pops, "ska_white", float(e0), r["ska_white"] / r["ska"] - 1))
-        rows.append(_row("white_excess", preset, pops, "ska_white", np.nan,
-                         float(np.median(wide["ska_white"] / wide["ska"]) - 1), selection="median over e0"))
+        rows.append(
+            _row(
+                "white_excess",
+                preset,
+                pops,
+                "ska_white",
+                np.nan,
+                float(np.median(wide["ska_white"] / wide["ska"]) - 1),
+                selection="median over e0",
+            )
+        )
     return rows
 
 
@@ -88,11 +119,26 @@ def source_rows(sources, preset, pops, spans):
         for e0, g in groups:
             st = source_statistics(g, spans[array])
             n = st["n_sources"]
-            for quantity, key, log in (("median_log10_mc", "mc", True), ("median_z", "z", False),
-                                       ("median_log10_f2", "f2", True), ("median_e", "e", False)):
+            for quantity, key, log in (
+                ("median_log10_mc", "mc", True),
+                ("median_z", "z", False),
+                ("median_log10_f2", "f2", True),
+                ("median_e", "e", False),
+            ):
                 f = np.log10 if log else float
-                rows.append(_row(quantity, preset, pops, array, e0, f(st[f"{key}_median"]), p16=f(st[f"{key}_p16"]),
-                                 p84=f(st[f"{key}_p84"]), n=n))
+                rows.append(
+                    _row(
+                        quantity,
+                        preset,
+                        pops,
+                        array,
+                        e0,
+                        f(st[f"{key}_median"]),
+                        p16=f(st[f"{key}_p16"]),
+                        p84=f(st[f"{key}_p84"]),
+                        n=n,
+                    )
+                )
             for quantity in ("frac_snr_below_15", "frac_e_below_0.6", "frac_f2_below_1_over_T"):
                 rows.append(_row(quantity, preset, pops, array, e0, st[quantity], n=n))
             if n:
@@ -120,9 +166,13 @@ def fisher_rows(fisher, preset, pops):
             g = by_array[(by_array["snr"] > lo) & (by_array["snr"] <= hi)]
             snr = f"SNR {lo:g}-{hi:g}" if np.isfinite(hi) else f"SNR > {lo:g}"
             for quantity, column, scale, sel in (
-                ("fisher_d_fk_rel", "d_fk_rel", 1.0, None), ("fisher_sky_area_deg2", "sky_area_deg2", 1.0, None),
-                *((f"fisher_{column}", column, 1.0, sel) for column in ("d_zeta_rel", "d_zeta_rel_inc_known")
-                  for sel in (None, ("e < 0.1", g["e"] < 0.1), ("e > 0.6", g["e"] > 0.6))),
+                ("fisher_d_fk_rel", "d_fk_rel", 1.0, None),
+                ("fisher_sky_area_deg2", "sky_area_deg2", 1.0, None),
+                *(
+                    (f"fisher_{column}", column, 1.0, sel)
+                    for column in ("d_zeta_rel", "d_zeta_rel_inc_known")
+                    for sel in (None, ("e < 0.1", g["e"] < 0.1), ("e > 0.6", g["e"] > 0.6))
+                ),
                 ("fisher_d_l0_deg", "d_l0", deg, ("e < 0.2", g["e"] < 0.2)),
                 ("fisher_d_l0_deg", "d_l0", deg, ("e > 0.6", g["e"] > 0.6)),
                 ("fisher_d_l0_gamma_known_deg", "d_l0_gamma_known", deg, ("e < 0.2", g["e"] < 0.2)),
@@ -148,8 +198,17 @@ def drift_rows(drift, preset, resolved_pops):
     rows = []
     for (sample, quantity), g in drift.groupby(["sample", "quantity"], sort=True):
         array, pops = ("candidates", "subsample") if sample == "h_above_threshold" else ("ska", resolved_pops)
-        rows.append(_row(f"frac_{quantity}_above_1", preset, pops, array, np.nan, float(g["frac_above_1"].iloc[0]),
-                         n=int(g["n_total"].iloc[0])))
+        rows.append(
+            _row(
+                f"frac_{quantity}_above_1",
+                preset,
+                pops,
+                array,
+                np.nan,
+                float(g["frac_above_1"].iloc[0]),
+                n=int(g["n_total"].iloc[0]),
+            )
+        )
     return rows
 
 

@@ -70,8 +70,11 @@ def e0_decomposition(draws_paths, resolved, *, h_threshold, subsample_draws):
         binning ("fk"/"mc"/"e"), bin, mean_per_population, n_populations, median_e (resolved only).
     """
     sub = {int(d) for d in subsample_draws}
-    binnings = {"fk": (FK_EDGES, _labels(FK_EDGES, "f_k/Hz")), "mc": (MC_EDGES, _labels(MC_EDGES, "Mc/Msun")),
-                "e": (E_EDGES, _labels(E_EDGES, "e"))}
+    binnings = {
+        "fk": (FK_EDGES, _labels(FK_EDGES, "f_k/Hz")),
+        "mc": (MC_EDGES, _labels(MC_EDGES, "Mc/Msun")),
+        "e": (E_EDGES, _labels(E_EDGES, "e")),
+    }
     # candidates per population, binned, from the draws files
     cand = []
     for path in draws_paths:
@@ -79,8 +82,13 @@ def e0_decomposition(draws_paths, resolved, *, h_threshold, subsample_draws):
         for k, rec in enumerate(f.records):
             pop = f.binaries(k)
             c = pop[pop["h"] > h_threshold]
-            cand.append({"e0": f.e0, "draw": int(rec["draw"]),
-                         **{b: _binned(c[b].to_numpy(), edges) for b, (edges, _) in binnings.items()}})
+            cand.append(
+                {
+                    "e0": f.e0,
+                    "draw": int(rec["draw"]),
+                    **{b: _binned(c[b].to_numpy(), edges) for b, (edges, _) in binnings.items()},
+                }
+            )
     rows = []
     sets = {"all": cand, "subsample": [c for c in cand if c["draw"] in sub]}
     for name, group in sets.items():
@@ -88,12 +96,23 @@ def e0_decomposition(draws_paths, resolved, *, h_threshold, subsample_draws):
             g = [c for c in group if c["e0"] == e0]
             for binning, (_, labels) in binnings.items():
                 mean = np.mean([c[binning] for c in g], axis=0)
-                rows += [{"conventions": "", "populations": name, "array": "candidates", "e0": e0,
-                          "binning": binning, "bin": lab, "mean_per_population": m, "n_populations": len(g),
-                          "median_e": np.nan} for lab, m in zip(labels, mean)]
+                rows += [
+                    {
+                        "conventions": "",
+                        "populations": name,
+                        "array": "candidates",
+                        "e0": e0,
+                        "binning": binning,
+                        "bin": lab,
+                        "mean_per_population": m,
+                        "n_populations": len(g),
+                        "median_e": np.nan,
+                    }
+                    for lab, m in zip(labels, mean)
+                ]
     for preset, table in resolved.items():
         only_sub = set(table["draw"].unique()) <= sub
-        for name in (("subsample",) if only_sub else ("all", "subsample")):
+        for name in ("subsample",) if only_sub else ("all", "subsample"):
             n_pop = {e0: sum(c["e0"] == e0 for c in sets[name]) for e0 in {c["e0"] for c in sets[name]}}
             t = table if name == "all" else table[table["draw"].isin(sub)]
             for array in ARRAY_NAMES:
@@ -102,8 +121,18 @@ def e0_decomposition(draws_paths, resolved, *, h_threshold, subsample_draws):
                     for binning, (edges, labels) in binnings.items():
                         idx = _bin_index(g[binning], edges)
                         e = g["e"].to_numpy(float)
-                        rows += [{"conventions": preset, "populations": name, "array": array, "e0": e0,
-                                  "binning": binning, "bin": lab, "mean_per_population": (idx == b).sum() / n,
-                                  "n_populations": n, "median_e": float(np.median(e[idx == b])) if (idx == b).any()
-                                  else np.nan} for b, lab in enumerate(labels)]
+                        rows += [
+                            {
+                                "conventions": preset,
+                                "populations": name,
+                                "array": array,
+                                "e0": e0,
+                                "binning": binning,
+                                "bin": lab,
+                                "mean_per_population": (idx == b).sum() / n,
+                                "n_populations": n,
+                                "median_e": float(np.median(e[idx == b])) if (idx == b).any() else np.nan,
+                            }
+                            for b, lab in enumerate(labels)
+                        ]
     return pd.DataFrame(rows)

@@ -64,8 +64,13 @@ def _own_contributions(table, background, nmax_factor):
     cells = len(table) * size
     own_hc2, own_sh = np.zeros(cells), np.zeros(cells)
     for binary, b, h, f in harmonic_contributions(
-        table["zeta"].to_numpy(float), table["fk"].to_numpy(float), table["e"].to_numpy(float),
-        table["inc"].to_numpy(float), background.span, background.cadence, nmax_factor=nmax_factor,
+        table["zeta"].to_numpy(float),
+        table["fk"].to_numpy(float),
+        table["e"].to_numpy(float),
+        table["inc"].to_numpy(float),
+        background.span,
+        background.cadence,
+        nmax_factor=nmax_factor,
     ):
         flat = binary * size + b
         own_hc2 += np.bincount(flat, weights=h, minlength=cells)
@@ -79,8 +84,13 @@ _TERMS_MEMO = {}
 def _candidate_terms(table, pta, nmax_factor, conventions):
     """:class:`HarmonicTerms` of the candidates ``table`` for ``pta``'s span and cadence, memoised for
     the last candidates: arrays of one span (the SKA with and without red noise) share them."""
-    key = (pta.span, pta.cadence, nmax_factor, tuple(sorted(conventions.items())),
-           *(table[c].to_numpy(float).tobytes() for c in SOURCE_KEYS))
+    key = (
+        pta.span,
+        pta.cadence,
+        nmax_factor,
+        tuple(sorted(conventions.items())),
+        *(table[c].to_numpy(float).tobytes() for c in SOURCE_KEYS),
+    )
     if key not in _TERMS_MEMO:
         _TERMS_MEMO.clear()
         _TERMS_MEMO[key] = HarmonicTerms(table, pta.span, pta.cadence, nmax_factor=nmax_factor, **conventions)
@@ -94,8 +104,10 @@ def _floor_background(terms, background):
     size = background.hc2.size
     inside = terms.bins < size
     b, h, f = terms.bins[inside], terms.hc2[inside], terms.f[inside]
-    return (np.clip(background.hc2 - np.bincount(b, weights=h, minlength=size), 0.0, None),
-            np.clip(background.sh_vp - np.bincount(b, weights=residual_psd(h, f), minlength=size), 0.0, None))
+    return (
+        np.clip(background.hc2 - np.bincount(b, weights=h, minlength=size), 0.0, None),
+        np.clip(background.sh_vp - np.bincount(b, weights=residual_psd(h, f), minlength=size), 0.0, None),
+    )
 
 
 def _pair_levels(batch, hc2, sh_vp, mode, own=None):
@@ -149,8 +161,11 @@ class _HarmonicSNR(_Evaluator):
         """Total SNR, harmonics and per-harmonic SNR^2 of the candidates ``rows`` (int array)."""
         pairs = self.batch.snr2_pairs(_pair_levels(self.batch, hc2, sh_vp, self.mode))
         total = np.bincount(self.batch.source, weights=pairs, minlength=self.batch.size)
-        return (np.sqrt(total[rows]), [self.batch.n[self.batch.source == j] for j in rows],
-                [pairs[self.batch.source == j] for j in rows])
+        return (
+            np.sqrt(total[rows]),
+            [self.batch.n[self.batch.source == j] for j in rows],
+            [pairs[self.batch.source == j] for j in rows],
+        )
 
 
 class _TimingSNR(_Evaluator):
@@ -200,8 +215,18 @@ def timing_bound(terms, pta, floor, background_psd, timing_model):
     return terms.snr2_bound(pta, shifted, transmission=grid.transmission(terms.f))
 
 
-def resolve_sources(binaries, background, pta, *, snr_threshold, h_threshold, background_psd="bin_centre",
-                    nmax_factor=4.0, timing_model=None, **conventions):
+def resolve_sources(
+    binaries,
+    background,
+    pta,
+    *,
+    snr_threshold,
+    h_threshold,
+    background_psd="bin_centre",
+    nmax_factor=4.0,
+    timing_model=None,
+    **conventions,
+):
     """Resolve the binaries of one population in one PTA (fast form, see the module docstring).
 
     Parameters
@@ -240,13 +265,32 @@ def resolve_sources(binaries, background, pta, *, snr_threshold, h_threshold, ba
     population (SKA: 99-154 of 12,000; MPTA: 20-42), so the noise-group sums, the costly part,
     are formed for few sources.
     """
-    return resolve_sweep(binaries, background, pta, snr_threshold=snr_threshold, h_thresholds=[h_threshold],
-                         background_psd=background_psd, nmax_factor=nmax_factor, timing_model=timing_model,
-                         **conventions)[0]
+    return resolve_sweep(
+        binaries,
+        background,
+        pta,
+        snr_threshold=snr_threshold,
+        h_thresholds=[h_threshold],
+        background_psd=background_psd,
+        nmax_factor=nmax_factor,
+        timing_model=timing_model,
+        **conventions,
+    )[0]
 
 
-def resolve_sweep(binaries, background, pta, *, snr_threshold, h_thresholds, background_psd="bin_centre",
-                  nmax_factor=4.0, timing_model=None, bound_margin=TIMING_BOUND_MARGIN, **conventions):
+def resolve_sweep(
+    binaries,
+    background,
+    pta,
+    *,
+    snr_threshold,
+    h_thresholds,
+    background_psd="bin_centre",
+    nmax_factor=4.0,
+    timing_model=None,
+    bound_margin=TIMING_BOUND_MARGIN,
+    **conventions,
+):
     """:func:`resolve_sources` for several candidate thresholds at once (the h_th study).
 
     The SNR terms of the candidates above the lowest threshold are computed once; each threshold
@@ -290,8 +334,9 @@ def resolve_sweep(binaries, background, pta, *, snr_threshold, h_thresholds, bac
         if timing_model not in _UNBOUNDED_MODELS and np.isfinite(bound_margin):
             possible = bound_margin * timing_bound(terms, pta, floor, background_psd, timing_model) > threshold2
         order = order[possible]
-        batch = TimingBatch.from_terms(terms.subset(possible), pta, timing_model=timing_model,
-                                       subtract_t0=conventions.get("subtract_t0", False))
+        batch = TimingBatch.from_terms(
+            terms.subset(possible), pta, timing_model=timing_model, subtract_t0=conventions.get("subtract_t0", False)
+        )
         # exact against the floor background: with white classes and no red noise (a bound), then exactly
         possible = batch.snr2_bound(_bin_levels(*floor, background_psd, terms.span)) > threshold2
         order, snrs = order[possible], _TimingSNR(batch.subset(possible), background_psd)
@@ -316,8 +361,10 @@ def floor_snr2(batch, own, members, background, background_psd):
     Every state of the iterations has subtracted a subset of the members and the source itself,
     and an SNR only grows as background is removed, so no member whose floor SNR is below the
     threshold can ever be resolved (tested); shape (m,)."""
-    floor = [np.clip(level - part[members].sum(axis=0), 0.0, None)
-             for level, part in zip((background.hc2, background.sh_vp), own)]
+    floor = [
+        np.clip(level - part[members].sum(axis=0), 0.0, None)
+        for level, part in zip((background.hc2, background.sh_vp), own)
+    ]
     return _evaluator(batch, background_psd).snr2(*floor)
 
 
@@ -358,8 +405,7 @@ def _iterate(order, snrs, own, background, snr_threshold):
     )
 
 
-def resolve_one_at_a_time(binaries, background, pta, *, snr_threshold, h_threshold, snr_function=None,
-                          **snr_options):
+def resolve_one_at_a_time(binaries, background, pta, *, snr_threshold, h_threshold, snr_function=None, **snr_options):
     """The paper's procedure, literally (reference for tests and benchmarks; slow).
 
     In rank order, compute each remaining candidate's SNR (``snr_function(source, pta, background,
@@ -390,8 +436,12 @@ def rank_strain(binaries):
     """Ranking amplitude of each binary: its n = 2 characteristic strain squared per unit span,
     (A^2 + B^2)/2 zeta^2 (2 pi f_k)^(4/3) g(2, e) 2 f_k (the factor T is common to all)."""
     return hc2_harmonic(
-        binaries["zeta"].to_numpy(float), binaries["fk"].to_numpy(float), binaries["e"].to_numpy(float),
-        binaries["inc"].to_numpy(float), 2, 1.0,
+        binaries["zeta"].to_numpy(float),
+        binaries["fk"].to_numpy(float),
+        binaries["e"].to_numpy(float),
+        binaries["inc"].to_numpy(float),
+        2,
+        1.0,
     )
 
 

@@ -34,7 +34,10 @@ def source_statistics(table, span):
     for col in ("mc", "z", "f2", "e"):
         q = np.percentile(table[col], [50, 16, 84]) if n else [np.nan] * 3
         out.update({f"{col}_median": q[0], f"{col}_p16": q[1], f"{col}_p84": q[2]})
-    fraction = (lambda mask: float(np.mean(mask)) if n else np.nan)
+
+    def fraction(mask):
+        return float(np.mean(mask)) if n else np.nan
+
     out[f"frac_e_below_{E_SPLIT:g}"] = fraction(table["e"].to_numpy(float) < E_SPLIT)
     out["frac_f2_below_1_over_T"] = fraction(table["f2"].to_numpy(float) * span < 1)
     out["frac_snr_below_15"] = fraction(table["snr"].to_numpy(float) < SNR_SPLIT)

@@ -21,8 +21,14 @@ from ..settings import StudySettings
 from ..signal.background import Background
 from .iterate import resolve_sources, resolved_table
 
-__all__ = ["ARRAY_BACKGROUND", "resolve_in_array",
-           "resolve_population", "resolve_chunk", "nres_summary", "preset_table"]
+__all__ = [
+    "ARRAY_BACKGROUND",
+    "resolve_in_array",
+    "resolve_population",
+    "resolve_chunk",
+    "nres_summary",
+    "preset_table",
+]
 
 #: which binned background (span) each array uses
 ARRAY_BACKGROUND = {"mpta": "mpta", "ska": "ska", "ska_white": "ska"}
@@ -31,8 +37,14 @@ ARRAY_BACKGROUND = {"mpta": "mpta", "ska": "ska", "ska_white": "ska"}
 def resolve_in_array(binaries, background, array, pta, settings):
     """Resolve one population in one named array with the thresholds and conventions of
     ``settings`` (:class:`eccpta.settings.StudySettings`)."""
-    return resolve_sources(binaries, background, pta, snr_threshold=settings.resolve.threshold(array),
-                           h_threshold=settings.resolve.h_threshold, **settings.signal.snr_options)
+    return resolve_sources(
+        binaries,
+        background,
+        pta,
+        snr_threshold=settings.resolve.threshold(array),
+        h_threshold=settings.resolve.h_threshold,
+        **settings.signal.snr_options,
+    )
 
 
 def resolve_population(model, e0, C, draw, array, *, settings=None, conventions=None, pool=None):
@@ -111,8 +123,10 @@ def resolve_chunk(draws_h5, settings, *, draws=None, pool=None):
         if keep is not None and draw not in keep:
             continue
         if float(rec["h_cut"]) > h_threshold:
-            raise ValueError(f"population (model={model}, draw={draw}) was stored above h >= {rec['h_cut']:g}, "
-                             f"more than resolve.h_threshold = {h_threshold:g}")
+            raise ValueError(
+                f"population (model={model}, draw={draw}) was stored above h >= {rec['h_cut']:g}, "
+                f"more than resolve.h_threshold = {h_threshold:g}"
+            )
         pop = chunk.binaries(k)
         seed = population_seed(study, model, e0, C, draw).entropy
         for array in ARRAY_NAMES:
@@ -120,8 +134,14 @@ def resolve_chunk(draws_h5, settings, *, draws=None, pool=None):
             pta = mpta_array if array == "mpta" else settings.arrays.array(array, seed=seed, pool=pool)
             res = resolve_in_array(pop, Background(span, cadence, hc2[k], sh[k]), array, pta, settings)
             ids = {"model": model, "e0": e0, "C": C, "draw": draw, "array": array}
-            nres_rows.append({**ids, "n_res": int(res.index.size), "n_candidates": res.n_candidates,
-                              "n_iterations": res.n_iterations})
+            nres_rows.append(
+                {
+                    **ids,
+                    "n_res": int(res.index.size),
+                    "n_candidates": res.n_candidates,
+                    "n_iterations": res.n_iterations,
+                }
+            )
             table = resolved_table(pop, res)
             for key, value in reversed(ids.items()):
                 table.insert(0, key, value)
@@ -155,10 +175,20 @@ def nres_summary(nres):
     for (array, e0), grp in nres.groupby(["array", "e0"], sort=True):
         values = grp["n_res"].to_numpy(float)
         paper = NRES.get((array, float(e0)), (np.nan, np.nan, np.nan))
-        rows.append({"array": array, "e0": float(e0), "n_populations": int(values.size),
-                     "median": float(np.median(values)), "p16": float(np.percentile(values, 16)),
-                     "p84": float(np.percentile(values, 84)), "mean": float(values.mean()),
-                     "paper_median": paper[0], "paper_p16": paper[1], "paper_p84": paper[2]})
+        rows.append(
+            {
+                "array": array,
+                "e0": float(e0),
+                "n_populations": int(values.size),
+                "median": float(np.median(values)),
+                "p16": float(np.percentile(values, 16)),
+                "p84": float(np.percentile(values, 84)),
+                "mean": float(values.mean()),
+                "paper_median": paper[0],
+                "paper_p16": paper[1],
+                "paper_p84": paper[2],
+            }
+        )
     return pd.DataFrame(rows)
 
 
@@ -191,4 +221,3 @@ def preset_table(nres_by_preset, subsample_draws):
             summary["sem"] = sem
             parts.append(summary)
     return pd.concat(parts, ignore_index=True)
-

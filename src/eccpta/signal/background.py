@@ -132,9 +132,7 @@ class Background:
     def without(self, zeta, fk, e, inc, *, nmax_factor=4.0):
         """The background with the contributions of the given binaries removed (clipped at 0)."""
         hc2, sh = self.hc2.copy(), self.sh_vp.copy()
-        for _, b, h, f in harmonic_contributions(
-            zeta, fk, e, inc, self.span, self.cadence, nmax_factor=nmax_factor
-        ):
+        for _, b, h, f in harmonic_contributions(zeta, fk, e, inc, self.span, self.cadence, nmax_factor=nmax_factor):
             hc2 -= np.bincount(b, weights=h, minlength=hc2.size)
             sh -= np.bincount(b, weights=residual_psd(h, f), minlength=sh.size)
         return Background(self.span, self.cadence, np.clip(hc2, 0, None), np.clip(sh, 0, None))
@@ -192,7 +190,7 @@ class GTable:
         n_u = int(np.ceil(-np.log1p(-self.e_max) / self.du)) + 1
         self.u = self.du * np.arange(n_u + 1)
         self.e = -np.expm1(-self.u)
-        need = np.asarray(n_max(np.minimum(self.e[np.r_[1:self.e.size, -1]], 1 - 1e-12), nmax_factor))
+        need = np.asarray(n_max(np.minimum(self.e[np.r_[1 : self.e.size, -1]], 1 - 1e-12), nmax_factor))
         self.n_cols = int(need.max())
         self.values = np.zeros((self.e.size, self.n_cols))
         rows = np.repeat(np.arange(self.e.size), need)
@@ -233,8 +231,9 @@ def _harmonic_range(i, x, n_lo, n_hi, b_first, b_last):
     return n_a, n_b
 
 
-def binned_backgrounds(zeta, fk, e, inc, spans, cadence, *, g_table, nmax_factor=4.0, chunk=2_000_000,
-                       orientation=None):
+def binned_backgrounds(
+    zeta, fk, e, inc, spans, cadence, *, g_table, nmax_factor=4.0, chunk=2_000_000, orientation=None
+):
     """Backgrounds of one population for several spans at one cadence, with a g(n, e) table.
 
     The fast path of :meth:`Background.from_binaries`: the same bins, harmonics and h_c,n^2, but
@@ -281,8 +280,11 @@ def binned_backgrounds(zeta, fk, e, inc, spans, cadence, *, g_table, nmax_factor
         raise ValueError(f"g_table was built for nmax_factor={g_table.nmax_factor}, got {nmax_factor}")
     out = []
     exact = e > g_table.e_max
-    orient = orientation_factor(inc) if orientation is None else np.broadcast_to(
-        np.asarray(orientation, dtype=float), zeta.shape)
+    orient = (
+        orientation_factor(inc)
+        if orientation is None
+        else np.broadcast_to(np.asarray(orientation, dtype=float), zeta.shape)
+    )
     amp = orient / (8 / 5) * 32 / 5 * zeta**2 * (2 * np.pi * fk) ** (4 / 3) * fk
     j, w = g_table.row_weights(np.where(exact, 0.0, e))
     nc = g_table.n_cols + 1
@@ -316,10 +318,12 @@ def binned_backgrounds(zeta, fk, e, inc, spans, cadence, *, g_table, nmax_factor
                 binary, i, n_a, n_b = binary[ok], i[ok], n_a[ok], n_b[ok]
                 r0 = j[binary] * nc
                 wb = w[binary]
-                s1 = ((1 - wb) * (g_table._cum1[r0 + n_b] - g_table._cum1[r0 + n_a - 1])
-                      + wb * (g_table._cum1[r0 + nc + n_b] - g_table._cum1[r0 + nc + n_a - 1]))
-                s4 = ((1 - wb) * (g_table._cum4[r0 + n_b] - g_table._cum4[r0 + n_a - 1])
-                      + wb * (g_table._cum4[r0 + nc + n_b] - g_table._cum4[r0 + nc + n_a - 1]))
+                s1 = (1 - wb) * (g_table._cum1[r0 + n_b] - g_table._cum1[r0 + n_a - 1]) + wb * (
+                    g_table._cum1[r0 + nc + n_b] - g_table._cum1[r0 + nc + n_a - 1]
+                )
+                s4 = (1 - wb) * (g_table._cum4[r0 + n_b] - g_table._cum4[r0 + n_a - 1]) + wb * (
+                    g_table._cum4[r0 + nc + n_b] - g_table._cum4[r0 + nc + n_a - 1]
+                )
                 a = amp[binary] * span
                 hc2 += np.bincount(i, weights=a * s1, minlength=top)
                 sh += np.bincount(i, weights=residual_psd(a * s4, fk[binary]), minlength=top)
@@ -327,8 +331,9 @@ def binned_backgrounds(zeta, fk, e, inc, spans, cadence, *, g_table, nmax_factor
             if np.any(exact):
                 # the exact path takes inc; rescale to the requested orientation factor
                 scale = orient[exact] / orientation_factor(inc[exact])
-                for k, b, h, f in harmonic_contributions(zeta[exact], fk[exact], e[exact], inc[exact], span,
-                                                         cadence, nmax_factor=nmax_factor):
+                for k, b, h, f in harmonic_contributions(
+                    zeta[exact], fk[exact], e[exact], inc[exact], span, cadence, nmax_factor=nmax_factor
+                ):
                     h = h * scale[k]
                     hc2 += np.bincount(b, weights=h, minlength=top)
                     sh += np.bincount(b, weights=residual_psd(h, f), minlength=top)

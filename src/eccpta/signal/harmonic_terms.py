@@ -45,7 +45,11 @@ def harmonic_integrals(P, Q, x0, omega, span, *, subtract_t0=False):
     # [sin 2x] = 2 cos(x1 + x0) sin(x1 - x0) and [cos 2x] = -2 sin(x1 + x0) sin(x1 - x0):
     # well conditioned for delta -> 0.
     sin_d_over_omega = np.sin(delta) / omega
-    I = (P**2 + Q**2) * span / 2 + (Q**2 - P**2) * np.cos(mid) * sin_d_over_omega / 2 + P * Q * np.sin(mid) * sin_d_over_omega
+    I = (
+        (P**2 + Q**2) * span / 2
+        + (Q**2 - P**2) * np.cos(mid) * sin_d_over_omega / 2
+        + P * Q * np.sin(mid) * sin_d_over_omega
+    )
     if subtract_t0:
         C = -(P * np.sin(x0) + Q * np.cos(x0))
         half = 2 * np.sin(delta / 2) / omega
@@ -115,16 +119,26 @@ class HarmonicTerms:
     sources : dict of ndarray, shape (m,) each
     """
 
-    def __init__(self, sources, span, cadence, *, subtract_t0=False, harmonics_below_band=False,
-                 harmonics_above_nyquist=False, nmax_factor=4.0):
+    def __init__(
+        self,
+        sources,
+        span,
+        cadence,
+        *,
+        subtract_t0=False,
+        harmonics_below_band=False,
+        harmonics_above_nyquist=False,
+        nmax_factor=4.0,
+    ):
         src = check_sources(sources)
         self.sources, self.size, self.span, self.cadence = src, src["zeta"].size, span, cadence
         counts = np.atleast_1d(n_max(src["e"], nmax_factor)) if self.size else np.zeros(0, int)
         source = np.repeat(np.arange(self.size), counts)
         n = np.arange(source.size) - np.repeat(np.cumsum(counts) - counts, counts) + 1
         bins = harmonic_bin(n * src["fk"][source], span)
-        keep = harmonic_selection(bins, n_bins(span, cadence), below_band=harmonics_below_band,
-                                  above_nyquist=harmonics_above_nyquist)
+        keep = harmonic_selection(
+            bins, n_bins(span, cadence), below_band=harmonics_below_band, above_nyquist=harmonics_above_nyquist
+        )
         self.source, self.n, self.bins = source[keep], n[keep], bins[keep]
         self.f = self.n * src["fk"][self.source]
         if self.size == 1 and self.n.size:
@@ -133,13 +147,19 @@ class HarmonicTerms:
             A, B, J = (v[keep] for v in _all_bessel_terms(src["e"], n, source))
         pick = {k: v[self.source] for k, v in src.items()}
         #: h_c,n^2 of every pair (dimensionless; docs/equations.md §5a)
-        self.hc2 = hc2_from_power(pick["zeta"], pick["fk"], pick["inc"], self.n,
-                                  power_from_terms(self.n, pick["e"], A, B, J), span)
-        pp, px, qp, qx = polarisation_coefficients(pick["zeta"], pick["fk"], pick["e"], pick["inc"],
-                                                   pick["gamma"], self.n, A, B, J)
+        self.hc2 = hc2_from_power(
+            pick["zeta"], pick["fk"], pick["inc"], self.n, power_from_terms(self.n, pick["e"], A, B, J), span
+        )
+        pp, px, qp, qx = polarisation_coefficients(
+            pick["zeta"], pick["fk"], pick["e"], pick["inc"], pick["gamma"], self.n, A, B, J
+        )
         i_plus, i_cross, i_both = harmonic_integrals(
-            np.stack([pp, px, pp + px]), np.stack([qp, qx, qp + qx]), self.n * pick["l0"],
-            2 * np.pi * self.f, span, subtract_t0=subtract_t0,
+            np.stack([pp, px, pp + px]),
+            np.stack([qp, qx, qp + qx]),
+            self.n * pick["l0"],
+            2 * np.pi * self.f,
+            span,
+            subtract_t0=subtract_t0,
         )
         self.basis = np.stack([i_plus, i_both - i_plus - i_cross, i_cross])
         #: p_plus, p_cross, q_plus, q_cross of every pair, shape (4, n_pairs) [s]

@@ -19,8 +19,17 @@ from .harmonic_terms import HarmonicTerms, harmonic_integrals, harmonic_selectio
 from .timing import check_timing_model
 from .timing_snr import TimingBatch
 
-__all__ = ["HarmonicTerms", "SourceBatch", "exact_background_psd", "harmonic_integrals", "harmonic_selection",
-           "snr", "snr2_per_harmonic", "SNR_CONVENTIONS", "STUDY_CONVENTIONS"]
+__all__ = [
+    "HarmonicTerms",
+    "SourceBatch",
+    "exact_background_psd",
+    "harmonic_integrals",
+    "harmonic_selection",
+    "snr",
+    "snr2_per_harmonic",
+    "SNR_CONVENTIONS",
+    "STUDY_CONVENTIONS",
+]
 
 #: the convention keywords of :func:`snr` besides the background PSD (the ``signal`` config keys of the same names)
 SNR_CONVENTIONS = ("subtract_t0", "harmonics_below_band", "harmonics_above_nyquist")
@@ -52,8 +61,10 @@ class SourceBatch(HarmonicTerms):
     def from_terms(cls, terms, pta):
         """The batch of precomputed :class:`HarmonicTerms` (made for ``pta``'s span and cadence) in ``pta``."""
         if not (np.isclose(terms.span, pta.span) and np.isclose(terms.cadence, pta.cadence)):
-            raise ValueError(f"terms made for span {terms.span} s and cadence {terms.cadence} s, not this PTA's "
-                             f"{pta.span} s and {pta.cadence} s")
+            raise ValueError(
+                f"terms made for span {terms.span} s and cadence {terms.cadence} s, not this PTA's "
+                f"{pta.span} s and {pta.cadence} s"
+            )
         out = object.__new__(cls)
         out.__dict__.update(terms.__dict__)
         out._add_pulsars(pta)
@@ -105,8 +116,10 @@ def exact_background_psd(background, pta, mode="bin_centre"):
     """S_h of bins 1..N of ``background`` for the exact inner products (docs/equations.md §10),
     shape (N,) [s^2/Hz]; it must belong to ``pta``'s span and cadence."""
     if not np.isclose(background.span, pta.span) or not np.isclose(background.cadence, pta.cadence):
-        raise ValueError(f"background (span {background.span} s, cadence {background.cadence} s) does not belong "
-                         f"to this PTA (span {pta.span} s, cadence {pta.cadence} s)")
+        raise ValueError(
+            f"background (span {background.span} s, cadence {background.cadence} s) does not belong "
+            f"to this PTA (span {pta.span} s, cadence {pta.cadence} s)"
+        )
     return background.bin_psd(mode)[1 : pta.n_bins + 1]
 
 
@@ -139,8 +152,10 @@ def snr2_per_harmonic(source, pta, background=None, *, background_psd="bin_centr
         Their SNR^2.
     """
     if timing_model is not None:
-        raise ValueError(f"timing_model={timing_model!r}: with a timing model the harmonics are not orthogonal over "
-                         "the span and the SNR^2 has no per-harmonic split; use snr()")
+        raise ValueError(
+            f"timing_model={timing_model!r}: with a timing model the harmonics are not orthogonal over "
+            "the span and the SNR^2 has no per-harmonic split; use snr()"
+        )
     if background_psd not in PSD_MODES:
         raise ValueError(f"background_psd must be one of {PSD_MODES}, got {background_psd!r}")
     batch = SourceBatch({k: [v] for k, v in check_source(source).items()}, pta, **conventions)
@@ -171,7 +186,8 @@ def snr(source, pta, background=None, *, background_psd="bin_centre", timing_mod
     if background_psd not in PSD_MODES:
         raise ValueError(f"background_psd must be one of {PSD_MODES}, got {background_psd!r}")
     conventions.pop("harmonics_below_band", None)
-    batch = TimingBatch({k: [v] for k, v in check_source(source).items()}, pta, timing_model=timing_model,
-                        **conventions)
+    batch = TimingBatch(
+        {k: [v] for k, v in check_source(source).items()}, pta, timing_model=timing_model, **conventions
+    )
     sh = None if background is None else exact_background_psd(background, pta, background_psd)
     return float(np.sqrt(max(batch.snr2(sh)[0], 0.0)))

@@ -57,8 +57,17 @@ def design_matrix(t, span, timing_model):
     check_timing_model(timing_model)
     t = np.asarray(t, dtype=float)
     x, w = t / span, 2 * np.pi * t / YR
-    columns = {"1": np.ones_like(t), "x": x, "x^2": x**2, "sin w": np.sin(w), "cos w": np.cos(w),
-               "x sin w": x * np.sin(w), "x cos w": x * np.cos(w), "sin 2w": np.sin(2 * w), "cos 2w": np.cos(2 * w)}
+    columns = {
+        "1": np.ones_like(t),
+        "x": x,
+        "x^2": x**2,
+        "sin w": np.sin(w),
+        "cos w": np.cos(w),
+        "x sin w": x * np.sin(w),
+        "x cos w": x * np.cos(w),
+        "sin 2w": np.sin(2 * w),
+        "cos 2w": np.cos(2 * w),
+    }
     names = TIMING_MODELS[timing_model]
     return np.stack([columns[c] for c in names], axis=1) if names else np.zeros((t.size, 0))
 
@@ -125,8 +134,9 @@ class TimingGrid:
             self._transmission = (nodes, np.maximum(table, np.append(table[1:], table[-1])))
         nodes, table = self._transmission
         f = np.asarray(f, dtype=float)
-        return np.where(f * self.span >= 1.0, 1.0, table[np.clip(np.floor(f / nodes[1]).astype(np.int64), 0,
-                                                                   nodes.size - 1)])
+        return np.where(
+            f * self.span >= 1.0, 1.0, table[np.clip(np.floor(f / nodes[1]).astype(np.int64), 0, nodes.size - 1)]
+        )
 
     @property
     def n_model(self):

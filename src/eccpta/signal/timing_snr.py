@@ -86,16 +86,24 @@ def dirichlet_transform(coefficients, phase, omega, source, n_sources, n_t):
         with np.errstate(divide="ignore"):
             inverse = 1.0 / den
         inverse[small] = 0.0
-        c = [0.5 * (coefficients[a + 2] + sign * 1j * coefficients[a]) * rot for a in (0, 1)]  # (q -+ i p) e^(+-i phase)
+        c = [
+            0.5 * (coefficients[a + 2] + sign * 1j * coefficients[a]) * rot for a in (0, 1)
+        ]  # (q -+ i p) e^(+-i phase)
         data = np.concatenate([part for ca in c for part in ((ca * amp).real, (ca * amp).imag)])
         out += sparse.csr_matrix((data, (rows, columns)), shape=(4 * n_sources, source.size)) @ inverse
         # a harmonic on a Fourier mode: the kernel's limit (the mode factor is applied below, so divide it out)
         for p_, k_ in zip(*np.nonzero(small)):
-            d = _dirichlet(-sign * omega[p_] - 2 * np.pi * k_ / n_t, n_t) / (mode[k_] * rot[p_] / np.exp(
-                -sign * 1j * phase[p_]))
+            d = _dirichlet(-sign * omega[p_] - 2 * np.pi * k_ / n_t, n_t) / (
+                mode[k_] * rot[p_] / np.exp(-sign * 1j * phase[p_])
+            )
             limits += [(source[p_], k_, a, c[a][p_] * d) for a in (0, 1)]
-    result = np.stack([out[0:n_sources] + 1j * out[n_sources:2 * n_sources],
-                       out[2 * n_sources:3 * n_sources] + 1j * out[3 * n_sources:]], axis=2)
+    result = np.stack(
+        [
+            out[0:n_sources] + 1j * out[n_sources : 2 * n_sources],
+            out[2 * n_sources : 3 * n_sources] + 1j * out[3 * n_sources :],
+        ],
+        axis=2,
+    )
     for src_, k_, a, value in limits:
         result[src_, k_, a] += value
     return result * mode[None, :, None]
@@ -127,10 +135,17 @@ class TimingBatch:
         Sums of F+^2, F+ Fx and Fx^2 over the pulsars of each noise group.
     """
 
-    def __init__(self, sources, pta, *, timing_model, nmax_factor=4.0, harmonics_above_nyquist=False,
-                 subtract_t0=False):
-        terms = HarmonicTerms(check_sources(sources), pta.span, pta.cadence, harmonics_below_band=True,
-                              harmonics_above_nyquist=harmonics_above_nyquist, nmax_factor=nmax_factor)
+    def __init__(
+        self, sources, pta, *, timing_model, nmax_factor=4.0, harmonics_above_nyquist=False, subtract_t0=False
+    ):
+        terms = HarmonicTerms(
+            check_sources(sources),
+            pta.span,
+            pta.cadence,
+            harmonics_below_band=True,
+            harmonics_above_nyquist=harmonics_above_nyquist,
+            nmax_factor=nmax_factor,
+        )
         self._build(terms, pta, timing_model, subtract_t0)
 
     @classmethod
@@ -138,8 +153,10 @@ class TimingBatch:
         """The batch of precomputed :class:`eccpta.signal.snr.HarmonicTerms` made with the sub-band
         harmonics (``harmonics_below_band=True``) for ``pta``'s span and cadence."""
         if not (np.isclose(terms.span, pta.span) and np.isclose(terms.cadence, pta.cadence)):
-            raise ValueError(f"terms made for span {terms.span} s and cadence {terms.cadence} s, not this PTA's "
-                             f"{pta.span} s and {pta.cadence} s")
+            raise ValueError(
+                f"terms made for span {terms.span} s and cadence {terms.cadence} s, not this PTA's "
+                f"{pta.span} s and {pta.cadence} s"
+            )
         out = object.__new__(cls)
         out._build(terms, pta, timing_model, subtract_t0)
         return out
@@ -156,12 +173,21 @@ class TimingBatch:
         for lo in range(0, terms.n.size, chunk):  # the pairs are sorted by source: each chunk a run of sources
             part = slice(lo, lo + chunk)
             first, last = terms.source[part][0], terms.source[part][-1] + 1
-            self.x[first:last] += dirichlet_transform(terms.coefficients[:, part], phase[part], omega[part],
-                                                      terms.source[part] - first, last - first, n_t)
+            self.x[first:last] += dirichlet_transform(
+                terms.coefficients[:, part], phase[part], omega[part], terms.source[part] - first, last - first, n_t
+            )
         if subtract_t0:  # s(t0) = sum_n (p sin phi + q cos phi), a constant: mode 0 only
-            s0 = np.stack([np.bincount(terms.source, weights=terms.coefficients[a] * np.sin(phase)
-                                       + terms.coefficients[a + 2] * np.cos(phase), minlength=self.size)
-                           for a in (0, 1)], axis=1)
+            s0 = np.stack(
+                [
+                    np.bincount(
+                        terms.source,
+                        weights=terms.coefficients[a] * np.sin(phase) + terms.coefficients[a + 2] * np.cos(phase),
+                        minlength=self.size,
+                    )
+                    for a in (0, 1)
+                ],
+                axis=1,
+            )
             self.x[:, 0, :] -= n_t * s0
         rep, group = pta.noise_groups()
         self.white = pta.white_psd[rep]
@@ -176,8 +202,9 @@ class TimingBatch:
 
     def _sums(self, member_of, n_sets):
         """Pattern products summed over the pulsars of each of ``n_sets`` sets, shape (3, m, n_sets)."""
-        onehot = sparse.csr_matrix((np.ones(member_of.size), (np.arange(member_of.size), member_of)),
-                                   shape=(member_of.size, n_sets))
+        onehot = sparse.csr_matrix(
+            (np.ones(member_of.size), (np.arange(member_of.size), member_of)), shape=(member_of.size, n_sets)
+        )
         return np.stack([np.asarray(p @ onehot) for p in self.products]) if self.size else np.zeros((3, 0, n_sets))
 
     def subset(self, keep):

@@ -12,9 +12,9 @@ from eccpta.population.store import save_densities
 from eccpta.provenance import provenance
 from eccpta.settings import StudySettings
 
-sys.stderr = open(snakemake.log[0], "w")  # noqa: F821 (snakemake object)
+sys.stderr = open(snakemake.log[0], "w")
 
-sm = snakemake  # noqa: F821
+sm = snakemake
 study = StudySettings.parse(sm.params.sections).draws
 models = load_models(sm.input.models)
 ids = list(sm.params.models)
@@ -25,6 +25,11 @@ t0 = time.perf_counter()
 # each model's merger-rate density times its calibration factor (models.csv density_scale)
 dens = np.stack([model_density(models.loc[i, "model_key"], study) * float(models.loc[i, "density_scale"]) for i in ids])
 record = provenance(config=sm.params.sections, models=ids)
-save_densities(sm.output[0], ids, [models.loc[i, "model_key"] for i in ids], dens,
-               {"provenance": json.dumps(record, sort_keys=True, default=str)})
+save_densities(
+    sm.output[0],
+    ids,
+    [models.loc[i, "model_key"] for i in ids],
+    dens,
+    {"provenance": json.dumps(record, sort_keys=True, default=str)},
+)
 print(f"{len(ids)} models, density shape {dens.shape}, {time.perf_counter() - t0:.1f} s", file=sys.stderr)

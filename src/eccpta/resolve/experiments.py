@@ -96,11 +96,21 @@ def threshold_study(paths, settings, *, h_thresholds, n_per_e0, array="ska_white
         pop, bg = _population(cat.path, cat.row, array)
         seed = population_seed(study, cat.model, cat.e0, cat.C, cat.draw).entropy
         pta = settings.arrays.array(array, seed=seed, pool=pool)
-        sweep = resolve_sweep(pop, bg, pta, snr_threshold=snr_threshold, h_thresholds=h_thresholds,
-                              **settings.signal.snr_options)
+        sweep = resolve_sweep(
+            pop, bg, pta, snr_threshold=snr_threshold, h_thresholds=h_thresholds, **settings.signal.snr_options
+        )
         for h_th, res in zip(h_thresholds, sweep):
-            rows.append({"model": cat.model, "e0": cat.e0, "C": cat.C, "draw": cat.draw, "h_threshold": h_th,
-                         "n_res": int(res.index.size), "n_candidates": res.n_candidates})
+            rows.append(
+                {
+                    "model": cat.model,
+                    "e0": cat.e0,
+                    "C": cat.C,
+                    "draw": cat.draw,
+                    "h_threshold": h_th,
+                    "n_res": int(res.index.size),
+                    "n_candidates": res.n_candidates,
+                }
+            )
     return pd.DataFrame(rows)
 
 
@@ -135,10 +145,25 @@ def convention_study(paths, settings, *, n_populations, arrays=("mpta", "ska"), 
             pop, bg = _population(cat.path, cat.row, array)
             pta = settings.arrays.array(array, seed=seed, pool=pool)
             for name, options in variants.items():
-                res = resolve_sources(pop, bg, pta, snr_threshold=settings.resolve.threshold(array),
-                                      h_threshold=settings.resolve.h_threshold, **options)
-                rows.append({"model": cat.model, "e0": cat.e0, "C": cat.C, "draw": cat.draw, "array": array,
-                             "convention": name, "n_res": int(res.index.size)})
+                res = resolve_sources(
+                    pop,
+                    bg,
+                    pta,
+                    snr_threshold=settings.resolve.threshold(array),
+                    h_threshold=settings.resolve.h_threshold,
+                    **options,
+                )
+                rows.append(
+                    {
+                        "model": cat.model,
+                        "e0": cat.e0,
+                        "C": cat.C,
+                        "draw": cat.draw,
+                        "array": array,
+                        "convention": name,
+                        "n_res": int(res.index.size),
+                    }
+                )
     return pd.DataFrame(rows)
 
 
@@ -150,7 +175,15 @@ def convention_summary(study_table):
         for name in CONVENTION_VARIANTS:
             cur = grp[grp["convention"] == name].set_index(["model", "e0", "C", "draw"])["n_res"]
             diff = (cur - base.reindex(cur.index)).to_numpy(float)
-            rows.append({"array": array, "convention": name, "n_populations": int(cur.size),
-                         "mean_n_res": float(cur.mean()), "median_n_res": float(cur.median()),
-                         "mean_change": float(diff.mean()), "relative_change": float(diff.sum() / max(base.sum(), 1))})
+            rows.append(
+                {
+                    "array": array,
+                    "convention": name,
+                    "n_populations": int(cur.size),
+                    "mean_n_res": float(cur.mean()),
+                    "median_n_res": float(cur.median()),
+                    "mean_change": float(diff.mean()),
+                    "relative_change": float(diff.sum() / max(base.sum(), 1)),
+                }
+            )
     return pd.DataFrame(rows)

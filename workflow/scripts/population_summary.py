@@ -9,9 +9,9 @@ import pandas as pd
 from eccpta.population.summaries import a_yr_table, mean_backgrounds
 from eccpta.provenance import provenance, write_csv, write_json
 
-sys.stderr = open(snakemake.log[0], "w")  # noqa: F821 (snakemake object)
+sys.stderr = open(snakemake.log[0], "w")
 
-sm = snakemake  # noqa: F821
+sm = snakemake
 table = pd.concat([pd.read_csv(p) for p in sm.input.csv], ignore_index=True)
 pops = table[table["kind"] == "population"].dropna(axis=1, how="all").drop(columns="kind")
 dists = table[table["kind"] == "distribution"].dropna(axis=1, how="all").drop(columns="kind")
@@ -20,9 +20,10 @@ dists = dists.sort_values(["model", "e0", "C"]).reset_index(drop=True)
 a_yr = a_yr_table(pops)
 for out, df in ((sm.output.populations, pops), (sm.output.distributions, dists), (sm.output.a_yr, a_yr)):
     write_csv(out, df, float_format="%.7g")
-record = provenance(config=sm.config, n_populations=len(pops), n_distributions=len(dists))  # noqa: F821
-mean_backgrounds(sm.input.h5, sm.output.background,
-                       attrs={"provenance": json.dumps(record, sort_keys=True, default=str)})
+record = provenance(config=sm.config, n_populations=len(pops), n_distributions=len(dists))
+mean_backgrounds(
+    sm.input.h5, sm.output.background, attrs={"provenance": json.dumps(record, sort_keys=True, default=str)}
+)
 summary = {
     "n_populations": int(len(pops)),
     "n_distributions": int(len(dists)),

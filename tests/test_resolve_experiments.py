@@ -12,7 +12,7 @@ from eccpta.paper import NRES
 from eccpta.population.distribution import model_tracks, population_seed
 from eccpta.population.draws import draw_chunk
 from eccpta.population.store import DrawsFile
-from eccpta.resolve.studies import (
+from eccpta.resolve.experiments import (
     CONVENTION_VARIANTS,
     choose_catalogues,
     convention_study,
@@ -95,8 +95,9 @@ def test_convention_study_against_the_default(draws_files, pool):
         assert np.all(wide["harmonics_below_band_only"] >= wide["corrected"])
         for (model, e0, draw), n in wide["corrected"].items():
             assert resolve_stored(draws_files, e0, model, draw, array, pool, CONFIG)[0] == n
-    ska = table[table["array"] == "ska"].pivot_table(index=["model", "e0", "draw"], columns="convention",
-                                                     values="n_res")
+    ska = table[table["array"] == "ska"].pivot_table(
+        index=["model", "e0", "draw"], columns="convention", values="n_res"
+    )
     assert ska["corrected"].min() > 0 and (ska["subtract_t0_only"] > ska["corrected"]).any()
     summary = convention_summary(table).set_index(["array", "convention"])
     assert summary.loc[("ska", "corrected"), "mean_change"] == 0.0
@@ -122,8 +123,12 @@ def test_e0_decomposition_counts_candidates_and_resolved_per_bin(draws_files, po
         cand = fk[(fk["array"] == "candidates") & (fk["populations"] == "all") & (fk["e0"] == e0)]
         assert len(cand) == len(FK_EDGES) - 1
         assert cand["mean_per_population"].sum() == approx(np.mean(n))
-        ecc = table[(table["binning"] == "e") & (table["array"] == "candidates") & (table["populations"] == "all")
-                    & (table["e0"] == e0)]
+        ecc = table[
+            (table["binning"] == "e")
+            & (table["array"] == "candidates")
+            & (table["populations"] == "all")
+            & (table["e0"] == e0)
+        ]
         assert len(ecc) == len(E_EDGES) - 1 and ecc["mean_per_population"].sum() == approx(np.mean(n))
     # resolved: the bins add up to the mean N_res of each preset, array and e0
     for preset, sets in (("paper", ("all", "subsample")), ("corrected", ("subsample",))):
@@ -137,8 +142,14 @@ def test_e0_decomposition_counts_candidates_and_resolved_per_bin(draws_files, po
 
 def _nres(draws, values):
     """nres.csv rows: the same N_res values in each (array, e0), one per draw."""
-    return pd.DataFrame([{"array": a, "e0": e0, "draw": d, "n_res": v}
-                         for a in ("mpta", "ska") for e0 in (0.0, 0.9) for d, v in zip(draws, values)])
+    return pd.DataFrame(
+        [
+            {"array": a, "e0": e0, "draw": d, "n_res": v}
+            for a in ("mpta", "ska")
+            for e0 in (0.0, 0.9)
+            for d, v in zip(draws, values)
+        ]
+    )
 
 
 def test_nres_summary_gives_quantiles_and_the_papers_values():
@@ -158,12 +169,15 @@ def test_nres_summary_gives_quantiles_and_the_papers_values():
 def test_preset_table_compares_the_presets_on_the_subsample():
     """A preset resolved on all draws gets rows for all and for the subsample; one resolved on the
     subsample only, subsample rows; sem = std (ddof 1) / sqrt(n)."""
-    table = preset_table({"paper": _nres(range(4), [2.0, 4.0, 6.0, 9.0]), "corrected": _nres([0, 1], [1.0, 3.0])},
-                         subsample_draws=[0, 1])
+    table = preset_table(
+        {"paper": _nres(range(4), [2.0, 4.0, 6.0, 9.0]), "corrected": _nres([0, 1], [1.0, 3.0])}, subsample_draws=[0, 1]
+    )
     keys = table[["conventions", "populations"]].drop_duplicates().apply(tuple, axis=1).tolist()
     assert keys == [("paper", "all"), ("paper", "subsample"), ("corrected", "subsample")]
     rows = table.set_index(["conventions", "populations", "array", "e0"])
     assert rows.loc[("paper", "all", "ska", 0.0), "mean"] == 5.25
     assert rows.loc[("paper", "all", "ska", 0.0), "sem"] == approx(np.std([2, 4, 6, 9], ddof=1) / 2, rel=1e-12)
     assert rows.loc[("paper", "subsample", "mpta", 0.9), "median"] == 3.0
-    assert rows.loc[("corrected", "subsample", "ska", 0.9), "sem"] == approx(np.std([1, 3], ddof=1) / np.sqrt(2), rel=1e-12)
+    assert rows.loc[("corrected", "subsample", "ska", 0.9), "sem"] == approx(
+        np.std([1, 3], ddof=1) / np.sqrt(2), rel=1e-12
+    )

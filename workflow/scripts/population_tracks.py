@@ -9,13 +9,15 @@ from eccpta.population.store import save_tracks
 from eccpta.provenance import provenance
 from eccpta.settings import StudySettings
 
-sys.stderr = open(snakemake.log[0], "w")  # noqa: F821 (snakemake object)
+sys.stderr = open(snakemake.log[0], "w")
 
-sm = snakemake  # noqa: F821
+sm = snakemake
 study = StudySettings.parse(sm.params.sections).draws
 t0 = time.perf_counter()
 tracks = model_tracks(sm.params.C, sm.params.e0, study)
 record = provenance(config=sm.params.sections, C=sm.params.C, e0=sm.params.e0)
 save_tracks(sm.output[0], tracks, attrs={"provenance": json.dumps(record, sort_keys=True, default=str)})
-print(f"tracks C={sm.params.C} e0={sm.params.e0}: shape {tracks.e.shape}, "
-      f"{time.perf_counter() - t0:.1f} s", file=sys.stderr)
+print(
+    f"tracks C={sm.params.C} e0={sm.params.e0}: shape {tracks.e.shape}, {time.perf_counter() - t0:.1f} s",
+    file=sys.stderr,
+)
