@@ -49,3 +49,4 @@ localrules:
     figures_strain_examples,
     figures_drift,
     report_comparison,
+    gallery,
