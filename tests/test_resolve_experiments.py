@@ -7,11 +7,11 @@ import pytest
 from helpers import SMALL, approx, small_study, synthetic_density
 
 from eccpta.arrays.msp_population import build_pool
-from eccpta.arrays.pta import array_from_config
 from eccpta.paper import NRES
 from eccpta.population.distribution import model_tracks, population_seed
 from eccpta.population.draws import draw_chunk
 from eccpta.population.store import DrawsFile
+from eccpta.pta import array_from_config
 from eccpta.resolve.experiments import (
     CONVENTION_VARIANTS,
     choose_catalogues,

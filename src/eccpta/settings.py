@@ -13,7 +13,7 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass
 
-from .arrays.pta import array_from_config
+from .arrays.pta import ARRAY_NAMES, mpta, red_noise_relation, ska
 from .population.parameters import (
     DrawSettings,
     PopulationModelsSettings,
@@ -157,9 +157,32 @@ class ArraysSettings:
         return cls(MPTASettings(**cfg["mpta"]), SKASettings(**cfg["ska"]))
 
     def array(self, name, *, seed=None, pool=None):
-        """The PTA ``name`` (:data:`eccpta.pta.ARRAY_NAMES`; :func:`eccpta.pta.array_from_config`)."""
-        arrays = {"mpta": dataclasses.asdict(self.mpta), "ska": dataclasses.asdict(self.ska)}
-        return array_from_config(name, arrays, seed=seed, pool=pool)
+        """The PTA ``name`` (one of :data:`eccpta.pta.ARRAY_NAMES`) with these settings.
+
+        ``seed``: the SKA draw's seed (e.g. a population's SeedSequence entropy; unused for the MPTA);
+        ``pool``: the SKA pool (MSPPool or path; default :func:`eccpta.arrays.pta.default_ska_pool`)."""
+        if name == "mpta":
+            m = self.mpta
+            return mpta(
+                span_yr=m.span_yr, cadence_days=m.cadence_days, white_noise=m.white_noise, epoch_average=m.epoch_average
+            )
+        if name not in ARRAY_NAMES:
+            raise ValueError(f"array must be one of {ARRAY_NAMES}, got {name!r}")
+        if seed is None:
+            raise ValueError("an SKA array needs a seed (e.g. the population's seed entropy)")
+        s = self.ska
+        return ska(
+            seed,
+            red_noise=name == "ska",
+            pool=pool,
+            n_psr=s.n_psr,
+            span_yr=s.span_yr,
+            cadence_days=s.cadence_days,
+            sigma_w_ns=s.sigma_w_ns,
+            red_fraction=s.red_fraction,
+            red_log10_A_range=(s.red_log10_A_min, s.red_log10_A_max),
+            relation=red_noise_relation(gamma_min=s.red_fit_gamma_min),
+        )
 
     @property
     def timing(self) -> tuple:

@@ -4,28 +4,32 @@ import sys
 
 sys.stderr = open(snakemake.log[0], "w")
 
+import dataclasses
 import json
 
 import numpy as np
 
-from eccpta.arrays.pta import array_from_config, red_noise_relation
+from eccpta.arrays.pta import red_noise_relation
 from eccpta.arrays.sensitivity import array_curves, write_curves
 from eccpta.provenance import atomic_output, provenance
+from eccpta.settings import ArraysSettings
 
 sm = snakemake
 cfg = sm.params.arrays
+settings = ArraysSettings.parse(cfg)
 name = sm.wildcards.array
 if name == "mpta":
-    pta = array_from_config("mpta", cfg)
-    extra = {"white_noise": cfg["mpta"]["white_noise"]}
+    pta = settings.array("mpta")
+    extra = {"white_noise": settings.mpta.white_noise}
 else:
-    s = cfg["ska"]
+    s = settings.ska
     if cfg["curves"].get("n_psr") is not None:  # a smaller draw for the curves alone
-        cfg = {**cfg, "ska": {**s, "n_psr": cfg["curves"]["n_psr"]}}
-    pta = array_from_config("ska", cfg, seed=[sm.params.seed, s["curve_draw"]], pool=sm.input.pool)
-    rel = red_noise_relation(gamma_min=s["red_fit_gamma_min"])
+        cfg = {**cfg, "ska": {**cfg["ska"], "n_psr": cfg["curves"]["n_psr"]}}
+        settings = dataclasses.replace(settings, ska=dataclasses.replace(s, n_psr=cfg["curves"]["n_psr"]))
+    pta = settings.array("ska", seed=[sm.params.seed, s.curve_draw], pool=sm.input.pool)
+    rel = red_noise_relation(gamma_min=s.red_fit_gamma_min)
     extra = {
-        "curve_draw": s["curve_draw"],
+        "curve_draw": s.curve_draw,
         "red_relation": json.dumps({k: rel[k] for k in ("slope", "intercept", "n", "rms")}),
     }
 curves = array_curves(pta, n_freq=cfg["curves"]["n_freq"], f_min_factor=cfg["curves"]["f_min_factor"])
