@@ -61,6 +61,9 @@ class PTA:
         (chromatic factor 1, docs/equations.md §7). Default: none.
     names : sequence of str, optional
         Pulsar names (J-names), for tables and plots.
+    toas : sequence of eccpta.arrays.toas.PulsarTOAs, optional
+        Each pulsar's real TOAs, uncertainties and design matrix (:meth:`from_toas`,
+        :func:`eccpta.arrays.from_pint`), used by ``timing_model="from_data"``; None: none.
     """
 
     def __init__(
@@ -76,6 +79,7 @@ class PTA:
         dm_log10_A=None,
         dm_gamma=None,
         names=None,
+        toas=None,
     ):
         self.psr_ra = np.atleast_1d(np.asarray(psr_ra, dtype=float))
         self.psr_dec = np.atleast_1d(np.asarray(psr_dec, dtype=float))
@@ -105,6 +109,50 @@ class PTA:
             raise ValueError(f"names has {len(self.names)} entries for {n} pulsars")
         #: pulsar unit vectors p_k, shape (n_psr, 3)
         self.unit_vectors = unit_vector(self.psr_ra, self.psr_dec)
+        self.toas = None if toas is None else tuple(toas)
+        if self.toas is not None and len(self.toas) != n:
+            raise ValueError(f"toas has {len(self.toas)} entries for {n} pulsars")
+
+    @classmethod
+    def from_toas(cls, psr_ra, psr_dec, toas, *, cadence, span=None, names=None, **noise):
+        """An array of pulsars with real timing data.
+
+        Parameters
+        ----------
+        psr_ra, psr_dec : array_like, shape (n_psr,)
+            Pulsar positions [rad].
+        toas : sequence of eccpta.arrays.toas.PulsarTOAs
+            One per pulsar; times since the array's start [s].
+        cadence : float
+            Typical time between epochs [s]: it sets the background bins N = floor(T / (2 dt)) - 1.
+        span : float, optional
+            T [s]; default the last TOA of any pulsar.
+        names : sequence of str, optional
+            Default: the names of ``toas``.
+        **noise
+            ``red_log10_A``, ``red_gamma``, ``dm_log10_A``, ``dm_gamma`` as for :class:`PTA`.
+
+        Returns
+        -------
+        PTA
+            With ``sigma_w`` the per-epoch white noise of the data
+            (:func:`eccpta.arrays.toas.epoch_white_noise`), for the harmonic-sum SNR.
+        """
+        from .toas import epoch_white_noise
+
+        toas = tuple(toas)
+        span = max(float(p.t.max()) for p in toas) if span is None else float(span)
+        names = [p.name for p in toas] if names is None else names
+        sigma_w = epoch_white_noise(toas, float(cadence))
+        return cls(psr_ra, psr_dec, span, cadence, sigma_w, names=names, toas=toas, **noise)
+
+    @classmethod
+    def from_table(cls, path, *, span, cadence):
+        """The array of a CSV table, one row per pulsar (:func:`eccpta.arrays.table.read_array_table`,
+        docs/arrays.md): every row is checked before any array is built."""
+        from .table import read_array_table
+
+        return read_array_table(path, span=span, cadence=cadence)
 
     @staticmethod
     def _per_pulsar(name, value, n):
@@ -189,11 +237,12 @@ class PTA:
             dm_log10_A=self.dm_log10_A[idx],
             dm_gamma=self.dm_gamma[idx],
             names=[self.names[i] for i in idx],
+            toas=None if self.toas is None else [self.toas[i] for i in idx],
         )
 
     def white_only(self):
         """The same pulsars with red and DM noise removed."""
-        return PTA(self.psr_ra, self.psr_dec, self.span, self.cadence, self.sigma_w, names=self.names)
+        return PTA(self.psr_ra, self.psr_dec, self.span, self.cadence, self.sigma_w, names=self.names, toas=self.toas)
 
     def __repr__(self):
         return (

@@ -26,11 +26,12 @@ from functools import lru_cache
 
 import numpy as np
 
-from ..signal.snr import SourceBatch, exact_background_psd
+from ..signal.data_gls import DATA_TIMING_MODEL
+from ..signal.snr import SourceBatch, exact_background_psd, harmonic_rule, warn_no_harmonics
 from ..signal.timing import check_timing_model
 from ..validation import check_source
 from .derivatives import PARAMETERS, coefficient_derivatives, derivative_step, pattern_derivatives
-from .timing import timing_fisher_matrix
+from .timing import data_fisher_matrix, timing_fisher_matrix
 
 __all__ = ["PARAMETERS", "fisher_matrix", "derivative_step"]
 
@@ -72,6 +73,7 @@ def fisher_matrix(
         None: the harmonic sum above. A key of :data:`eccpta.signal.timing.TIMING_MODELS`: the exact
         finite-span matrix with that timing model marginalised (:mod:`eccpta.fisher.timing`;
         ``harmonics_below_band`` does not apply: every harmonic below the last bin counts).
+        ``"from_data"``: the same on each pulsar's own TOAs and design matrix (``pta.toas``).
 
     Returns
     -------
@@ -84,15 +86,19 @@ def fisher_matrix(
     if not src["e"] + derivative_step("e", src["e"], rel_step) < 1:
         raise ValueError(f"e = {src['e']} leaves no room for the e derivative step below 1")
     if timing_model is not None:
-        check_timing_model(timing_model)
+        if timing_model != DATA_TIMING_MODEL:
+            check_timing_model(timing_model)
         sh = None if background is None else exact_background_psd(background, pta, background_psd)
         conventions.pop("harmonics_below_band", None)
+        if timing_model == DATA_TIMING_MODEL:
+            return data_fisher_matrix(src, pta, sh, rel_step=rel_step, **conventions), PARAMETERS
         return timing_fisher_matrix(
             src, pta, sh, timing_model=timing_model, rel_step=rel_step, **conventions
         ), PARAMETERS
     batch = SourceBatch({k: [v] for k, v in src.items()}, pta, **conventions)
     n = batch.n
     if n.size == 0:
+        warn_no_harmonics(src, pta, harmonic_rule(conventions), "Fisher matrix", 3, conventions.get("nmax_factor", 4.0))
         return np.zeros((9, 9)), PARAMETERS
     noise = pta.noise_psd(batch.f)  # (n_psr, n_h)
     if background is not None:

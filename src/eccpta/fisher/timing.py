@@ -15,12 +15,14 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..signal.data_gls import DATA_TIMING_MODEL, data_pulsars, pulsar_grams
+from ..signal.snr import harmonic_rule, warn_no_harmonics
 from ..signal.timing import timing_grid
 from ..signal.timing_snr import signal_harmonics
 from ..signal.waveform import harmonic_series
 from .derivatives import PARAMETERS, coefficient_derivatives, derivative_step, pattern_derivatives
 
-__all__ = ["timing_fisher_matrix"]
+__all__ = ["timing_fisher_matrix", "data_fisher_matrix", "combine_series_grams", "derivative_series"]
 
 #: the series, in order: (name, polarisation) for name in SERIES_NAMES and polarisation in (+, x)
 SERIES_NAMES = ("value", "fk", "e", "inc", "l0", "gamma")
@@ -76,12 +78,44 @@ def timing_fisher_matrix(
         harmonics_above_nyquist=harmonics_above_nyquist,
     )
     if n_top == 0:
+        warn_no_harmonics(src, pta, harmonic_rule({}, timing_model), "Fisher matrix", 4, nmax_factor)
         return np.zeros((9, 9))
     series = derivative_series(src, grid.t, n_top, derivative_step("e", src["e"], rel_step), subtract_t0=subtract_t0)
     rep, group = pta.noise_groups()
     modes = np.arange(1, grid.n_bins + 1) / (grid.t.size * pta.cadence)
     inverse = grid.inverse_noise(pta.white_psd[rep], pta.subset(rep).red_psd(modes), sh)
     gram = grid.projected_gram(grid.transform(series).T[None], inverse)[0]  # (n_groups, 12, 12)
+    return combine_series_grams(src, pta, gram[group], rel_step)
+
+
+def data_fisher_matrix(
+    src, pta, sh=None, *, nmax_factor=4.0, harmonics_above_nyquist=False, subtract_t0=False, rel_step=1e-5
+):
+    """Fisher matrix of a checked source ``src`` on each pulsar's own TOAs with its design matrix
+    marginalised (``timing_model="from_data"``, :mod:`eccpta.signal.data_gls`); arguments as for
+    :func:`timing_fisher_matrix`; shape (9, 9)."""
+    n_top = signal_harmonics(
+        src["fk"],
+        src["e"],
+        pta.span,
+        pta.cadence,
+        nmax_factor=nmax_factor,
+        harmonics_above_nyquist=harmonics_above_nyquist,
+    )
+    if n_top == 0:
+        warn_no_harmonics(src, pta, harmonic_rule({}, DATA_TIMING_MODEL), "Fisher matrix", 4, nmax_factor)
+        return np.zeros((9, 9))
+    delta_e = derivative_step("e", src["e"], rel_step)
+    grams = pulsar_grams(
+        data_pulsars(pta, sh), lambda t: derivative_series(src, t, n_top, delta_e, subtract_t0=subtract_t0)
+    )
+    return combine_series_grams(src, pta, grams, rel_step)
+
+
+def combine_series_grams(src, pta, gram, rel_step=1e-5):
+    """Gamma_ij = sum_k c_ki^T G_k c_kj from the projected Gram matrices G_k of the twelve series in each
+    pulsar (shape (n_psr, 12, 12)) and the coefficients c_ki of each parameter's derivative in them
+    (antenna patterns and their derivatives); shape (9, 9)."""
     pat = pattern_derivatives(src, pta.unit_vectors, rel_step)
     fp, fx = pat["value"]
     index = {name: k for k, name in enumerate(SERIES_NAMES)}
@@ -93,5 +127,5 @@ def timing_fisher_matrix(
             k = 0 if name == "zeta" else index[name]
             scale = 1 / src["zeta"] if name == "zeta" else 1.0
             coeffs[:, i, 2 * k], coeffs[:, i, 2 * k + 1] = scale * fp, scale * fx
-    fisher = np.einsum("kia,kab,kjb->ij", coeffs, gram[group], coeffs, optimize=True)
+    fisher = np.einsum("kia,kab,kjb->ij", coeffs, gram, coeffs, optimize=True)
     return 0.5 * (fisher + fisher.T)

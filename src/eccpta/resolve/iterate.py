@@ -18,13 +18,14 @@ sources subtracted), which does not depend on the order either.
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass, replace
 
 import numpy as np
 
 from ..signal.amplitude import hc2_harmonic
 from ..signal.background import PSD_MODES, Background, harmonic_contributions, residual_psd
-from ..signal.snr import SNR_CONVENTIONS, HarmonicTerms, SourceBatch
+from ..signal.snr import SNR_CONVENTIONS, HarmonicTerms, NoHarmonicsWarning, SourceBatch
 from ..signal.timing import check_timing_model, timing_grid
 from ..signal.timing_snr import TimingBatch
 from ..validation import SOURCE_KEYS, require_positive
@@ -416,6 +417,13 @@ def resolve_one_at_a_time(binaries, background, pta, *, snr_threshold, h_thresho
     from ..signal.snr import snr as default_snr
 
     snr = snr_function or default_snr
+    with warnings.catch_warnings():  # a candidate without a counting harmonic is simply not resolved
+        warnings.simplefilter("ignore", NoHarmonicsWarning)
+        return _one_at_a_time(binaries, background, pta, snr, snr_threshold, h_threshold, snr_options)
+
+
+def _one_at_a_time(binaries, background, pta, snr, snr_threshold, h_threshold, snr_options):
+    """The loop of :func:`resolve_one_at_a_time`."""
     cand = np.flatnonzero(binaries["h"].to_numpy(float) > h_threshold)
     cand = list(cand[np.argsort(-rank_strain(binaries.iloc[cand]), kind="stable")])
     current, resolved = background, []

@@ -83,6 +83,27 @@ def residual_psd(hc2, f):
     return hc2 / (12 * np.pi**2 * f**3)
 
 
+def _bin_values(name, value, size, where):
+    """``value`` as a float array of shape (size,), finite and >= 0, else TypeError/ValueError naming ``name``
+    and ``where`` (the expected bin count). Float arrays are kept as they are (no copy)."""
+    if isinstance(value, np.ndarray) and value.dtype.kind == "f":
+        arr = value
+    else:
+        try:
+            arr = np.asarray(value, dtype=float)
+        except (TypeError, ValueError) as err:
+            raise TypeError(f"{name} must be an array of floats with {where}, got {type(value).__name__}") from err
+    if arr.shape != (size,):
+        raise ValueError(f"{name} has shape {arr.shape}; expected ({size},): {where}")
+    bad = np.flatnonzero(~np.isfinite(arr))
+    if bad.size:
+        raise ValueError(f"{name} must be finite ({where}); bin {bad[0]} is {float(arr[bad[0]])!r}")
+    bad = np.flatnonzero(arr < 0)
+    if bad.size:
+        raise ValueError(f"{name} must be >= 0 ({where}); bin {bad[0]} is {float(arr[bad[0]])!r}")
+    return arr
+
+
 @dataclass(frozen=True)
 class Background:
     """A binned background: h_c^2 and the variance-preserving S_h of bins i = 0..N.
@@ -90,17 +111,42 @@ class Background:
     Attributes
     ----------
     span, cadence : float
-        T and dt [s] of the array the bins belong to.
-    hc2 : ndarray, shape (N + 1,)
-        Characteristic strain squared per bin (dimensionless).
-    sh_vp : ndarray, shape (N + 1,)
-        Variance-preserving PSD per bin [s^2/Hz].
+        T and dt [s] of the array the bins belong to (T >= 4 dt, so that N >= 1).
+    hc2 : array_like, shape (N + 1,)
+        Characteristic strain squared per bin (dimensionless, finite, >= 0); a list is converted.
+    sh_vp : array_like, shape (N + 1,), optional
+        Variance-preserving PSD per bin [s^2/Hz] (finite, >= 0). Absent, it is derived from ``hc2`` as
+        the bin-centre PSD h_c^2(f_i) / (12 pi^2 f_i^3), f_i = (i + 1/2)/T: without the harmonics'
+        frequencies the power's position inside a bin is unknown, so both ``background_psd`` modes agree.
+
+    Raises
+    ------
+    ValueError
+        If a span or cadence is not positive, T < 4 dt, or ``hc2``/``sh_vp`` is not of shape (N + 1,),
+        finite and non-negative; the message names the argument and N + 1.
+    TypeError
+        If ``hc2`` or ``sh_vp`` cannot be read as an array of floats.
     """
 
     span: float
     cadence: float
     hc2: np.ndarray
-    sh_vp: np.ndarray
+    sh_vp: np.ndarray | None = None
+
+    def __post_init__(self):
+        span, cadence = float(self.span), float(self.cadence)
+        require_positive(span=span, cadence=cadence)
+        size = n_bins(span, cadence) + 1
+        if size < 2:
+            raise ValueError(
+                f"span ({span} s) must be at least four cadences ({4 * cadence} s): a background needs N >= 1 bins"
+            )
+        where = f"N + 1 = {size} bins for span {span} s and cadence {cadence} s"
+        hc2 = _bin_values("hc2", self.hc2, size, where)
+        sh = residual_psd(hc2, (np.arange(size) + 0.5) / span) if self.sh_vp is None else None
+        sh = _bin_values("sh_vp", self.sh_vp, size, where) if sh is None else sh
+        for name, value in (("span", span), ("cadence", cadence), ("hc2", hc2), ("sh_vp", sh)):
+            object.__setattr__(self, name, value)
 
     @classmethod
     def empty(cls, span, cadence):
@@ -118,6 +164,33 @@ class Background:
             hc2 += np.bincount(b, weights=h, minlength=hc2.size)
             sh += np.bincount(b, weights=residual_psd(h, f), minlength=sh.size)
         return cls(bg.span, bg.cadence, hc2, sh)
+
+    @classmethod
+    def from_spectrum(cls, hc, span, cadence):
+        """The background of a continuous spectrum h_c(f) (:mod:`eccpta.signal.spectrum`).
+
+        Parameters
+        ----------
+        hc : callable or (f, h_c) pair of array_like
+            h_c(f) (dimensionless) of f [Hz], or samples of it interpolated log-log and 0 outside the
+            sampled range (:func:`~eccpta.signal.spectrum.spectrum_function`).
+        span, cadence : float
+            T and dt [s] of the array.
+
+        Returns
+        -------
+        Background
+            Bin i's h_c^2 is h_c^2((i + 1/2)/T), the continuum at the bin centre; the population
+            definition (docs/equations.md §5c, the sum of h_c,n^2 in the bin) is the bin average
+            T int_bin h_c^2 df, which the centre value equals to O((i + 1/2)^-2) (-5.9% in bin 1,
+            -0.1% from bin 10 on for h_c ~ f^(-2/3)). ``sh_vp`` is the bin average of the continuum
+            PSD h_c^2 / (12 pi^2 f^3) (bin 0: the centre value).
+        """
+        from .spectrum import binned_spectrum
+
+        require_positive(span=span, cadence=cadence)
+        hc2, sh = binned_spectrum(hc, float(span), max(n_bins(span, cadence), 0))
+        return cls(float(span), float(cadence), hc2, sh)
 
     @property
     def n_bins(self):

@@ -6,27 +6,38 @@ with the exact finite-T integral of ``s_n = P_n sin(n l) + Q_n cos(n l)`` and pe
 ``S_k = S_h + S_p,k``. Default harmonic set N: the harmonics whose bin index floor(n f_k T)
 lies in 1..N, i.e. 1/T <= n f_k < (N + 1)/T <= 1/(2 dt). Switches add the harmonics below 1/T
 (noise from bin 0) and above the last bin (pulsar noise only).
+
+When no harmonic of a source counts (e.g. every one below 1/T without ``harmonics_below_band``),
+:func:`snr`, :func:`snr2_per_harmonic` and :func:`eccpta.fisher.fisher_matrix` return 0 and warn with
+:class:`NoHarmonicsWarning`; the batch classes (:class:`SourceBatch`, the resolve step) do not warn.
 """
 
 from __future__ import annotations
+
+import warnings
 
 import numpy as np
 
 from ..validation import check_source
 from .background import PSD_MODES
+from .data_gls import DATA_TIMING_MODEL, data_pulsars, pulsar_grams
 from .geometry import antenna_patterns
 from .harmonic_terms import HarmonicTerms, harmonic_integrals, harmonic_selection
+from .harmonics import n_max
 from .timing import check_timing_model
-from .timing_snr import TimingBatch
+from .timing_snr import TimingBatch, signal_harmonics
+from .waveform import residual_polarisations
 
 __all__ = [
     "HarmonicTerms",
+    "NoHarmonicsWarning",
     "SourceBatch",
     "exact_background_psd",
     "harmonic_integrals",
     "harmonic_selection",
     "snr",
     "snr2_per_harmonic",
+    "data_snr2",
     "SNR_CONVENTIONS",
     "STUDY_CONVENTIONS",
 ]
@@ -35,6 +46,34 @@ __all__ = [
 SNR_CONVENTIONS = ("subtract_t0", "harmonics_below_band", "harmonics_above_nyquist")
 #: the convention keywords of a study's SNRs and Fisher errors: :data:`SNR_CONVENTIONS` and the timing model
 STUDY_CONVENTIONS = (*SNR_CONVENTIONS, "timing_model")
+
+
+class NoHarmonicsWarning(UserWarning):
+    """No harmonic of a source counts in the array under the chosen conventions: its SNR is exactly 0."""
+
+
+def warn_no_harmonics(src, pta, rule, quantity="SNR", stacklevel=3, nmax_factor=4.0):
+    """Warn with :class:`NoHarmonicsWarning` that no harmonic of the checked source ``src`` counts under
+    ``rule`` (the harmonic set, in words), so ``quantity`` is 0."""
+    top = int(n_max(src["e"], nmax_factor))
+    x = src["fk"] * pta.span
+    warnings.warn(
+        f"no harmonic of the source counts ({rule}): its harmonics n = 1..{top} lie at n f_k T = "
+        f"{x:.3g}..{top * x:.3g} and the background bins are 1..N = {pta.n_bins} (n f_k T in [1, {pta.n_bins + 1})); "
+        f"the {quantity} is 0",
+        NoHarmonicsWarning,
+        stacklevel=stacklevel,
+    )
+
+
+def harmonic_rule(conventions, timing_model=None):
+    """The harmonic set of an SNR in words, for :func:`warn_no_harmonics`."""
+    if timing_model is not None:
+        return "every harmonic below the last bin, timing_model=" + repr(timing_model)
+    return (
+        f"harmonic sum, harmonics_below_band={conventions.get('harmonics_below_band', False)}, "
+        f"harmonics_above_nyquist={conventions.get('harmonics_above_nyquist', False)}"
+    )
 
 
 class SourceBatch(HarmonicTerms):
@@ -158,7 +197,10 @@ def snr2_per_harmonic(source, pta, background=None, *, background_psd="bin_centr
         )
     if background_psd not in PSD_MODES:
         raise ValueError(f"background_psd must be one of {PSD_MODES}, got {background_psd!r}")
-    batch = SourceBatch({k: [v] for k, v in check_source(source).items()}, pta, **conventions)
+    src = check_source(source)
+    batch = SourceBatch({k: [v] for k, v in src.items()}, pta, **conventions)
+    if batch.n.size == 0:
+        warn_no_harmonics(src, pta, harmonic_rule(conventions), nmax_factor=conventions.get("nmax_factor", 4.0))
     if background is None:
         return batch.n, batch.snr2_pairs()
     batch.check_background(background)
@@ -177,17 +219,53 @@ def snr(source, pta, background=None, *, background_psd="bin_centre", timing_mod
         (docs/equations.md §6). A key of :data:`eccpta.signal.timing.TIMING_MODELS` (``"quadratic"``,
         ``"astrometric"``, ...): the exact finite-span SNR on the TOAs with that timing model
         marginalised in every pulsar (docs/equations.md §10); every harmonic below the last bin
-        counts (``harmonics_below_band`` does not apply) and s(t0) drops out.
+        counts (``harmonics_below_band`` does not apply) and s(t0) drops out. ``"from_data"``: the
+        same on each pulsar's own TOAs, uncertainties and design matrix (``pta.toas``;
+        :mod:`eccpta.signal.data_gls`).
+
+    Warns
+    -----
+    NoHarmonicsWarning
+        When no harmonic counts (the SNR is then 0).
     """
     if timing_model is None:
         _, snr2 = snr2_per_harmonic(source, pta, background, background_psd=background_psd, **conventions)
         return float(np.sqrt(snr2.sum()))
-    check_timing_model(timing_model)
+    if timing_model != DATA_TIMING_MODEL:
+        check_timing_model(timing_model)
     if background_psd not in PSD_MODES:
         raise ValueError(f"background_psd must be one of {PSD_MODES}, got {background_psd!r}")
     conventions.pop("harmonics_below_band", None)
-    batch = TimingBatch(
-        {k: [v] for k, v in check_source(source).items()}, pta, timing_model=timing_model, **conventions
-    )
+    src = check_source(source)
     sh = None if background is None else exact_background_psd(background, pta, background_psd)
+    if timing_model == DATA_TIMING_MODEL:
+        return float(np.sqrt(max(data_snr2(src, pta, sh, **conventions), 0.0)))
+    batch = TimingBatch({k: [v] for k, v in src.items()}, pta, timing_model=timing_model, **conventions)
+    if batch.n_top[0] == 0:
+        warn_no_harmonics(
+            src, pta, harmonic_rule(conventions, timing_model), nmax_factor=conventions.get("nmax_factor", 4.0)
+        )
     return float(np.sqrt(max(batch.snr2(sh)[0], 0.0)))
+
+
+def data_snr2(src, pta, sh=None, *, nmax_factor=4.0, harmonics_above_nyquist=False, subtract_t0=False):
+    """SNR^2 of the checked source ``src`` on each pulsar's own TOAs with its design matrix marginalised
+    (:mod:`eccpta.signal.data_gls`); ``sh``: background PSD of bins 1..N [s^2/Hz], shape (N,), or None.
+    The signal is every harmonic below the last bin (:func:`eccpta.signal.timing_snr.signal_harmonics`)."""
+    n_top = signal_harmonics(
+        src["fk"],
+        src["e"],
+        pta.span,
+        pta.cadence,
+        nmax_factor=nmax_factor,
+        harmonics_above_nyquist=harmonics_above_nyquist,
+    )
+    if n_top == 0:
+        warn_no_harmonics(src, pta, harmonic_rule({}, DATA_TIMING_MODEL), stacklevel=4, nmax_factor=nmax_factor)
+        return 0.0
+    grams = pulsar_grams(
+        data_pulsars(pta, sh),
+        lambda t: np.stack(residual_polarisations(t, src, nmax=n_top, subtract_t0=subtract_t0)),
+    )
+    fplus, fcross = antenna_patterns(src["ra"], src["dec"], src["psi"], pta.unit_vectors)
+    return float(np.sum(fplus**2 * grams[:, 0, 0] + 2 * fplus * fcross * grams[:, 0, 1] + fcross**2 * grams[:, 1, 1]))
