@@ -13,6 +13,7 @@ from eccpta.fisher.matrix import derivative_step
 from eccpta.settings import CONVENTION_PRESETS
 from eccpta.signal.background import Background, n_bins
 from eccpta.signal.harmonics import n_max
+from eccpta.signal.snr import NoHarmonicsWarning
 from eccpta.signal.waveform import residuals
 from eccpta.snr import snr
 
@@ -230,8 +231,9 @@ def test_red_noise_variance_preserving_and_aliased_harmonics_match_the_brute_for
 
 
 def test_fisher_without_a_harmonic_in_band_and_near_e_one(pta, loud):
-    """No harmonic in a bin: Gamma = 0; e + delta_e >= 1: the e derivative cannot be taken."""
-    gamma, names = fisher_matrix(dict(loud, fk=0.05 / SPAN, e=0.0), pta)
+    """No harmonic in a bin: Gamma = 0 (and a NoHarmonicsWarning); e + delta_e >= 1: no e derivative."""
+    with pytest.warns(NoHarmonicsWarning, match="Fisher matrix is 0"):
+        gamma, names = fisher_matrix(dict(loud, fk=0.05 / SPAN, e=0.0), pta)
     assert names == PARAMETERS and np.array_equal(gamma, np.zeros((9, 9)))
     for e, rel_step in ((1 - 5e-6, 1e-5), (0.95, 0.1)):
         with pytest.raises(ValueError, match="no room for the e derivative"):

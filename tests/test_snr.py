@@ -14,6 +14,7 @@ from eccpta.signal.background import Background
 from eccpta.signal.harmonics import n_max
 from eccpta.signal.snr import (
     HarmonicTerms,
+    NoHarmonicsWarning,
     SourceBatch,
     harmonic_integrals,
     harmonic_selection,
@@ -194,7 +195,8 @@ def test_harmonic_set_rule():
     src_hi = dict(src, fk=300 / T30)
     n_hi, _ = snr2_per_harmonic(src_hi, pta)
     np.testing.assert_array_equal(n_hi, [1])  # 2 f_k T = 600 > N = 390
-    assert snr2_per_harmonic(dict(src, fk=0.01 / T30), pta)[0].size == 0
+    with pytest.warns(NoHarmonicsWarning):
+        assert snr2_per_harmonic(dict(src, fk=0.01 / T30), pta)[0].size == 0
 
 
 def test_invariances_and_scaling(source, white_pta):
