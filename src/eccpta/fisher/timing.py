@@ -16,9 +16,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..signal.data_gls import DATA_TIMING_MODEL, data_pulsars, pulsar_grams
-from ..signal.snr import harmonic_rule, warn_no_harmonics
+from ..signal.snr import exact_signal_harmonics
 from ..signal.timing import timing_grid
-from ..signal.timing_snr import signal_harmonics
 from ..signal.waveform import harmonic_series
 from .derivatives import PARAMETERS, coefficient_derivatives, derivative_step, pattern_derivatives
 
@@ -69,16 +68,15 @@ def timing_fisher_matrix(
         Gamma in the order and units of :data:`eccpta.fisher.derivatives.PARAMETERS`.
     """
     grid = timing_grid(pta.span, pta.cadence, timing_model)
-    n_top = signal_harmonics(
-        src["fk"],
-        src["e"],
-        pta.span,
-        pta.cadence,
+    n_top = exact_signal_harmonics(
+        src,
+        pta,
+        timing_model,
+        "Fisher matrix",
         nmax_factor=nmax_factor,
         harmonics_above_nyquist=harmonics_above_nyquist,
     )
     if n_top == 0:
-        warn_no_harmonics(src, pta, harmonic_rule({}, timing_model), "Fisher matrix", 4, nmax_factor)
         return np.zeros((9, 9))
     series = derivative_series(src, grid.t, n_top, derivative_step("e", src["e"], rel_step), subtract_t0=subtract_t0)
     rep, group = pta.noise_groups()
@@ -94,16 +92,15 @@ def data_fisher_matrix(
     """Fisher matrix of a checked source ``src`` on each pulsar's own TOAs with its design matrix
     marginalised (``timing_model="from_data"``, :mod:`eccpta.signal.data_gls`); arguments as for
     :func:`timing_fisher_matrix`; shape (9, 9)."""
-    n_top = signal_harmonics(
-        src["fk"],
-        src["e"],
-        pta.span,
-        pta.cadence,
+    n_top = exact_signal_harmonics(
+        src,
+        pta,
+        DATA_TIMING_MODEL,
+        "Fisher matrix",
         nmax_factor=nmax_factor,
         harmonics_above_nyquist=harmonics_above_nyquist,
     )
     if n_top == 0:
-        warn_no_harmonics(src, pta, harmonic_rule({}, DATA_TIMING_MODEL), "Fisher matrix", 4, nmax_factor)
         return np.zeros((9, 9))
     delta_e = derivative_step("e", src["e"], rel_step)
     grams = pulsar_grams(

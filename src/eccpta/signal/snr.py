@@ -76,6 +76,24 @@ def harmonic_rule(conventions, timing_model=None):
     )
 
 
+def exact_signal_harmonics(
+    src, pta, timing_model, quantity="SNR", *, nmax_factor=4.0, harmonics_above_nyquist=False, stacklevel=4
+):
+    """n_top (:func:`eccpta.signal.timing_snr.signal_harmonics`) of the checked source ``src`` in ``pta``,
+    with a :class:`NoHarmonicsWarning` that ``quantity`` is 0 when it is 0; ``stacklevel`` as seen by the caller."""
+    n_top = signal_harmonics(
+        src["fk"],
+        src["e"],
+        pta.span,
+        pta.cadence,
+        nmax_factor=nmax_factor,
+        harmonics_above_nyquist=harmonics_above_nyquist,
+    )
+    if n_top == 0:
+        warn_no_harmonics(src, pta, harmonic_rule({}, timing_model), quantity, stacklevel + 1, nmax_factor)
+    return n_top
+
+
 class SourceBatch(HarmonicTerms):
     """Everything of the SNRs of many sources in one PTA that does not depend on the background.
 
@@ -252,16 +270,10 @@ def data_snr2(src, pta, sh=None, *, nmax_factor=4.0, harmonics_above_nyquist=Fal
     """SNR^2 of the checked source ``src`` on each pulsar's own TOAs with its design matrix marginalised
     (:mod:`eccpta.signal.data_gls`); ``sh``: background PSD of bins 1..N [s^2/Hz], shape (N,), or None.
     The signal is every harmonic below the last bin (:func:`eccpta.signal.timing_snr.signal_harmonics`)."""
-    n_top = signal_harmonics(
-        src["fk"],
-        src["e"],
-        pta.span,
-        pta.cadence,
-        nmax_factor=nmax_factor,
-        harmonics_above_nyquist=harmonics_above_nyquist,
+    n_top = exact_signal_harmonics(
+        src, pta, DATA_TIMING_MODEL, nmax_factor=nmax_factor, harmonics_above_nyquist=harmonics_above_nyquist
     )
     if n_top == 0:
-        warn_no_harmonics(src, pta, harmonic_rule({}, DATA_TIMING_MODEL), stacklevel=4, nmax_factor=nmax_factor)
         return 0.0
     grams = pulsar_grams(
         data_pulsars(pta, sh),
