@@ -69,13 +69,34 @@ def test_table_reads_sexagesimal_positions_and_noise(tmp_path):
     assert pta.red_log10_A[0] == -14.5 and np.isnan(pta.red_log10_A[1])
 
 
-def test_table_with_pulsars_that_join_later_is_not_implemented(tmp_path):
+def test_table_with_pulsars_that_join_later(tmp_path):
+    """B joins 5 yr after A and observes 4 yr: its TOAs, its own quadratic design matrix, an exact SNR^2
+    equal to the dense GLS and below that of the array where both observe the whole span."""
     path = tmp_path / "late.csv"
-    path.write_text("name,ra,dec,sigma_w_ns,span_yr\nA,1.0,0.2,100,10\nB,2.0,-0.3,100,6\n")
-    with pytest.raises(NotImplementedError, match="span_yr"):
-        PTA.from_table(path, span=SPAN, cadence=CAD)
-    path.write_text("name,ra,dec,sigma_w_ns,start_mjd\nA,1.0,0.2,100,58000\nB,2.0,-0.3,100,59000\n")
-    with pytest.raises(NotImplementedError, match="start_mjd"):
+    offset = 5 * YR
+    path.write_text(
+        f"name,ra,dec,sigma_w_ns,span_yr,start_mjd\nA,1.0,0.2,100,10,58000\nB,2.0,-0.3,100,4,{58000 + offset / DAY}\n"
+    )
+    late = PTA.from_table(path, span=SPAN, cadence=CAD, timing_model="quadratic")
+    a, b = late.toas
+    assert a.t[0] == 0 and a.t[-1] <= SPAN and b.t[0] == approx(offset, 1e-12) and b.t[-1] <= offset + 4 * YR
+    assert np.diff(b.t) == approx(CAD, 1e-9) and b.sigma == approx(100e-9, 1e-15)
+    assert np.linalg.matrix_rank(b.design) == 3 and late.sigma_w == approx([100e-9, 100e-9], 1e-15)
+    src = dict(zeta=3e-12, fk=2e-9, e=0.4, inc=1.0, psi=0.3, l0=1.1, gamma=0.7, ra=3.0, dec=0.4)
+    bg = Background.empty(SPAN, CAD)
+    exact = snr(src, late, timing_model="from_data") ** 2
+    assert exact == approx(dense_snr2(src, late, bg), 1e-9)
+    path.write_text("name,ra,dec,sigma_w_ns\nA,1.0,0.2,100\nB,2.0,-0.3,100\n")
+    full = PTA.from_table(path, span=SPAN, cadence=CAD)
+    assert full.toas is None and exact < snr(src, full, timing_model="quadratic") ** 2
+
+
+def test_table_spans_equal_to_the_arrays_give_the_regular_array(tmp_path):
+    path = tmp_path / "same.csv"
+    path.write_text(f"name,ra,dec,sigma_w_ns,span_yr,start_mjd\nA,1.0,0.2,100,{SPAN / YR},58000\n")
+    assert PTA.from_table(path, span=SPAN, cadence=CAD).toas is None
+    path.write_text(f"name,ra,dec,sigma_w_ns,span_yr\nA,1.0,0.2,100,{SPAN / YR + 1}\n")
+    with pytest.raises(ValueError, match="row 1.*'span_yr'.*after the array's span"):
         PTA.from_table(path, span=SPAN, cadence=CAD)
 
 

@@ -147,12 +147,13 @@ class PTA:
         return cls(psr_ra, psr_dec, span, cadence, sigma_w, names=names, toas=toas, **noise)
 
     @classmethod
-    def from_table(cls, path, *, span, cadence):
+    def from_table(cls, path, *, span, cadence, timing_model="astrometric"):
         """The array of a CSV table, one row per pulsar (:func:`eccpta.arrays.table.read_array_table`,
-        docs/arrays.md): every row is checked before any array is built."""
+        docs/arrays.md): every row is checked before any array is built; pulsars with their own
+        ``span_yr`` / ``start_mjd`` get TOAs and a ``timing_model`` design matrix for ``timing_model="from_data"``."""
         from .table import read_array_table
 
-        return read_array_table(path, span=span, cadence=cadence)
+        return read_array_table(path, span=span, cadence=cadence, timing_model=timing_model)
 
     @staticmethod
     def _per_pulsar(name, value, n):

@@ -10,10 +10,13 @@ Columns (``#`` lines are comments):
   sigma_w^2 = toa_err^2 / N;
 * optional ``red_log10_A``, ``red_gamma``, ``dm_log10_A``, ``dm_gamma`` (empty: no such noise; both of a
   pair or neither);
-* optional ``span_yr``, ``start_mjd``: pulsars that join later. The harmonic-sum and regular-grid SNRs
-  assume one span for the whole array, so a table whose pulsars differ in span or start raises
-  NotImplementedError naming the column; real TOAs of any spans go through
-  :func:`eccpta.arrays.from_pint` or :meth:`eccpta.arrays.pta.PTA.from_toas` and ``timing_model="from_data"``.
+* optional ``span_yr``, ``start_mjd``: pulsars that join later. The array starts at the earliest
+  ``start_mjd``; pulsar k observes from its own start for its ``span_yr`` (default: to the array's end)
+  on a regular grid of the array's cadence, and must end within the array's span. When any pulsar's
+  span or start differs from the array's, every pulsar gets these TOAs (uncertainty its ``sigma_w``,
+  design matrix the ``timing_model`` on its own span, :func:`eccpta.signal.timing.design_matrix`), for
+  the exact ``timing_model="from_data"`` SNR and Fisher matrix; the harmonic-sum SNR still assumes
+  the array's span for every pulsar.
 
 Every row is checked before the array is built; a problem raises ValueError naming the file, the row
 (1-based, comment lines not counted), the pulsar and the column.
@@ -25,7 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..constants import YR
+from ..constants import DAY, YR
 
 __all__ = ["read_array_table", "NOISE_PAIRS"]
 
@@ -141,31 +144,39 @@ def _red_noise(table):
     return out
 
 
-def _spans(table, span, cadence):
-    """Check the optional per-pulsar span and start; NotImplementedError if they differ across the array."""
-    if table.has("span_yr"):
-        span_yr = table.numbers("span_yr")
-        for row in np.flatnonzero(span_yr * YR < 4 * cadence):
-            table.fail(
-                row, "span_yr", f"span {span_yr[row]!r} yr is shorter than four cadences ({4 * cadence / YR:.4g} yr)"
-            )
-        if np.any(np.abs(span_yr * YR - span) > 1e-9 * span):
-            raise NotImplementedError(
-                f"{table.path}: column 'span_yr' gives pulsars spans other than the array's {span / YR:.6g} yr; "
-                "per-pulsar spans are not supported for a table (the harmonic and regular-grid SNRs share one span): "
-                "give each pulsar's TOAs (PTA.from_toas or eccpta.arrays.from_pint) and use timing_model='from_data'"
-            )
-    if table.has("start_mjd"):
-        start = table.numbers("start_mjd")
-        if np.ptp(start) > 0:
-            raise NotImplementedError(
-                f"{table.path}: column 'start_mjd' gives pulsars different starts; per-pulsar starts are not "
-                "supported for a table: give each pulsar's TOAs (PTA.from_toas or eccpta.arrays.from_pint) and use "
-                "timing_model='from_data'"
-            )
+def _pulsar_toas(table, names, sigma_w, span, cadence, timing_model):
+    """Each pulsar's regular TOAs (:class:`eccpta.arrays.toas.PulsarTOAs`) from the optional ``span_yr``
+    and ``start_mjd`` (module docstring); None when every pulsar observes the array's whole span."""
+    from ..signal.timing import design_matrix, toa_times
+    from .toas import PulsarTOAs
+
+    has_span, has_start = table.has("span_yr"), table.has("start_mjd")
+    if not (has_span or has_start):
+        return None
+    start = table.numbers("start_mjd") if has_start else np.zeros(len(names))
+    offset = (start - start.min()) * DAY
+    length = table.numbers("span_yr") * YR if has_span else span - offset
+    column = "span_yr" if has_span else "start_mjd"
+    for row in np.flatnonzero(length < 4 * cadence):
+        table.fail(
+            row, column, f"span {length[row] / YR!r} yr is shorter than four cadences ({4 * cadence / YR:.4g} yr)"
+        )
+    for row in np.flatnonzero(offset + length > span * (1 + 1e-9)):
+        table.fail(
+            row,
+            column,
+            f"observes until {(offset[row] + length[row]) / YR:.6g} yr, after the array's span {span / YR:.6g} yr",
+        )
+    if np.all(offset == 0) and np.all(np.abs(length - span) <= 1e-9 * span):
+        return None
+    toas = []
+    for k, name in enumerate(names):
+        t = offset[k] + toa_times(length[k], cadence)
+        toas.append(PulsarTOAs(t, np.full(t.size, sigma_w[k]), design_matrix(t, length[k], timing_model), name))
+    return toas
 
 
-def read_array_table(path, *, span, cadence):
+def read_array_table(path, *, span, cadence, timing_model="astrometric"):
     """Check a pulsar table (module docstring) and return its array.
 
     Parameters
@@ -174,6 +185,9 @@ def read_array_table(path, *, span, cadence):
         CSV file.
     span, cadence : float
         T and dt [s] of the array (T >= 4 dt).
+    timing_model : str
+        The design matrix (a key of :data:`eccpta.signal.timing.TIMING_MODELS`) of pulsars given their
+        own ``span_yr`` / ``start_mjd``; unused otherwise.
 
     Returns
     -------
@@ -183,8 +197,6 @@ def read_array_table(path, *, span, cadence):
     ------
     ValueError
         A malformed table (the message names the file, row, pulsar and column) or span < 4 cadences.
-    NotImplementedError
-        Pulsars of different ``span_yr`` or ``start_mjd``.
     """
     from .pta import PTA
 
@@ -197,5 +209,5 @@ def read_array_table(path, *, span, cadence):
     ra, dec = _positions(table)
     sigma_w = _white_noise(table)
     noise = _red_noise(table)
-    _spans(table, span, cadence)
-    return PTA(ra, dec, span, cadence, sigma_w, names=names, **noise)
+    toas = _pulsar_toas(table, names, sigma_w, span, cadence, timing_model)
+    return PTA(ra, dec, span, cadence, sigma_w, names=names, toas=toas, **noise)
