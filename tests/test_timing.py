@@ -348,3 +348,21 @@ def test_self_exclusion_in_a_few_bins_equals_a_background_per_source():
     rows = np.tile(sh, (5, 1))
     rows[owner, bins - 1] = own
     assert batch.snr2_excluding(sh, owner, bins, own) == approx(batch.snr2(rows), 1e-10)
+    shuffled = np.random.default_rng(9).permutation(owner.size)  # the changes in any order
+    assert batch.snr2_excluding(sh, owner[shuffled], bins[shuffled], own[shuffled]) == approx(batch.snr2(rows), 1e-10)
+
+
+def test_projected_gram_equals_the_dense_products():
+    """TimingGrid.projected_gram of three series, for a common noise and a noise per source, against
+    the products written out over the Fourier modes."""
+    grid = timing_grid(SPAN, CAD, "astrometric")
+    rng = np.random.default_rng(10)
+    x = grid.transform(rng.normal(size=(4, 3, grid.t.size))).swapaxes(1, 2)  # (n_src, n_f, q)
+    weights = rng.uniform(0.5, 2.0, (2, 4, grid.weights.size))
+    for inverse in (weights[:, 0], weights):
+        w = np.broadcast_to(inverse[:, None], weights.shape) if inverse.ndim == 2 else inverse
+        raw = np.real(np.einsum("gsk,ska,skb->sgab", w, x.conj(), x))
+        b = np.real(np.einsum("gsk,km,ska->sgma", w, grid.xm.conj(), x))
+        a = np.real(np.einsum("gsk,km,kn->sgmn", w, grid.xm.conj(), grid.xm))
+        expected = raw - np.einsum("sgma,sgmn,sgnb->sgab", b, np.linalg.inv(a), b)
+        assert grid.projected_gram(x, inverse) == approx(expected, 1e-9)

@@ -171,29 +171,43 @@ class TimingGrid:
         variance[..., 1 : self.n_bins + 1] = band
         return self.weights * (2 * self.cadence) / variance
 
-    def projected_parts(self, x, inverse_noise):
-        """The three products of :meth:`projected_gram`: ``raw`` = sum_i w_i Re(conj(a_i) b_i) of every pair
-        of series (n_src, n_groups, q, q), ``b`` = the same between the design matrix's columns and the
-        series (n_src, n_groups, m, q), ``a`` = between the columns ((n_groups, m, m) for a common
-        noise, else (n_src, n_groups, m, m))."""
-        n_src, n_f, q = x.shape
+    @staticmethod
+    def stack(x):
+        """The layout of :meth:`projected_parts` of the rfft ``x`` (shape (n_src, n_f, q)): per series its real
+        and imaginary parts, shape (q, 2, n_f, n_src)."""
+        xt = np.moveaxis(np.asarray(x), (2, 1, 0), (0, 1, 2))  # (q, n_f, n_src)
+        return np.ascontiguousarray(np.stack([xt.real, xt.imag], axis=1))
+
+    def projected_parts(self, stacked, inverse_noise):
+        """The three products of :meth:`projected_gram` of the series ``stacked`` (:meth:`stack`, shape
+        (q, 2, n_f, n_src)): ``raw`` = sum_i w_i Re(conj(a_i) b_i) of every pair of series (n_src, n_groups,
+        q, q), ``b`` = the same between the design matrix's columns and the series (n_src, n_groups, m,
+        q), ``a`` = between the columns ((n_groups, m, m) for a common noise, else (n_src, n_groups, m, m))."""
+        q, _, n_f, n_src = stacked.shape
         m = self.n_model
-        xx = np.real(x.conj()[:, :, :, None] * x[:, :, None, :]).reshape(n_src, n_f, q * q)
+        xm = np.concatenate([self.xm.real, self.xm.imag])  # (2 n_f, m): Re(conj(xm) x) = xm.re x.re + xm.im x.im
+        pairs = [(i, j) for i in range(q) for j in range(i, q)]
+        products = [stacked[i, 0] * stacked[j, 0] + stacked[i, 1] * stacked[j, 1] for i, j in pairs]  # (n_f, n_src)
+        series = stacked.reshape(q, 2 * n_f, n_src)
         if inverse_noise.ndim == 2:  # one noise for every source
             w = inverse_noise
             n_groups = w.shape[0]
-            raw = (np.swapaxes(xx, 1, 2).reshape(n_src * q * q, n_f) @ w.T).reshape(n_src, q, q, n_groups)
-            raw = np.moveaxis(raw, 3, 1)
-            wm = (w[:, :, None] * self.xm.conj()[None]).transpose(0, 2, 1).reshape(n_groups * m, n_f)
-            b = np.real(wm @ np.swapaxes(x, 0, 1).reshape(n_f, n_src * q)).reshape(n_groups, m, n_src, q)
-            b = np.moveaxis(b, 2, 0)
+            raw_pairs = [w @ p for p in products]  # (n_groups, n_src) each
+            wm = np.concatenate([w, w], axis=1)[:, :, None] * xm[None]  # (n_groups, 2 n_f, m)
+            wm = np.swapaxes(wm, 1, 2).reshape(n_groups * m, 2 * n_f)
+            b = np.stack([(wm @ series[i]).reshape(n_groups, m, n_src) for i in range(q)], axis=-1)
+            b = np.ascontiguousarray(np.moveaxis(b, 2, 0))  # (n_src, n_groups, m, q)
             a = (w @ self.mm).reshape(n_groups, m, m)
         else:
-            w = np.ascontiguousarray(np.moveaxis(inverse_noise, 0, 1))  # (n_src, n_groups, n_f)
+            w = np.moveaxis(inverse_noise, 0, 1)  # (n_src, n_groups, n_f)
             n_groups = w.shape[1]
-            raw = (w @ xx).reshape(n_src, n_groups, q, q)
-            b = np.real(np.einsum("sgk,km,ska->sgma", w, self.xm.conj(), x, optimize=True))
+            raw_pairs = [np.einsum("sgk,ks->gs", w, p) for p in products]
+            w2 = np.concatenate([w, w], axis=2)
+            b = np.stack([np.einsum("sgk,km,ks->sgm", w2, xm, series[i], optimize=True) for i in range(q)], axis=-1)
             a = (w @ self.mm).reshape(n_src, n_groups, m, m)
+        raw = np.empty((n_src, n_groups, q, q))
+        for (i, j), r in zip(pairs, raw_pairs):
+            raw[:, :, i, j] = raw[:, :, j, i] = r.T
         return {"raw": raw, "b": b, "a": a}
 
     @staticmethod
@@ -220,7 +234,7 @@ class TimingGrid:
         -------
         ndarray, shape (n_src, n_groups, q, q)
         """
-        return self.finish_gram(self.projected_parts(x, inverse_noise))
+        return self.finish_gram(self.projected_parts(self.stack(x), inverse_noise))
 
 
 @lru_cache(maxsize=16)

@@ -75,24 +75,32 @@ def dirichlet_transform(coefficients, phase, omega, source, n_sources, n_t):
     sw, cw = np.sin(0.5 * omega), np.cos(0.5 * omega)
     amp = np.sin(0.5 * n_t * omega)
     turn = np.exp(0.5j * (n_t - 1) * omega)
-    along, across = np.outer(sw, np.cos(half_step)), np.outer(cw, np.sin(half_step))
+    cos_step, sin_step = np.cos(half_step), np.sin(half_step)
+    along, across = np.outer(sw, cos_step), np.outer(cw, sin_step)
+    buffer = np.empty_like(along)
     rows = np.concatenate([source + j * n_sources for j in range(4)])
     columns = np.tile(np.arange(source.size), 4)
+    pick = sparse.csr_matrix((np.ones(rows.size), (rows, columns)), shape=(4 * n_sources, source.size))
+    order = np.argsort(rows * source.size + columns, kind="stable")  # the CSR order of the entries
     out = np.zeros((4 * n_sources, k.size))  # rows: Re and Im of series 0, then Re and Im of series 1
+    cycles = n_t * omega / (2 * np.pi)
     limits = []
     for sign, rot in ((-1.0, turn * np.exp(1j * phase)), (1.0, np.conj(turn) * np.exp(-1j * phase))):
-        den = along + sign * across  # sin(omega / 2 -+ pi k / n_t), shape (n_pairs, n_f)
-        small = np.abs(den) < 1e-10
+        inverse = np.subtract(along, across, out=buffer) if sign < 0 else np.add(along, across, out=buffer)
+        # the sine vanishes only at the mode k = -+ n_t omega / (2 pi) (mod n_t): test that one mode per pair
+        near = np.mod(np.rint(-sign * cycles), n_t).astype(np.int64)
+        on = np.flatnonzero(near < k.size)
+        on = on[np.abs(sw[on] * cos_step[near[on]] + sign * cw[on] * sin_step[near[on]]) < 1e-10]
         with np.errstate(divide="ignore"):
-            inverse = 1.0 / den
-        inverse[small] = 0.0
+            np.divide(1.0, inverse, out=inverse)  # 1 / sin(omega / 2 -+ pi k / n_t), shape (n_pairs, n_f)
+        inverse[on, near[on]] = 0.0
         c = [
             0.5 * (coefficients[a + 2] + sign * 1j * coefficients[a]) * rot for a in (0, 1)
         ]  # (q -+ i p) e^(+-i phase)
-        data = np.concatenate([part for ca in c for part in ((ca * amp).real, (ca * amp).imag)])
-        out += sparse.csr_matrix((data, (rows, columns)), shape=(4 * n_sources, source.size)) @ inverse
+        pick.data[:] = np.concatenate([part for ca in c for part in ((ca * amp).real, (ca * amp).imag)])[order]
+        out += pick @ inverse
         # a harmonic on a Fourier mode: the kernel's limit (the mode factor is applied below, so divide it out)
-        for p_, k_ in zip(*np.nonzero(small)):
+        for p_, k_ in zip(on, near[on]):
             d = _dirichlet(-sign * omega[p_] - 2 * np.pi * k_ / n_t, n_t) / (
                 mode[k_] * rot[p_] / np.exp(-sign * 1j * phase[p_])
             )
@@ -129,8 +137,8 @@ class TimingBatch:
     ----------
     n_top : ndarray of int, shape (m,)
         Harmonics 1..n_top of each source in its signal.
-    x : ndarray, shape (m, n_f, 2)
-        rfft of s+ and sx on the TOAs.
+    stacked : ndarray, shape (2, 2, n_f, m)
+        Real and imaginary parts of the rfft of s+ and sx on the TOAs (:meth:`TimingGrid.stack`).
     pattern_sums : ndarray, shape (3, m, n_groups)
         Sums of F+^2, F+ Fx and Fx^2 over the pulsars of each noise group.
     """
@@ -167,13 +175,13 @@ class TimingBatch:
         self.grid = grid = timing_grid(pta.span, pta.cadence, timing_model)
         n_t = grid.t.size
         self.n_top = np.bincount(terms.source, minlength=self.size).astype(np.int64)
-        self.x = np.zeros((self.size, grid.weights.size, 2), dtype=complex)
+        x = np.zeros((self.size, grid.weights.size, 2), dtype=complex)
         phase = terms.n * src["l0"][terms.source]
         omega = 2 * np.pi * terms.f * pta.cadence
         for lo in range(0, terms.n.size, chunk):  # the pairs are sorted by source: each chunk a run of sources
             part = slice(lo, lo + chunk)
             first, last = terms.source[part][0], terms.source[part][-1] + 1
-            self.x[first:last] += dirichlet_transform(
+            x[first:last] += dirichlet_transform(
                 terms.coefficients[:, part], phase[part], omega[part], terms.source[part] - first, last - first, n_t
             )
         if subtract_t0:  # s(t0) = sum_n (p sin phi + q cos phi), a constant: mode 0 only
@@ -188,7 +196,8 @@ class TimingBatch:
                 ],
                 axis=1,
             )
-            self.x[:, 0, :] -= n_t * s0
+            x[:, 0, :] -= n_t * s0
+        self.stacked = grid.stack(x)
         rep, group = pta.noise_groups()
         self.white = pta.white_psd[rep]
         modes = np.arange(1, grid.n_bins + 1) / (n_t * pta.cadence)
@@ -212,7 +221,7 @@ class TimingBatch:
         keep = np.asarray(keep, dtype=bool)
         out = object.__new__(type(self))
         out.__dict__.update(self.__dict__)
-        out.size, out.n_top, out.x = int(keep.sum()), self.n_top[keep], self.x[keep]
+        out.size, out.n_top, out.stacked = int(keep.sum()), self.n_top[keep], self.stacked[..., keep]
         out.pattern_sums, out.products = self.pattern_sums[:, keep], self.products[:, keep]
         return out
 
@@ -227,7 +236,7 @@ class TimingBatch:
         for k, members in enumerate(classes):
             member_of[members] = k
         white = np.array([self.pulsar_white[members].min() for members in classes])
-        gram = self.grid.projected_gram(self.x, self.grid.inverse_noise(white, None, sh))
+        gram = self.grid.finish_gram(self.grid.projected_parts(self.stacked, self.grid.inverse_noise(white, None, sh)))
         return self._combine(gram, self._sums(member_of, len(classes)))
 
     def _combine(self, gram, pattern_sums=None):
@@ -246,7 +255,8 @@ class TimingBatch:
         """
         if self.size == 0:
             return np.zeros(0)
-        return self._combine(self.grid.projected_gram(self.x, self.grid.inverse_noise(self.white, self.red, sh)))
+        inverse = self.grid.inverse_noise(self.white, self.red, sh)
+        return self._combine(self.grid.finish_gram(self.grid.projected_parts(self.stacked, inverse)))
 
     def snr2_excluding(self, sh, source, bins, sh_own):
         """SNR^2 of every source against the common background ``sh`` (shape (N,)) changed to
@@ -271,17 +281,23 @@ class TimingBatch:
             return np.zeros(0)
         grid, m = self.grid, self.grid.n_model
         base = grid.inverse_noise(self.white, self.red, sh)  # (n_groups, n_f)
-        gram = grid.projected_parts(self.x, base)
+        gram = grid.projected_parts(self.stacked, base)
         gram["a"] = np.broadcast_to(gram["a"], (self.size,) + gram["a"].shape).copy()
         if source.size:
+            by_source = np.argsort(source, kind="stable")
+            source, bins, sh_own = source[by_source], bins[by_source], np.asarray(sh_own)[by_source]
             band = self.white[:, None] + self.red[:, bins - 1]  # (n_groups, n_changes)
             delta = grid.weights[bins] * 2 * grid.cadence * (1 / (band + sh_own) - 1 / (band + sh[bins - 1]))
-            xs = self.x[source, bins]  # (n_changes, 2)
+            xs = (self.stacked[:, 0, bins, source] + 1j * self.stacked[:, 1, bins, source]).T  # (n_changes, 2)
             xx = np.real(xs.conj()[:, :, None] * xs[:, None, :]).reshape(-1, 4)
             xm = np.real(grid.xm[bins].conj()[:, :, None] * xs[:, None, :]).reshape(-1, 2 * m)
             terms = np.concatenate([xx, xm, grid.mm[bins]], axis=1)  # (n_changes, 4 + 2m + m^2)
+            # sorted by source, the changes are the CSR entries in order: one matrix, new data per group
+            pick = sparse.csr_matrix(
+                (np.ones(source.size), (source, np.arange(source.size))), shape=(self.size, source.size)
+            )
             for g in range(base.shape[0]):
-                pick = sparse.csr_matrix((delta[g], (source, np.arange(source.size))), shape=(self.size, source.size))
+                pick.data[:] = delta[g]
                 change = pick @ terms
                 gram["raw"][:, g] += change[:, :4].reshape(-1, 2, 2)
                 if m:
