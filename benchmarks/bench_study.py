@@ -1,9 +1,12 @@
-"""Where a finished run spent its time, memory and disk: per rule (stage) the jobs, their summed
-and longest run times, the time per population (draws), per (population, array) (resolving) and
-per source (Fisher), the peak memory where the rule records a Snakemake benchmark, and the disk
-of each part of the result tree.
+"""Where a finished run spent its time, memory and disk, and what another run will cost: per rule
+(stage) the jobs, their summed and longest run times, the time per population (every stage) and per
+unit (population drawn, (population, array) resolved, Fisher source), the peak memory where the rule
+records a Snakemake benchmark and the disk of its outputs; then the projected wall time of the same
+jobs on k cores and on a cluster that runs j jobs at once (`eccpta.run_cost.makespan`), also for a
+study ``--scale`` times as large in the stages that grow with the number of populations.
 
-    python benchmarks/bench_study.py [--workdir .] [--results-dir results]
+    python benchmarks/bench_study.py [--workdir .] [--results-dir results] [--scale 10]
+        [--cores 1 2 4 8 16] [--cluster-jobs 50 200] [--cluster-overhead 30]
 
 Job times come from Snakemake's metadata (``.snakemake/metadata``: start and end of every job
 of the run that made each output), so the numbers are those of the run itself, not of a re-timing.
@@ -12,33 +15,22 @@ of the run that made each output), so the numbers are those of the run itself, n
 from __future__ import annotations
 
 import argparse
-import base64
-import json
 from pathlib import Path
 
 import pandas as pd
 
+from eccpta.run_cost import critical_path, disk_per_rule, job_needs, makespan, run_jobs
 
-def job_times(workdir, results_dir):
-    """One row per job that made an output under ``results_dir``: rule, start, end [s since epoch]."""
-    meta = Path(workdir) / ".snakemake" / "metadata"
-    jobs = {}
-    for path in meta.rglob("*"):
-        if not path.is_file():
-            continue
-        # Snakemake's record name: the url-safe base64 of the output path, split into '@'-prefixed
-        # directories where it exceeds the file-name limit
-        name = base64.urlsafe_b64decode("".join(part.removeprefix("@") for part in path.relative_to(meta).parts))
-        name = name.decode(errors="replace")
-        if not name.startswith(str(results_dir).rstrip("/") + "/"):
-            continue
-        record = json.loads(path.read_text())
-        if record.get("incomplete") or record.get("starttime") is None:
-            continue
-        # the outputs of one job share its hash; their records differ by milliseconds
-        start, end = jobs.get((record["rule"], record["job_hash"]), (record["starttime"], record["endtime"]))
-        jobs[(record["rule"], record["job_hash"])] = (min(start, record["starttime"]), max(end, record["endtime"]))
-    return pd.DataFrame([{"rule": r, "start": s, "end": e} for (r, _), (s, e) in jobs.items()])
+#: rules whose work grows with the number of populations (more draws or models): scaled by --scale
+POPULATION_RULES = (
+    "population_draws",
+    "population_summary",
+    "resolve_chunk",
+    "fisher_chunk",
+    "resolve_e0_decomposition",
+    "figures_drift",
+    "figures_candidate_drift",
+)
 
 
 def peak_memory(results):
@@ -76,27 +68,65 @@ def disk(results):
     }
 
 
+def cost_model(jobs, scale, cores, cluster_jobs, cluster_overhead):
+    """Projected wall time [h] of the run's jobs, their population stages scaled by ``scale``, on each
+    number of cores and cluster slots; with the two lower bounds (summed time / slots, critical path)."""
+    needs = job_needs(jobs)
+    seconds = jobs["seconds"].where(~jobs["rule"].isin(POPULATION_RULES), jobs["seconds"] * scale).to_numpy()
+    longest = critical_path(seconds, needs).max()
+    rows = [
+        {
+            "where": f"{k} cores",
+            "wall_h": makespan(seconds, needs, k) / 3600,
+            "bound_h": max(seconds.sum() / k, longest) / 3600,
+        }
+        for k in cores
+    ]
+    rows += [
+        {
+            "where": f"cluster, {j} jobs at once, +{cluster_overhead:g} s per job",
+            "wall_h": makespan(seconds, needs, j, overhead=cluster_overhead) / 3600,
+            "bound_h": max(
+                (seconds + cluster_overhead).sum() / j, critical_path(seconds + cluster_overhead, needs).max()
+            )
+            / 3600,
+        }
+        for j in cluster_jobs
+    ]
+    return pd.DataFrame(rows), seconds.sum() / 3600
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--workdir", default=".", help="directory snakemake ran in")
     parser.add_argument("--results-dir", default="results", help="the run's results_dir (relative to --workdir)")
+    parser.add_argument("--scale", type=float, default=1.0, help="populations of the projected study / this run's")
+    parser.add_argument("--cores", type=int, nargs="+", default=[1, 2, 4, 8, 16], help="cores of the projections")
+    parser.add_argument(
+        "--cluster-jobs", type=int, nargs="+", default=[50, 200], help="cluster slots of the projections"
+    )
+    parser.add_argument(
+        "--cluster-overhead", type=float, default=30.0, help="queueing and start-up per cluster job [s]"
+    )
     args = parser.parse_args(argv)
     results = Path(args.workdir) / args.results_dir
-    jobs = job_times(args.workdir, args.results_dir)
+    jobs = run_jobs(args.workdir, args.results_dir)
     if jobs.empty:
         raise SystemExit(f"no finished jobs recorded for {results} in {args.workdir}/.snakemake/metadata")
-    jobs["seconds"] = jobs["end"] - jobs["start"]
     per_rule = (
         jobs.groupby("rule")["seconds"]
         .agg(jobs="size", total_s="sum", max_s="max")
         .sort_values("total_s", ascending=False)
     )
-    count, rss = units(results), peak_memory(results)
+    count, rss, size = units(results), peak_memory(results), disk_per_rule(jobs, args.workdir)
+    n_pop = count.get("population_draws", (float("nan"),))[0]
+    per_rule["per_population_ms"] = 1e3 * per_rule["total_s"] / n_pop
     per_rule["per_unit_ms"] = [
         1e3 * per_rule.loc[r, "total_s"] / count[r][0] if r in count else float("nan") for r in per_rule.index
     ]
     per_rule["unit"] = [count[r][1] if r in count else "" for r in per_rule.index]
     per_rule["peak_rss_MB"] = [rss.get(r, float("nan")) for r in per_rule.index]
+    per_rule["disk_GB"] = [size.get(r, 0) / 1e9 for r in per_rule.index]
     wall = jobs["end"].max() - jobs["start"].min()
     print(per_rule.to_string(float_format=lambda v: f"{v:.4g}"))
     print(
@@ -108,6 +138,12 @@ def main(argv=None):
         + ", ".join(f"{k} {v:.2f}" for k, v in disk(results).items())
         + f"; total {sum(disk(results).values()):.2f}"
     )
+    model, summed = cost_model(jobs, args.scale, args.cores, args.cluster_jobs, args.cluster_overhead)
+    print(
+        f"\nprojected wall time of these jobs, the stages {', '.join(POPULATION_RULES)} x{args.scale:g} "
+        f"(summed job time {summed:.2f} h; bound = max(summed / slots, critical path)):"
+    )
+    print(model.to_string(index=False, float_format=lambda v: f"{v:.2f}"))
 
 
 if __name__ == "__main__":
