@@ -5,6 +5,7 @@ import base64
 import json
 
 import pytest
+from helpers import approx
 
 from eccpta.run_cost import critical_path, job_needs, makespan, run_jobs
 
@@ -56,6 +57,6 @@ def test_jobs_and_their_needs_from_snakemake_metadata(tmp_path):
     record("elsewhere/c.txt", "other", 3, 0.0, 1.0)  # not under results/
     jobs = run_jobs(tmp_path, "results")
     assert list(jobs["rule"]) == ["draws", "resolve"]
-    assert jobs["seconds"].tolist() == pytest.approx([10.001, 4.0])
+    assert jobs["seconds"].tolist() == approx([10.001, 4.0], 1e-9)
     assert sorted(jobs["outputs"][0]) == ["results/a.csv", "results/a.h5"]
     assert job_needs(jobs) == [(), (0,)]

@@ -366,3 +366,34 @@ def test_projected_gram_equals_the_dense_products():
         a = np.real(np.einsum("gsk,km,kn->sgmn", w, grid.xm.conj(), grid.xm))
         expected = raw - np.einsum("sgma,sgmn,sgnb->sgab", b, np.linalg.inv(a), b)
         assert grid.projected_gram(x, inverse) == approx(expected, 1e-9)
+
+
+def test_harmonic_bound_adds_the_harmonics_of_one_bin_coherently():
+    """Sub-band eccentric sources (f_k T < 0.5): their harmonics in one bin are closer than 1/T and add
+    coherently. With per-bin amplitude sums the bound of the exact astrometric SNR^2 holds in white
+    noise for all 200 sources; summing their powers instead, it is exceeded several times."""
+    from eccpta.signal.harmonic_terms import HarmonicTerms
+
+    pta = small_pta(red=False, n=20)
+    rng = np.random.default_rng(0)
+    rows = [
+        source(
+            fk_t,
+            e,
+            l0=rng.uniform(0, 2 * np.pi),
+            gamma=rng.uniform(0, 2 * np.pi),
+            psi=rng.uniform(0, np.pi),
+            inc=rng.uniform(0, np.pi),
+        )
+        for fk_t in np.linspace(0.05, 0.5, 10)
+        for e in (0.3, 0.5, 0.7, 0.9)
+        for _ in range(5)
+    ]
+    sources = pd.DataFrame(rows)
+    terms = HarmonicTerms(sources, SPAN, CAD, harmonics_below_band=True)
+    exact = TimingBatch(sources, pta, timing_model="astrometric").snr2()
+    transmission = timing_grid(SPAN, CAD, "astrometric").transmission(terms.f)
+    coherent = terms.snr2_bound(pta, np.zeros(terms.n.size), transmission=transmission, coherent_bins=True)
+    powers = terms.snr2_bound(pta, np.zeros(terms.n.size), transmission=transmission)
+    assert np.all(exact <= coherent)
+    assert np.max(exact / powers) > 3

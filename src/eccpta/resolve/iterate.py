@@ -196,10 +196,11 @@ class _TimingSNR(_Evaluator):
 #: the harmonic bound that prunes the candidates of a timing-model resolve before the exact SNRs:
 #: each pair's noise is the floor background TIMING_BOUND_SHIFT bins above its own (at least bin 1;
 #: the exact signal leaks into the nearby modes, where the background is lower), a sub-band pair's
-#: power is scaled by the timing model's largest transmission at its frequency, and the bound is
-#: multiplied by TIMING_BOUND_MARGIN. Over the candidates of full-study populations the exact SNR^2
-#: stays below 1.7 times the bound (docs/resolve.md; benchmarks/bench_timing.py --check compares)
-TIMING_BOUND_SHIFT = 2
+#: power is scaled by the timing model's largest transmission at its frequency, the harmonics of a
+#: source in one bin add in amplitude (they are closer than 1/T), and the bound is multiplied by
+#: TIMING_BOUND_MARGIN. Over 120 populations of the subsample study the exact SNR^2 stays below 1.24
+#: times the bound (docs/resolve.md; benchmarks/bench_timing.py --check compares)
+TIMING_BOUND_SHIFT = 1
 TIMING_BOUND_MARGIN = 4.0
 #: timing models without a spin-down fit: the harmonic bound does not hold (a sub-band harmonic's
 #: slow trend stands against white noise only), so every candidate gets the exact SNR
@@ -213,7 +214,7 @@ def timing_bound(terms, pta, floor, background_psd, timing_model):
     shifted = levels[np.minimum(np.maximum(terms.bins, 1) + TIMING_BOUND_SHIFT, levels.size) - 1]
     shifted = np.where(terms.bins <= levels.size, shifted, 0.0)
     grid = timing_grid(pta.span, pta.cadence, timing_model)
-    return terms.snr2_bound(pta, shifted, transmission=grid.transmission(terms.f))
+    return terms.snr2_bound(pta, shifted, transmission=grid.transmission(terms.f), coherent_bins=True)
 
 
 def resolve_sources(

@@ -189,7 +189,7 @@ class HarmonicTerms:
                 f"to this PTA (span {self.span} s, cadence {self.cadence} s)"
             )
 
-    def snr2_bound(self, pta, sh=None, *, n_classes=8, transmission=None):
+    def snr2_bound(self, pta, sh=None, *, n_classes=8, transmission=None, coherent_bins=False):
         """Upper bound on every source's SNR^2 in ``pta`` that costs O(n_classes) per pair
         instead of one term per noise group; shape (m,).
 
@@ -198,7 +198,9 @@ class HarmonicTerms:
         >= its white level, taken as the lowest in its class (:func:`white_classes`). ``sh`` (shape
         (n_pairs,)) is a lower bound on S_h at each pair [s^2/Hz]; None: no background.
         ``transmission`` (shape (n_pairs,)) scales each pair's I_n (the fraction a timing model
-        leaves). The bound is raised by 1e-9 (relative) against rounding.
+        leaves). ``coherent_bins``: the harmonics of a source in one bin (closer than 1/T, so not
+        orthogonal over the span) add in amplitude, (sum of square roots)^2 per bin by Cauchy-Schwarz,
+        instead of in power. The bound is raised by 1e-9 (relative) against rounding.
         """
         if sh is None:
             sh = np.zeros(self.n.size)
@@ -209,7 +211,16 @@ class HarmonicTerms:
         cos = unit_vector(self.sources["ra"], self.sources["dec"]) @ pta.unit_vectors.T  # (m, n_psr)
         response = 0.25 * (1 + cos) ** 2
         white = pta.white_psd
-        weights = np.zeros(self.n.size)
+        if not coherent_bins:
+            weights = np.zeros(self.n.size)
+            for members in white_classes(white, n_classes):
+                weights += response[:, members].sum(axis=1)[self.source] / (white[members].min() + sh)
+            return np.bincount(self.source, weights=2 * lam * weights, minlength=self.size) * (1 + 1e-9)
+        # the pairs sort by source and then harmonic, so each (source, bin) is one run of pairs
+        first = np.flatnonzero(np.r_[True, (np.diff(self.source) != 0) | (np.diff(self.bins) != 0)])
+        total = np.zeros(self.size)
         for members in white_classes(white, n_classes):
-            weights += response[:, members].sum(axis=1)[self.source] / (white[members].min() + sh)
-        return np.bincount(self.source, weights=2 * lam * weights, minlength=self.size) * (1 + 1e-9)
+            amplitude = np.add.reduceat(np.sqrt(2 * lam / (white[members].min() + sh)), first) if first.size else first
+            power = np.bincount(self.source[first], weights=amplitude**2, minlength=self.size)
+            total += response[:, members].sum(axis=1) * power
+        return total * (1 + 1e-9)
