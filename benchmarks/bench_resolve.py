@@ -29,7 +29,7 @@ from eccpta.arrays.pta import ARRAY_NAMES  # noqa: E402
 from eccpta.population.distribution import population_seed  # noqa: E402
 from eccpta.population.store import DrawsFile  # noqa: E402
 from eccpta.resolve.iterate import resolve_one_at_a_time  # noqa: E402
-from eccpta.resolve.study import ARRAY_BACKGROUND, resolve_in_array  # noqa: E402
+from eccpta.resolve.study import resolve_in_array  # noqa: E402
 from eccpta.settings import StudySettings  # noqa: E402
 
 
@@ -70,7 +70,7 @@ def main(argv=None):
             pop = draws.binaries(k)
             seed = population_seed(study, int(rec["model"]), e0, C, int(rec["draw"])).entropy
             for array in ARRAY_NAMES:
-                bg = draws.background(ARRAY_BACKGROUND[array], k)
+                bg = draws.background(settings.arrays.background(array), k)
                 pta = mpta if array == "mpta" else settings.arrays.array(array, seed=seed)
                 t0 = time.perf_counter()
                 res = resolve_in_array(pop, bg, array, pta, settings)

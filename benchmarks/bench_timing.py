@@ -27,7 +27,7 @@ from eccpta.fisher import fisher_errors  # noqa: E402
 from eccpta.population.distribution import population_seed  # noqa: E402
 from eccpta.population.store import DrawsFile  # noqa: E402
 from eccpta.resolve.iterate import resolve_sweep  # noqa: E402
-from eccpta.resolve.study import ARRAY_BACKGROUND, resolve_in_array  # noqa: E402
+from eccpta.resolve.study import resolve_in_array  # noqa: E402
 from eccpta.settings import StudySettings  # noqa: E402
 
 
@@ -51,7 +51,7 @@ def main(argv=None):
             pop = draws.binaries(k)
             seed = population_seed(study, int(rec["model"]), draws.e0, draws.C, int(rec["draw"])).entropy
             for array in ARRAY_NAMES:
-                bg = draws.background(ARRAY_BACKGROUND[array], k)
+                bg = draws.background(settings.arrays.background(array), k)
                 pta = mpta if array == "mpta" else settings.arrays.array(array, seed=seed)
                 line = f"model {rec['model']:3d} e0 {draws.e0:g} C {draws.C:g} draw {rec['draw']} {array:9s}"
                 for preset in ("paper", "timing"):

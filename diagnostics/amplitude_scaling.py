@@ -25,7 +25,7 @@ from eccpta.population.distribution import (
     population_seed,
 )
 from eccpta.population.draws import a_yr_from_background, load_models
-from eccpta.resolve.study import ARRAY_BACKGROUND, resolve_in_array
+from eccpta.resolve.study import resolve_in_array
 from eccpta.settings import StudySettings
 
 SCALES = (1.0, 2.5, 5.76)
@@ -56,7 +56,7 @@ def main(path: str, n_draws: int) -> None:
                 }
                 for array in ARRAY_NAMES:
                     pta = settings.arrays.array(array, seed=seed.entropy)
-                    res = resolve_in_array(pop, bgs[ARRAY_BACKGROUND[array]], array, pta, settings)
+                    res = resolve_in_array(pop, bgs[settings.arrays.background(array)], array, pta, settings)
                     rec[f"n_res_{array}"] = int(res.index.size)
                 rows.append(rec)
                 print(rec, flush=True)

@@ -20,7 +20,7 @@ import yaml
 from eccpta.arrays.pta import ARRAY_NAMES
 from eccpta.population.distribution import population_seed
 from eccpta.population.store import DrawsFile
-from eccpta.resolve.study import ARRAY_BACKGROUND, resolve_in_array
+from eccpta.resolve.study import resolve_in_array
 from eccpta.settings import StudySettings
 from eccpta.signal.snr import SourceBatch
 
@@ -39,7 +39,7 @@ def main(path, config_path, n_pop):
         for array in ARRAY_NAMES:
             pta = settings.arrays.array(array, seed=seed)
             snr0 = np.sqrt(SourceBatch(cand, pta).snr2()) if len(cand) else np.zeros(0)
-            res = resolve_in_array(pop, draws.background(ARRAY_BACKGROUND[array], k), array, pta, settings)
+            res = resolve_in_array(pop, draws.background(settings.arrays.background(array), k), array, pta, settings)
             parts.append(
                 f"{array}: {len(cand)} candidates, {int((snr0 > settings.resolve.threshold(array)).sum())} "
                 f"viable without background, {res.index.size} resolved, max SNR {snr0.max(initial=0):.1f}"

@@ -1,20 +1,29 @@
 """Checks of a study config that its JSON schemas cannot express, run when the workflow loads the
 config (workflow/rules/common.smk), before any job: unknown keys with the nearest valid one, and
-the constraints that tie keys of different sections together. Each message names the key(s) and
-the value(s)."""
+the constraints that tie keys of different sections together, and the tables of the custom arrays.
+Each message names the key(s) and the value(s)."""
 
 from __future__ import annotations
 
 import difflib
+from pathlib import Path
 
-__all__ = ["unknown_keys", "cross_key_errors"]
+__all__ = ["unknown_keys", "cross_key_errors", "custom_array_errors"]
 
 
 def unknown_keys(section, schema, path):
     """Messages for the keys of ``section`` that ``schema`` (a JSON schema dict with
-    ``properties``) does not know, recursively, each with the nearest valid key."""
+    ``properties``, or ``additionalProperties`` for a mapping of user-chosen names) does not know,
+    recursively, each with the nearest valid key."""
     out = []
     props = schema.get("properties", {})
+    if isinstance(section, dict) and isinstance(schema.get("additionalProperties"), dict):
+        # a mapping of user-chosen names (e.g. arrays.custom): each value against the one schema
+        return [
+            m
+            for key, value in section.items()
+            for m in unknown_keys(value, schema["additionalProperties"], f"{path}.{key}")
+        ]
     if not isinstance(section, dict) or not props:
         return out
     for key, value in section.items():
@@ -91,11 +100,35 @@ def cross_key_errors(config):
             f"arrays.ska.red_log10_A_min = {ska['red_log10_A_min']} must be < "
             f"arrays.ska.red_log10_A_max = {ska['red_log10_A_max']}"
         )
-    for name in ("mpta", "ska"):
-        a = arr[name]
+    custom = arr.get("custom") or {}
+    for key, a in [("mpta", arr["mpta"]), ("ska", arr["ska"]), *((f"custom.{n}", c) for n, c in custom.items())]:
         if _span_days(a) < 4 * float(a["cadence_days"]):
             errors.append(
-                f"arrays.{name}.span_yr = {a['span_yr']} is shorter than four cadences "
-                f"(arrays.{name}.cadence_days = {a['cadence_days']}): no frequency bin above 1/T"
+                f"arrays.{key}.span_yr = {a['span_yr']} is shorter than four cadences "
+                f"(arrays.{key}.cadence_days = {a['cadence_days']}): no frequency bin above 1/T"
             )
+    return errors + custom_array_errors(custom)
+
+
+def custom_array_errors(custom):
+    """Messages for the ``arrays.custom`` entries (validated by the schema): a name of a built-in
+    array, or a table that is missing or does not make an array (:meth:`eccpta.pta.PTA.from_table`, whose
+    message names the file, row, pulsar and column). Every table is read here, before any job."""
+    from .settings import RESERVED_ARRAY_NAMES, CustomArraySettings
+
+    errors = []
+    for name, c in custom.items():
+        key = f"arrays.custom.{name}"
+        if name in RESERVED_ARRAY_NAMES:
+            errors.append(f"{key}: the name is taken (custom arrays cannot be named {', '.join(RESERVED_ARRAY_NAMES)})")
+            continue
+        if not Path(c["table"]).is_file():
+            errors.append(f"{key}.table: {c['table']!r} is not a file (relative to the working directory {Path.cwd()})")
+            continue
+        if _span_days(c) < 4 * float(c["cadence_days"]):
+            continue  # reported with the span
+        try:
+            CustomArraySettings(name, **c).array()
+        except ValueError as err:
+            errors.append(f"{key}.table: {err}")
     return errors

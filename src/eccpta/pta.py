@@ -15,9 +15,10 @@ __all__ = ["PTA", "mpta", "ska", "array_from_config", "powerlaw_psd", "ARRAY_NAM
 
 
 def array_from_config(name, arrays=None, *, seed=None, pool=None):
-    """One of :data:`ARRAY_NAMES` built from the config section ``arrays`` (a dict; None: the defaults).
+    """One of :data:`ARRAY_NAMES` or of the section's ``custom`` arrays, built from the config section
+    ``arrays`` (a dict; None: the defaults).
 
-    ``seed``: the SKA draw's seed (e.g. a population's SeedSequence entropy; unused for the MPTA);
+    ``seed``: the SKA draw's seed (e.g. a population's SeedSequence entropy; unused for the others);
     ``pool``: the SKA pool. Equal to ``eccpta.settings.ArraysSettings.parse(arrays).array(name, ...)``."""
     from .settings import ArraysSettings
 

@@ -13,12 +13,14 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass
 
-from .arrays.pta import ARRAY_NAMES, mpta, red_noise_relation, ska
+from .arrays.pta import ARRAY_NAMES, PTA, mpta, red_noise_relation, ska
+from .constants import DAY, YR
 from .population.parameters import (
     DrawSettings,
     PopulationModelsSettings,
     PopulationsSettings,
     array_timing,
+    background_keys,
     frozen,
     results_models_csv,
     section_dict,
@@ -30,6 +32,8 @@ __all__ = [
     "SEED",
     "CONVENTION_PRESETS",
     "SignalSettings",
+    "CustomArraySettings",
+    "RESERVED_ARRAY_NAMES",
     "ArraysSettings",
     "ResolveSettings",
     "StudySettings",
@@ -37,6 +41,7 @@ __all__ = [
     "population_models_settings",
     "populations_settings",
     "resolve_settings",
+    "draw_settings",
     "results_models_csv",
 ]
 
@@ -142,32 +147,87 @@ class SKASettings:
     curve_draw: int
 
 
+#: names a custom array cannot have: the built-in arrays and the candidates' rows of the tables
+RESERVED_ARRAY_NAMES = (*ARRAY_NAMES, "candidates")
+
+
+@dataclass(frozen=True)
+class CustomArraySettings:
+    """``arrays.custom.<name>``: your own array from a pulsar table (:meth:`eccpta.pta.PTA.from_table`;
+    a relative ``table`` path is relative to the working directory), its span [yr], cadence [d] and
+    SNR threshold."""
+
+    name: str
+    table: str
+    span_yr: float
+    cadence_days: float
+    snr_threshold: float
+
+    def array(self) -> PTA:
+        """The array of the table (ValueError naming the file, row, pulsar and column of a bad table)."""
+        return PTA.from_table(self.table, span=float(self.span_yr) * YR, cadence=float(self.cadence_days) * DAY)
+
+
 @dataclass(frozen=True)
 class ArraysSettings:
-    """The two arrays of the ``arrays`` section the study resolves in (the pool, catalogue comparison
-    and curves are read by their own scripts)."""
+    """The arrays of the ``arrays`` section the study resolves in: the MPTA, the SKA and your own
+    (``custom``; the pool, catalogue comparison and curves are read by their own scripts)."""
 
     mpta: MPTASettings
     ska: SKASettings
+    custom: tuple = ()
 
     @classmethod
     def parse(cls, section=None) -> ArraysSettings:
         """From the ``arrays`` section (None = the defaults)."""
         cfg = section_dict(section, "arrays")
-        return cls(MPTASettings(**cfg["mpta"]), SKASettings(**cfg["ska"]))
+        clash = sorted(set(cfg["custom"]) & set(RESERVED_ARRAY_NAMES))
+        if clash:
+            raise ValueError(f"arrays.custom.{clash[0]}: the names {RESERVED_ARRAY_NAMES} are taken")
+        custom = tuple(CustomArraySettings(name, **c) for name, c in cfg["custom"].items())
+        return cls(MPTASettings(**cfg["mpta"]), SKASettings(**cfg["ska"]), custom)
+
+    @property
+    def names(self) -> tuple:
+        """The study's arrays: :data:`eccpta.pta.ARRAY_NAMES`, then the ``custom`` ones in config order."""
+        return ARRAY_NAMES + tuple(c.name for c in self.custom)
+
+    @property
+    def custom_names(self) -> tuple:
+        """The names of the ``custom`` arrays."""
+        return tuple(c.name for c in self.custom)
+
+    def _section(self) -> dict:
+        return {
+            "mpta": dataclasses.asdict(self.mpta),
+            "ska": dataclasses.asdict(self.ska),
+            "custom": {c.name: dataclasses.asdict(c) for c in self.custom},
+        }
+
+    def background(self, name) -> str:
+        """The binned background of a population (``eccpta.population.store.DrawsFile``) that array
+        ``name`` uses (:func:`eccpta.population.parameters.background_keys`)."""
+        keys = background_keys(self._section())
+        if name not in keys:
+            raise ValueError(f"array must be one of {tuple(keys)}, got {name!r}")
+        return keys[name]
 
     def array(self, name, *, seed=None, pool=None):
-        """The PTA ``name`` (one of :data:`eccpta.pta.ARRAY_NAMES`) with these settings.
+        """The PTA ``name`` (one of :attr:`names`) with these settings.
 
-        ``seed``: the SKA draw's seed (e.g. a population's SeedSequence entropy; unused for the MPTA);
-        ``pool``: the SKA pool (MSPPool or path; default :func:`eccpta.arrays.pta.default_ska_pool`)."""
+        ``seed``: the SKA draw's seed (e.g. a population's SeedSequence entropy; unused for the MPTA
+        and the custom arrays); ``pool``: the SKA pool (MSPPool or path; default
+        :func:`eccpta.arrays.pta.default_ska_pool`)."""
         if name == "mpta":
             m = self.mpta
             return mpta(
                 span_yr=m.span_yr, cadence_days=m.cadence_days, white_noise=m.white_noise, epoch_average=m.epoch_average
             )
+        custom = {c.name: c for c in self.custom}
+        if name in custom:
+            return custom[name].array()
         if name not in ARRAY_NAMES:
-            raise ValueError(f"array must be one of {ARRAY_NAMES}, got {name!r}")
+            raise ValueError(f"array must be one of {self.names}, got {name!r}")
         if seed is None:
             raise ValueError("an SKA array needs a seed (e.g. the population's seed entropy)")
         s = self.ska
@@ -186,8 +246,9 @@ class ArraysSettings:
 
     @property
     def timing(self) -> tuple:
-        """``((name, ArrayTiming), ...)`` of ``mpta`` and ``ska`` (span, cadence in s)."""
-        return array_timing({"mpta": dataclasses.asdict(self.mpta), "ska": dataclasses.asdict(self.ska)})
+        """``((background, ArrayTiming), ...)`` of the binned backgrounds the arrays use (span, cadence in s;
+        :func:`eccpta.population.parameters.array_timing`)."""
+        return array_timing(self._section())
 
 
 @dataclass(frozen=True)
@@ -264,14 +325,22 @@ class StudySettings:
         if seed < 0:
             raise ValueError("seed must be >= 0")
         populations = PopulationsSettings.parse(_full(config, "populations"))
+        arrays, resolve = ArraysSettings.parse(_full(config, "arrays")), resolve_settings(config)
+        # a custom array's threshold comes with it (arrays.custom.<name>.snr_threshold)
+        custom = tuple((c.name, float(c.snr_threshold)) for c in arrays.custom)
         return cls(
             seed,
             signal_settings(config, conventions),
-            ArraysSettings.parse(_full(config, "arrays")),
+            arrays,
             population_models_settings(_full(config, "population_models")),
             dataclasses.replace(populations, models_csv=results_models_csv(config)),
-            resolve_settings(config),
+            dataclasses.replace(resolve, snr_threshold=resolve.snr_threshold + custom),
         )
+
+    @property
+    def array_names(self) -> tuple:
+        """The study's arrays: ``mpta``, ``ska``, ``ska_white`` and the custom ones (:attr:`ArraysSettings.names`)."""
+        return self.arrays.names
 
     def with_conventions(self, conventions) -> StudySettings:
         """The same settings with signal preset ``conventions``."""
@@ -288,6 +357,17 @@ class StudySettings:
             self.signal.threshold_definition,
             self.arrays.timing,
         )
+
+
+def draw_settings(config=None) -> DrawSettings:
+    """:attr:`StudySettings.draws` of a full config or of the draws rule's sections, whose
+    ``arrays.custom`` entries need only ``span_yr`` and ``cadence_days`` (all a binned background needs)."""
+    config = dict(config or {})
+    arrays = dict(config.get("arrays") or {})
+    custom = arrays.pop("custom", None) or {}
+    study = StudySettings.parse({**config, "arrays": arrays})
+    section = {"mpta": dataclasses.asdict(study.arrays.mpta), "ska": dataclasses.asdict(study.arrays.ska)}
+    return dataclasses.replace(study.draws, array_timing=array_timing({**section, "custom": custom}))
 
 
 def signal_settings(config=None, conventions=None) -> SignalSettings:

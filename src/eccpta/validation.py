@@ -84,7 +84,8 @@ def merge_defaults(section, defaults, name):
     """A config section with its defaults filled in (a new dict; ``section`` may be None).
 
     Dict-valued defaults are merged one level deep. Unknown keys, at either level, raise
-    ValueError naming them as ``name.key``.
+    ValueError naming them as ``name.key``; an empty dict default (a mapping of user-chosen names,
+    e.g. ``arrays.custom``) takes the section's value as it is, for the schema to check.
     """
     import copy
 
@@ -92,7 +93,7 @@ def merge_defaults(section, defaults, name):
     for key, value in (section or {}).items():
         if key not in defaults:
             raise ValueError(f"unknown {name} keys: {sorted(set(section) - set(defaults))}")
-        if isinstance(defaults[key], dict):
+        if isinstance(defaults[key], dict) and defaults[key]:
             bad = set(value or {}) - set(defaults[key])
             if bad:
                 raise ValueError(f"unknown {name}.{key} keys: {sorted(bad)}")

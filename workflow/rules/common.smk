@@ -7,9 +7,12 @@ from snakemake.utils import validate
 
 from eccpta.config_checks import cross_key_errors, unknown_keys
 from eccpta.figures.sources import nearest_values
+from eccpta.figures.style import array_label
 from eccpta.population.draws import chunk_models
+from eccpta.population.parameters import background_keys
 from eccpta.population.store import label
 from eccpta.settings import (
+    StudySettings,
     population_models_settings,
     populations_settings,
     resolve_settings,
@@ -72,7 +75,13 @@ CN = {label(v): float(v) for v in POP.C_values}
 #: preset of resolve.subsample.conventions on the subsample (resolve.subsample.draws of every distribution)
 HEADLINE = config["signal"]["conventions"]
 PRESETS = [HEADLINE] + [c for c in config["resolve"]["subsample"]["conventions"] if c != HEADLINE]
-SPAN_YR = {a: config["arrays"][a]["span_yr"] for a in ("mpta", "ska")}
+#: the study's arrays (mpta, ska, ska_white, then arrays.custom) and the custom ones
+CUSTOM = config["arrays"]["custom"]
+ARRAYS = list(StudySettings.parse(config).array_names)
+#: the span of the MPTA, the SKA and each custom array [yr]
+SPAN_YR = {a: config["arrays"][a]["span_yr"] for a in ("mpta", "ska")} | {a: c["span_yr"] for a, c in CUSTOM.items()}
+#: the tables of the custom arrays (inputs of the jobs that build them)
+CUSTOM_TABLES = [c["table"] for c in CUSTOM.values()]
 #: the configured e0 nearest to the paper's 0, 0.5 and 0.9 (Figs 5 and 6)
 FIG_E0 = nearest_values(POP.e0_values)
 

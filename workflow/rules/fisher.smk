@@ -1,12 +1,13 @@
 # Parameter estimation (paper Sect. 3.2, 5.3; docs/fisher.md): the Fisher errors of every source
-# resolved by the SKA and the MPTA in the subsample (resolve.subsample.draws of every
-# distribution), for every convention preset; Figs 8 (SKA) and A1 (MPTA).
+# resolved by the SKA, the MPTA and each custom array in the subsample (resolve.subsample.draws of
+# every distribution), for every convention preset; Figs 8 (SKA), A1 (MPTA) and fig_fisher_<name>.
 
 
 rule fisher_chunk:
     input:
         draws=chunk_draws_files,
         pool=rules.arrays_ska_pool.output.pool,
+        tables=CUSTOM_TABLES,
     output:
         csv=results("fisher/{conventions}/fisher_chunk~{pchunk}_C~{C}.csv"),
     log:
@@ -19,7 +20,9 @@ rule fisher_chunk:
         "../scripts/fisher_chunk.py"
 
 
-_FISHER_FIGURES = {"ska": "fig08_fisher_ska", "mpta": "figA1_fisher_mpta"}
+_FISHER_FIGURES = {"ska": "fig08_fisher_ska", "mpta": "figA1_fisher_mpta"} | {
+    name: f"fig_fisher_{name}" for name in CUSTOM
+}
 
 
 rule fisher_figures:
@@ -36,10 +39,13 @@ rule fisher_figures:
     log:
         results("logs/fisher/{conventions}/{figure}.log"),
     wildcard_constraints:
-        figure="fig08_fisher_ska|figA1_fisher_mpta",
+        figure="|".join(_FISHER_FIGURES.values()),
     params:
         array=lambda wc: {v: k for k, v in _FISHER_FIGURES.items()}[wc.figure],
-        title=lambda wc: f"{'SKA' if 'ska' in wc.figure else 'MPTA'} resolved sources, {wc.conventions} conventions",
+        title=lambda wc: (
+            f"{array_label({v: k for k, v in _FISHER_FIGURES.items()}[wc.figure])} resolved sources, "
+            f"{wc.conventions} conventions"
+        ),
     script:
         "../scripts/fisher_figures.py"
 

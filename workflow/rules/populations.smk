@@ -4,13 +4,21 @@
 
 # Each rule gets exactly the settings its script reads (Snakemake reruns a job whose params
 # change): the draws read only the span and cadence of the arrays and two signal keys, so a new
-# pulsar noise or SNR convention reruns the resolving, never the ~40 min of draws.
+# pulsar noise or SNR convention reruns the resolving, never the ~40 min of draws. A custom array
+# enters only with a span and cadence that neither the MPTA nor the SKA has, under the name of its
+# background (eccpta.settings.draw_settings), so renaming it or changing its table reruns no draws.
+_TIMING = ("span_yr", "cadence_days")
+_DRAW_ARRAYS = {a: {k: config["arrays"][a][k] for k in _TIMING} for a in ("mpta", "ska")}
+_EXTRA_BACKGROUNDS = {}
+for _name, _key in background_keys(config["arrays"]).items():
+    if _name in CUSTOM and _key not in _DRAW_ARRAYS:
+        _EXTRA_BACKGROUNDS.setdefault(_key, {k: CUSTOM[_name][k] for k in _TIMING})
 _DRAW_SECTIONS = {
     "seed": config["seed"],
     "populations": config["populations"],
     "population_models": {k: config["population_models"][k] for k in ("cosmology", "z_max")},
     "signal": {k: config["signal"][k] for k in ("nmax_factor", "threshold_definition")},
-    "arrays": {a: {k: config["arrays"][a][k] for k in ("span_yr", "cadence_days")} for a in ("mpta", "ska")},
+    "arrays": _DRAW_ARRAYS | ({"custom": _EXTRA_BACKGROUNDS} if _EXTRA_BACKGROUNDS else {}),
 }
 
 

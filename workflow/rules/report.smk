@@ -30,6 +30,7 @@ rule report_comparison:
         presets=PRESETS,
         subsample_draws=config["resolve"]["subsample"]["draws"],
         span_yr=SPAN_YR,
+        custom_snr_threshold={name: c["snr_threshold"] for name, c in CUSTOM.items()},
     script:
         "../scripts/report_comparison.py"
 

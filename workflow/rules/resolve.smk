@@ -1,6 +1,7 @@
 # Resolving individual binaries (paper Sect. 4.3; docs/resolve.md): one job per (model chunk, C)
-# resolves all populations of its draws files (every e0) in the MPTA, the SKA and the SKA with
-# white noise only. Rerunning it after a change of thresholds or conventions keeps the draws.
+# resolves all populations of its draws files (every e0) in the MPTA, the SKA, the SKA with
+# white noise only and every custom array (arrays.custom). Rerunning it after a change of
+# thresholds, conventions or a custom array's table keeps the draws.
 
 # what the resolve and Fisher scripts read: seeds and the e0/C grids (population seeds), the
 # signal conventions, the arrays and the candidate and SNR thresholds (and the subsample); the h_th
@@ -9,7 +10,8 @@ _RESOLVE_SECTIONS = {
     "seed": config["seed"],
     "populations": {k: config["populations"][k] for k in ("e0_values", "C_values")},
     "signal": config["signal"],
-    "arrays": config["arrays"],
+    # arrays.custom only when it holds arrays (an empty one leaves the params, and the outputs, as they were)
+    "arrays": {k: v for k, v in config["arrays"].items() if k != "custom" or v},
     "resolve": {k: config["resolve"][k] for k in ("h_threshold", "snr_threshold", "subsample")},
 }
 _STUDY_SECTIONS = {**_RESOLVE_SECTIONS, "resolve": config["resolve"]}
@@ -25,6 +27,7 @@ rule resolve_chunk:
     input:
         draws=chunk_draws_files,
         pool=rules.arrays_ska_pool.output.pool,
+        tables=CUSTOM_TABLES,
     output:
         h5=results("resolve/{conventions}/chunk~{pchunk}_C~{C}.h5"),
         csv=results("resolve/{conventions}/nres_chunk~{pchunk}_C~{C}.csv"),
@@ -86,6 +89,7 @@ rule resolve_e0_decomposition:
         presets=PRESETS,
         h_threshold=config["resolve"]["h_threshold"],
         subsample_draws=config["resolve"]["subsample"]["draws"],
+        arrays=ARRAYS,
     script:
         "../scripts/resolve_e0_decomposition.py"
 

@@ -8,12 +8,12 @@ import pandas as pd
 from eccpta.population.draws import draw_chunk
 from eccpta.population.store import load_tracks, read_densities
 from eccpta.provenance import provenance, write_csv
-from eccpta.settings import StudySettings
+from eccpta.settings import draw_settings
 
 sys.stderr = open(snakemake.log[0], "w")
 
 sm = snakemake
-study = StudySettings.parse(sm.params.sections).draws
+study = draw_settings(sm.params.sections)
 ids, keys, dens = read_densities(sm.input.density)
 tracks = load_tracks(sm.input.tracks)
 record = provenance(

@@ -27,7 +27,15 @@ drift = {p: pd.concat([pd.read_csv(f) for f in sm.input[f"drift_{p}"]], ignore_i
 drift_files = [f for p in presets for f in sm.input[f"drift_{p}"]]
 n_resolved = sum(len(sm.input[f"resolved_{p}"]) for p in presets)
 n_fisher = sum(len(sm.input[f"fisher_{p}"]) for p in presets)
-headline = headline_table(pd.read_csv(sm.input.presets), sources, fisher, spans, sm.params.subsample_draws, drift)
+headline = headline_table(
+    pd.read_csv(sm.input.presets),
+    sources,
+    fisher,
+    spans,
+    sm.params.subsample_draws,
+    drift,
+    snr_thresholds=sm.params.custom_snr_threshold,
+)
 write_csv(sm.output.headline, headline, float_format="%.6g")
 conventions = pd.read_csv(sm.input.conventions)
 context = {

@@ -17,7 +17,11 @@ resolved = {
     for preset in sm.params.presets
 }
 table = e0_decomposition(
-    sm.input.draws, resolved, h_threshold=sm.params.h_threshold, subsample_draws=sm.params.subsample_draws
+    sm.input.draws,
+    resolved,
+    h_threshold=sm.params.h_threshold,
+    subsample_draws=sm.params.subsample_draws,
+    arrays=sm.params.arrays,
 )
 write_csv(sm.output.table, table, float_format="%.6g")
 print(

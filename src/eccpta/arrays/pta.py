@@ -543,5 +543,6 @@ def ska(
     return pta
 
 
-#: the arrays of the study: the MPTA, one SKA draw, and the same SKA draw with white noise only
+#: the built-in arrays of the study: the MPTA, one SKA draw, and the same SKA draw with white noise
+#: only (a config's own arrays, ``arrays.custom``, follow them: ``eccpta.settings.StudySettings.array_names``)
 ARRAY_NAMES = ("mpta", "ska", "ska_white")

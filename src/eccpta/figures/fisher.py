@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from .style import ARRAY_LABELS, pyplot
+from .style import array_label, pyplot
 
 __all__ = ["ERROR_PANELS", "snr_bins", "error_medians", "plot_fisher_errors"]
 
@@ -82,8 +82,6 @@ def plot_fisher_errors(medians, array, title=""):
         ax.set_xlabel("$e_{rs}$")
         ax.set_ylabel(label)
     axes[0][0].legend(fontsize=7)
-    fig.suptitle(
-        title or f"Fisher 1-sigma errors of the sources resolved by the {ARRAY_LABELS.get(array, array)}", fontsize=10
-    )
+    fig.suptitle(title or f"Fisher 1-sigma errors of the sources resolved by the {array_label(array)}", fontsize=10)
     fig.tight_layout()
     return fig

@@ -6,7 +6,8 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from .style import ARRAY_LABELS, pyplot
+from ..arrays.pta import ARRAY_NAMES
+from .style import array_label, pyplot
 
 __all__ = ["plot_threshold_study", "plot_nres_vs_e0", "eccentricity_distributions"]
 
@@ -40,7 +41,7 @@ def plot_threshold_study(summary, path_png, path_pdf, *, h_default, array):
     ax.axvline(h_default, color="k", ls="--", lw=1, label=f"$h^{{th}} = {h_default:.0e}$")
     ax.set_xscale("log")
     ax.set_xlabel("candidate threshold $h^{th}$")
-    ax.set_ylabel(f"median $N_{{res}}$ ({ARRAY_LABELS.get(array, array)})")
+    ax.set_ylabel(f"median $N_{{res}}$ ({array_label(array)})")
     ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(path_png, dpi=150, format="png")
@@ -49,20 +50,21 @@ def plot_threshold_study(summary, path_png, path_pdf, *, h_default, array):
 
 
 def plot_nres_vs_e0(table, paper, decomposition=None, preset="paper"):
-    """Fig. 4. Top: N_res against e0 in each array, median and 16-84% of every (preset, population
-    set) of :func:`eccpta.resolve.study.preset_table`, the mean as a thin line, and the paper's
-    medians and 68% intervals (``paper``: ``{(array, e0): (median, p16, p84)}``). Bottom (with
-    ``decomposition``, the table of :func:`eccpta.resolve.decomposition.e0_decomposition`): the
-    eccentricity distribution of the candidates (h > h_th) and of the sources resolved by the SKA
-    and the MPTA in ``preset`` (all its populations, else its subsample), each e0 normalised to
-    the same peak.
+    """Fig. 4. Top: N_res against e0 in each array (the built-in ones, then the custom ones), median
+    and 16-84% of every (preset, population set) of :func:`eccpta.resolve.study.preset_table`, the
+    mean as a thin line, and the paper's medians and 68% intervals (``paper``:
+    ``{(array, e0): (median, p16, p84)}``). Bottom (with ``decomposition``, the table of
+    :func:`eccpta.resolve.decomposition.e0_decomposition`): the eccentricity distribution of the
+    candidates (h > h_th) and of the sources resolved by the SKA and the MPTA in ``preset`` (all its
+    populations, else its subsample), each e0 normalised to the same peak.
 
     Returns
     -------
     matplotlib.figure.Figure
     """
     plt = pyplot()
-    arrays = [a for a in ("mpta", "ska", "ska_white") if a in set(table["array"])]
+    present = list(dict.fromkeys(table["array"]))
+    arrays = [a for a in ARRAY_NAMES if a in present] + [a for a in present if a not in ARRAY_NAMES]
     rows = 1 if decomposition is None else 2
     fig, axes = plt.subplots(rows, len(arrays), figsize=(4.2 * len(arrays), 3.6 * rows), squeeze=False)
     keys = list(dict.fromkeys(zip(table["conventions"], table["populations"])))
@@ -100,7 +102,7 @@ def plot_nres_vs_e0(table, paper, decomposition=None, preset="paper"):
             )
         ax.set_xlabel("$e_0$")
         ax.set_ylabel("$N_{res}$ (median, 16-84%)")
-        ax.set_title(ARRAY_LABELS.get(array, array))
+        ax.set_title(array_label(array))
         ax.set_ylim(bottom=0)
     axes[0][0].legend(fontsize=7)
     if decomposition is not None:

@@ -15,7 +15,7 @@ import pandas as pd
 from .. import paper
 from ..constants import YR
 from ..resolve.statistics import E_SPLIT, SNR_SPLIT, source_statistics
-from .style import ARRAY_LABELS, E0_COLOURS, pyplot
+from .style import E0_COLOURS, array_label, pyplot
 
 __all__ = [
     "REFERENCE_E0",
@@ -268,7 +268,7 @@ def plot_source_properties(histograms, spans, title=""):
             ax.set_xlabel(label)
             ax.set_ylabel("$N_{bin}/N_{tot}$")
             ax.grid(True, lw=0.3, alpha=0.5)
-        row[0].set_title(ARRAY_LABELS.get(array, array), fontsize=10, loc="left")
+        row[0].set_title(array_label(array), fontsize=10, loc="left")
         row[2].legend(fontsize=7, loc="best")
     if title:
         fig.suptitle(title, fontsize=10)

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-__all__ = ["MPTA_COLOUR", "SKA_COLOUR", "ARRAY_LABELS", "E0_COLOURS", "pyplot", "save"]
+__all__ = ["MPTA_COLOUR", "SKA_COLOUR", "ARRAY_LABELS", "array_label", "E0_COLOURS", "pyplot", "save"]
 
 MPTA_COLOUR = "tab:blue"
 SKA_COLOUR = "tab:orange"
@@ -10,6 +10,11 @@ SKA_COLOUR = "tab:orange"
 E0_COLOURS = ("tab:blue", "tab:orange", "tab:purple")
 #: axis and legend labels of the arrays
 ARRAY_LABELS = {"mpta": "MPTA", "ska": "SKA", "ska_white": "SKA, white noise only"}
+
+
+def array_label(array) -> str:
+    """The label of an array: :data:`ARRAY_LABELS`, or its name (a custom array)."""
+    return ARRAY_LABELS.get(array, array)
 
 
 def pyplot():

@@ -14,7 +14,7 @@ import pandas as pd
 from ..arrays.msp_population import MSPPool
 from ..population.distribution import population_seed
 from ..population.store import COLUMNS, DrawsFile
-from ..resolve.study import ARRAY_BACKGROUND, resolve_in_array
+from ..resolve.study import fixed_arrays, resolve_in_array
 from .errors import CONDITIONAL, fisher_errors
 
 __all__ = ["ERROR_COLUMNS", "fisher_chunk"]
@@ -35,7 +35,7 @@ ERROR_COLUMNS = (
 )
 
 
-def fisher_chunk(draws_h5, settings, *, draws=None, arrays=("ska", "mpta"), pool=None):
+def fisher_chunk(draws_h5, settings, *, draws=None, arrays=None, pool=None):
     """Fisher errors of the resolved sources of the subsample populations of a draws chunk file.
 
     Parameters
@@ -46,8 +46,8 @@ def fisher_chunk(draws_h5, settings, *, draws=None, arrays=("ska", "mpta"), pool
         The study's settings (the conventions: ``settings.signal``).
     draws : sequence of int, optional
         Draw numbers to treat; default ``resolve.subsample.draws``.
-    arrays : sequence of str
-        Arrays (paper: SKA and MPTA).
+    arrays : sequence of str, optional
+        Arrays; default the SKA and the MPTA (the paper's) and the custom arrays (``arrays.custom``).
     pool : MSPPool or path, optional
 
     Returns
@@ -58,6 +58,8 @@ def fisher_chunk(draws_h5, settings, *, draws=None, arrays=("ska", "mpta"), pool
         :data:`ERROR_COLUMNS`.
     """
     study, options = settings.draws, settings.signal.snr_options
+    arrays = ("ska", "mpta", *settings.arrays.custom_names) if arrays is None else tuple(arrays)
+    fixed = fixed_arrays(settings, arrays)
     keep = {int(d) for d in (settings.resolve.subsample.draws if draws is None else draws)}
     if pool is not None and not isinstance(pool, MSPPool):
         pool = MSPPool.from_hdf5(pool)
@@ -70,8 +72,8 @@ def fisher_chunk(draws_h5, settings, *, draws=None, arrays=("ska", "mpta"), pool
         pop = chunk.binaries(k)
         seed = population_seed(study, model, chunk.e0, chunk.C, draw).entropy
         for array in arrays:
-            pta = settings.arrays.array(array, seed=seed, pool=pool)
-            res = resolve_in_array(pop, chunk.background(ARRAY_BACKGROUND[array], k), array, pta, settings)
+            pta = fixed[array] if array in fixed else settings.arrays.array(array, seed=seed, pool=pool)
+            res = resolve_in_array(pop, chunk.background(settings.arrays.background(array), k), array, pta, settings)
             for j, s in zip(res.index, res.snr):
                 source = pop.iloc[j]
                 err = fisher_errors(source.to_dict(), pta, res.background, **options)

@@ -395,8 +395,8 @@ class Distribution:
 
     @functools.cached_property
     def faint_backgrounds(self) -> dict:
-        """Expected binned backgrounds of the faint cells, ``{array: Background}`` (MPTA and SKA
-        bins; orientation-averaged, (A^2 + B^2)/2 = 8/5)."""
+        """Expected binned backgrounds of the faint cells, ``{background: Background}`` (the bins of
+        ``study.arrays``; orientation-averaged, (A^2 + B^2)/2 = 8/5)."""
         fc = self.faint_cells
         return _backgrounds(np.sqrt(fc["weight"]), fc["fk"], fc["e"], None, self.study, orientation=8 / 5)
 
@@ -570,7 +570,8 @@ def _backgrounds(zeta, fk, e, inc, study, orientation=None) -> dict:
 
 
 def population_backgrounds(pop: pd.DataFrame, study: DrawSettings, faint=None) -> dict:
-    """Binned backgrounds of the binaries of a population for the MPTA and SKA spans.
+    """Binned backgrounds of the binaries of a population for the spans and cadences of ``study.arrays``
+    (the MPTA's, the SKA's and any further ones of the study's own arrays).
 
     Parameters
     ----------
@@ -584,7 +585,7 @@ def population_backgrounds(pop: pd.DataFrame, study: DrawSettings, faint=None) -
     Returns
     -------
     dict
-        ``{"mpta": Background, "ska": Background}`` (one entry per array of ``study.arrays``).
+        ``{"mpta": Background, "ska": Background, ...}`` (one entry per background of ``study.arrays``).
     """
     cols = [pop[c].to_numpy() for c in ("zeta", "fk", "e", "inc")]
     out = _backgrounds(*cols, study)

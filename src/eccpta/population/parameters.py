@@ -24,6 +24,9 @@ __all__ = [
     "ArrayTiming",
     "DrawSettings",
     "array_timing",
+    "background_keys",
+    "timing_key",
+    "BUILTIN_BACKGROUNDS",
     "results_models_csv",
     "section_dict",
     "frozen",
@@ -165,13 +168,39 @@ class ArrayTiming:
     cadence: float
 
 
+#: the built-in arrays' backgrounds: the SKA with white noise only shares the SKA's
+BUILTIN_BACKGROUNDS = {"mpta": "mpta", "ska": "ska", "ska_white": "ska"}
+
+
+def timing_key(span_yr, cadence_days) -> str:
+    """Name of the binned background of span ``span_yr`` [yr] and cadence ``cadence_days`` [d] that no
+    built-in array has, e.g. ``T20yr_dt7d``."""
+    return f"T{float(span_yr):g}yr_dt{float(cadence_days):g}d"
+
+
+def background_keys(arrays) -> dict:
+    """``{array: background}``: which binned background of a population each array uses, for
+    ``mpta``, ``ska``, ``ska_white`` and every entry of ``custom`` of an ``arrays`` section dict
+    (entries with ``span_yr`` and ``cadence_days``). A custom array with the span and cadence of the
+    MPTA or the SKA uses theirs (the MPTA's where they agree), any other the :func:`timing_key` of its own."""
+    own = {}
+    for name in ("mpta", "ska"):
+        own.setdefault((float(arrays[name]["span_yr"]), float(arrays[name]["cadence_days"])), name)
+    keys = dict(BUILTIN_BACKGROUNDS)
+    for name, a in (arrays.get("custom") or {}).items():
+        t = (float(a["span_yr"]), float(a["cadence_days"]))
+        keys[name] = own.get(t) or timing_key(*t)
+    return keys
+
+
 def array_timing(arrays) -> tuple:
-    """``((name, ArrayTiming), ...)`` of the ``mpta`` and ``ska`` entries (``span_yr``,
-    ``cadence_days``) of an ``arrays`` section dict."""
-    return tuple(
-        (name, ArrayTiming(float(arrays[name]["span_yr"]) * YR, float(arrays[name]["cadence_days"]) * DAY))
-        for name in ("mpta", "ska")
-    )
+    """``((background, ArrayTiming), ...)``: the binned backgrounds a population carries for the arrays of an
+    ``arrays`` section dict (:func:`background_keys`): ``mpta``, ``ska``, then one per further (span,
+    cadence) of its ``custom`` entries."""
+    keys, out = background_keys(arrays), {}
+    for name, a in [("mpta", arrays["mpta"]), ("ska", arrays["ska"]), *(arrays.get("custom") or {}).items()]:
+        out.setdefault(keys[name], ArrayTiming(float(a["span_yr"]) * YR, float(a["cadence_days"]) * DAY))
+    return tuple(out.items())
 
 
 def results_models_csv(config=None) -> str:
@@ -199,7 +228,8 @@ class DrawSettings:
     threshold_definition : str
         Threshold amplitude h of the storage cut (eccpta.signal.amplitude.THRESHOLD_DEFINITIONS).
     array_timing : tuple of (str, ArrayTiming)
-        The arrays whose binned backgrounds a population carries (``mpta``, ``ska``).
+        The binned backgrounds a population carries (``mpta``, ``ska``, and one per further span and
+        cadence of the study's own arrays; :func:`array_timing`).
     """
 
     seed: int

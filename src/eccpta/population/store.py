@@ -11,8 +11,10 @@ checksum, verified when it is read (:mod:`eccpta.checksums`).
   ``e0``, ``C``, ``models``; ``populations`` (one record per population: model, draw, counts,
   h_cut, start, stop, seed_entropy); ``binaries`` (:data:`BINARY_DTYPE` rows, population k holds
   rows start[k]:stop[k]); ``e_hist`` (n_populations, n_e_hist) with ``e_hist_edges``;
-  ``bg/<array>/{hc2, sh_vp}`` (n_populations, N + 1) and ``bg/<array>/f_centres`` [Hz], attrs
-  ``span`` and ``cadence`` [s].
+  ``bg/<background>/{hc2, sh_vp}`` (n_populations, N + 1) and ``bg/<background>/f_centres`` [Hz],
+  attrs ``span`` and ``cadence`` [s]: one background per distinct span and cadence of the study's
+  arrays, ``mpta`` and ``ska`` and e.g. ``T20yr_dt7d`` for a custom array's
+  (:func:`eccpta.population.parameters.array_timing`).
 * mean background (rule population_summary; :func:`write_mean_backgrounds`):
   ``<array>/f_centres`` and per group ``<array>/e0~<e0>[/C~<C>]`` the datasets ``mean_hc`` and
   ``rms_hc``, attr ``n_populations``.
@@ -191,20 +193,28 @@ class DrawsFile:
         """Names of the arrays whose binned backgrounds the file holds."""
         return sorted(self._bg)
 
+    def _stored(self, array):
+        if array not in self._bg:
+            raise ValueError(
+                f"{self.path} holds no background {array!r} (only {', '.join(self.arrays())}): it was drawn "
+                "for other array spans or cadences; rerun the rule population_draws"
+            )
+        return self._bg[array]
+
     def backgrounds(self, array):
         """Every population's background in ``array``'s bins: (hc2, sh_vp) of shape
         (n_populations, N + 1), span [s], cadence [s]."""
-        hc2, sh, _, span, cadence = self._bg[array]
+        hc2, sh, _, span, cadence = self._stored(array)
         return hc2, sh, span, cadence
 
     def background(self, array, row) -> Background:
         """The :class:`Background` of population ``row`` (file order) in ``array``'s bins."""
-        hc2, sh, _, span, cadence = self._bg[array]
+        hc2, sh, _, span, cadence = self._stored(array)
         return Background(span, cadence, hc2[row], sh[row])
 
     def f_centres(self, array):
         """Bin centres (i + 1/2)/T [Hz] of ``array``'s bins, i = 0..N."""
-        return self._bg[array][2]
+        return self._stored(array)[2]
 
     def binaries(self, row) -> pd.DataFrame:
         """Stored binaries of population ``row`` (file order), columns :data:`COLUMNS`."""

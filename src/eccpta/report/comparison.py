@@ -14,6 +14,7 @@ import numpy as np
 import pandas as pd
 
 from .. import paper
+from ..arrays.pta import ARRAY_NAMES
 
 __all__ = ["Claim", "PAPER_CLAIMS", "comparison_table", "comparison_summary", "comparison_markdown"]
 
@@ -491,7 +492,8 @@ def _nres_text(headline, preset, array):
 
 def comparison_summary(headline, presets, conventions=None):
     """The report's opening lines: N_res at e0 = 0 and 0.9 per array as published, in each of our
-    presets, and the measured steps between the presets (Markdown lines)."""
+    presets (and of each custom array in the headline table), and the measured steps between the
+    presets (Markdown lines)."""
     arrays = ("mpta", "ska")
     published = {
         a: " → ".join(
@@ -516,6 +518,12 @@ def comparison_summary(headline, presets, conventions=None):
         lines.append(
             f"- **ours, {p} preset** ({pops} populations): "
             + "; ".join(f"{a.upper()} {_nres_text(headline, p, a)}" for a in arrays)
+        )
+    n_res = headline[headline["quantity"] == "n_res"]
+    for own in (a for a in dict.fromkeys(n_res["array"]) if a not in ARRAY_NAMES):
+        lines.append(
+            f"- **{own}** (your array, not in the paper): "
+            + "; ".join(f"{p} preset {_nres_text(headline, p, own)}" for p in presets)
         )
     causes = {a: _convention_cause(conventions, a) for a in arrays} if conventions is not None else {}
     causes = {a: c for a, c in causes.items() if c}

@@ -13,11 +13,28 @@ import pandas as pd
 
 from ..resolve.statistics import source_statistics
 
-__all__ = ["HEADLINE_COLUMNS", "nres_rows", "source_rows", "fisher_rows", "drift_rows", "headline_table"]
+__all__ = [
+    "HEADLINE_COLUMNS",
+    "fisher_snr_edges",
+    "nres_rows",
+    "source_rows",
+    "fisher_rows",
+    "drift_rows",
+    "headline_table",
+]
 
 HEADLINE_COLUMNS = ("quantity", "conventions", "populations", "array", "e0", "selection", "value", "p16", "p84", "n")
 #: the paper's SNR bins of the Fisher errors (lower edge per array, 10, 15, inf)
 _FISHER_SNR = {"ska": (5.0, 10.0, 15.0, np.inf), "mpta": (3.0, 10.0, 15.0, np.inf)}
+
+
+def fisher_snr_edges(array, snr_thresholds=None):
+    """SNR bin edges of ``array``'s Fisher rows: the paper's for the SKA and the MPTA; otherwise from the
+    array's threshold in ``snr_thresholds`` (``{array: SNR}``; default 5) through those of 10 and 15 above it."""
+    if array in _FISHER_SNR:
+        return _FISHER_SNR[array]
+    lo = float((snr_thresholds or {}).get(array, 5.0))
+    return (lo, *(e for e in (10.0, 15.0) if e > lo), np.inf)
 
 
 def _row(quantity, preset, pops, array, e0, value, *, selection="", p16=np.nan, p84=np.nan, n=np.nan):
@@ -146,7 +163,7 @@ def source_rows(sources, preset, pops, spans):
     return rows
 
 
-def fisher_rows(fisher, preset, pops):
+def fisher_rows(fisher, preset, pops, snr_thresholds=None):
     """Medians (16/84%) of the Fisher errors the paper quotes, per array and SNR bin: Δf_k/f_k,
     ΔΩ [deg^2], Δζ/ζ (all e, e < 0.1, e > 0.6); Δl_0 [deg] for e < 0.2 and e > 0.6, and Δe for
     e > 0.6; and the conditional errors Δζ/ζ with the inclination known (the same e bins) and
@@ -157,11 +174,13 @@ def fisher_rows(fisher, preset, pops):
     fisher : pandas.DataFrame
         Per-source Fisher errors (``fisher_chunk~*.csv``: array, snr, e, d_fk_rel, sky_area_deg2,
         d_zeta_rel, d_l0 [rad], d_e, d_zeta_rel_inc_known, d_l0_gamma_known [rad]).
+    snr_thresholds : dict, optional
+        ``{array: SNR threshold}`` of the custom arrays (:func:`fisher_snr_edges`).
     """
     deg = 180 / np.pi
     rows = []
     for array, by_array in fisher.groupby("array", sort=True):
-        edges = _FISHER_SNR.get(array, (5.0, 10.0, 15.0, np.inf))
+        edges = fisher_snr_edges(array, snr_thresholds)
         for lo, hi in zip(edges[:-1], edges[1:]):
             g = by_array[(by_array["snr"] > lo) & (by_array["snr"] <= hi)]
             snr = f"SNR {lo:g}-{hi:g}" if np.isfinite(hi) else f"SNR > {lo:g}"
@@ -212,7 +231,7 @@ def drift_rows(drift, preset, resolved_pops):
     return rows
 
 
-def headline_table(presets, sources, fisher, spans, subsample_draws, drift=None):
+def headline_table(presets, sources, fisher, spans, subsample_draws, drift=None, snr_thresholds=None):
     """The headline table.
 
     Parameters
@@ -229,6 +248,8 @@ def headline_table(presets, sources, fisher, spans, subsample_draws, drift=None)
     subsample_draws : sequence of int
     drift : dict, optional
         ``{preset: rows of the Fig. 9 and 10 tables}`` (:func:`drift_rows`).
+    snr_thresholds : dict, optional
+        ``{array: SNR threshold}`` of the custom arrays (their Fisher SNR bins, :func:`fisher_snr_edges`).
 
     Returns
     -------
@@ -242,7 +263,7 @@ def headline_table(presets, sources, fisher, spans, subsample_draws, drift=None)
             rows += source_rows(table, preset, "all", spans)
         rows += source_rows(table[table["draw"].isin(sub)], preset, "subsample", spans)
     for preset, table in fisher.items():
-        rows += fisher_rows(table, preset, "subsample")
+        rows += fisher_rows(table, preset, "subsample", snr_thresholds)
     for preset, table in (drift or {}).items():
         resolved = sources.get(preset)
         only_sub = resolved is None or set(resolved["draw"].unique()) <= set(sub)

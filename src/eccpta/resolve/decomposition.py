@@ -48,7 +48,7 @@ def _binned(values, edges):
     return np.bincount(_bin_index(values, edges), minlength=len(edges) - 1)
 
 
-def e0_decomposition(draws_paths, resolved, *, h_threshold, subsample_draws):
+def e0_decomposition(draws_paths, resolved, *, h_threshold, subsample_draws, arrays=ARRAY_NAMES):
     """Mean candidates and resolved sources per population, per bin of f_k and of Mc.
 
     Parameters
@@ -62,6 +62,9 @@ def e0_decomposition(draws_paths, resolved, *, h_threshold, subsample_draws):
     h_threshold : float
         Candidate threshold (``resolve.h_threshold``).
     subsample_draws : sequence of int
+    arrays : sequence of str
+        The arrays, each with its rows whether or not it resolved any source (default the built-in
+        ones; the workflow's: the study's, ``StudySettings.array_names``).
 
     Returns
     -------
@@ -115,7 +118,7 @@ def e0_decomposition(draws_paths, resolved, *, h_threshold, subsample_draws):
         for name in ("subsample",) if only_sub else ("all", "subsample"):
             n_pop = {e0: sum(c["e0"] == e0 for c in sets[name]) for e0 in {c["e0"] for c in sets[name]}}
             t = table if name == "all" else table[table["draw"].isin(sub)]
-            for array in ARRAY_NAMES:
+            for array in arrays:
                 for e0, n in sorted(n_pop.items()):
                     g = t[(t["array"] == array) & (t["e0"] == e0)]
                     for binning, (edges, labels) in binnings.items():

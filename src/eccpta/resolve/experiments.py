@@ -18,7 +18,6 @@ import pandas as pd
 from ..population.distribution import population_seed
 from ..population.store import DrawsFile
 from .iterate import resolve_sources, resolve_sweep
-from .study import ARRAY_BACKGROUND
 
 #: the variants of the convention study, each a complete setting of the open switches (so the
 #: study does not depend on the config's preset): the presets, each switch of the paper's
@@ -49,10 +48,10 @@ def _stored_populations(paths):
     return pd.DataFrame(out, columns=["path", "row", "e0", "C", "model", "draw", "h_cut"])
 
 
-def _population(path, row, array_name):
-    """Stored binaries and the background of ``array_name`` of one population."""
+def _population(path, row, background):
+    """Stored binaries and the binned background ``background`` of one population."""
     f = DrawsFile(path)
-    return f.binaries(row), f.background(ARRAY_BACKGROUND[array_name], row)
+    return f.binaries(row), f.background(background, row)
 
 
 def choose_catalogues(table, n_per_e0, seed):
@@ -93,7 +92,7 @@ def threshold_study(paths, settings, *, h_thresholds, n_per_e0, array="ska_white
     study, snr_threshold = settings.draws, settings.resolve.threshold(array)
     rows = []
     for cat in chosen.itertuples(index=False):
-        pop, bg = _population(cat.path, cat.row, array)
+        pop, bg = _population(cat.path, cat.row, settings.arrays.background(array))
         seed = population_seed(study, cat.model, cat.e0, cat.C, cat.draw).entropy
         pta = settings.arrays.array(array, seed=seed, pool=pool)
         sweep = resolve_sweep(
@@ -142,7 +141,7 @@ def convention_study(paths, settings, *, n_populations, arrays=("mpta", "ska"), 
     for cat in chosen.itertuples(index=False):
         seed = population_seed(study, cat.model, cat.e0, cat.C, cat.draw).entropy
         for array in arrays:
-            pop, bg = _population(cat.path, cat.row, array)
+            pop, bg = _population(cat.path, cat.row, settings.arrays.background(array))
             pta = settings.arrays.array(array, seed=seed, pool=pool)
             for name, options in variants.items():
                 res = resolve_sources(

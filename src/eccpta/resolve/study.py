@@ -1,9 +1,9 @@
 """Resolving the study's populations (paper Sect. 4.3): one population in one named array, every
 population of a draws chunk file, and the N_res summary beside the paper's headline numbers.
 
-The arrays are ``mpta`` (SNR > 3), ``ska`` (SNR > 5) and ``ska_white`` (the SKA pulsars with white
-noise only); thresholds and conventions come from the study's settings
-(:class:`eccpta.settings.StudySettings`).
+The arrays are ``mpta`` (SNR > 3), ``ska`` (SNR > 5), ``ska_white`` (the SKA pulsars with white
+noise only) and the study's own (``arrays.custom``); the arrays, their thresholds and backgrounds and
+the conventions come from the study's settings (:class:`eccpta.settings.StudySettings`).
 """
 
 from __future__ import annotations
@@ -12,7 +12,6 @@ import numpy as np
 import pandas as pd
 
 from ..arrays.msp_population import MSPPool
-from ..arrays.pta import ARRAY_NAMES
 from ..paper import NRES
 from ..population.distribution import population_backgrounds, population_seed
 from ..population.draws import population_distribution
@@ -22,7 +21,7 @@ from ..signal.background import Background
 from .iterate import resolve_sources, resolved_table
 
 __all__ = [
-    "ARRAY_BACKGROUND",
+    "fixed_arrays",
     "resolve_in_array",
     "resolve_population",
     "resolve_chunk",
@@ -30,8 +29,15 @@ __all__ = [
     "preset_table",
 ]
 
-#: which binned background (span) each array uses
-ARRAY_BACKGROUND = {"mpta": "mpta", "ska": "ska", "ska_white": "ska"}
+#: the arrays drawn anew for every population (from the population's seed)
+SEEDED_ARRAYS = ("ska", "ska_white")
+
+
+def fixed_arrays(settings, arrays=None):
+    """``{name: PTA}`` of the arrays among ``arrays`` (default: the study's) that are the same for every
+    population (the MPTA and the custom arrays), built once."""
+    names = settings.array_names if arrays is None else arrays
+    return {a: settings.arrays.array(a) for a in names if a not in SEEDED_ARRAYS}
 
 
 def resolve_in_array(binaries, background, array, pta, settings):
@@ -54,9 +60,10 @@ def resolve_population(model, e0, C, draw, array, *, settings=None, conventions=
     ----------
     model, e0, C, draw
         As for :func:`eccpta.population.draw_population`.
-    array : {"mpta", "ska", "ska_white"}
-        The SKA pulsars are drawn with the population's seed entropy, so "ska" and "ska_white"
-        share their pulsars and every population has its own draw.
+    array : str
+        One of ``settings.array_names`` ("mpta", "ska", "ska_white" and the custom arrays). The SKA
+        pulsars are drawn with the population's seed entropy, so "ska" and "ska_white" share their
+        pulsars and every population has its own draw.
     settings : StudySettings, optional
         The study's settings (:meth:`StudySettings.parse` of a config); the defaults otherwise.
     conventions : {"paper", "corrected", "timing"}, optional
@@ -79,13 +86,14 @@ def resolve_population(model, e0, C, draw, array, *, settings=None, conventions=
     seed = population_seed(study, model, e0, C, draw)
     # as the workflow: the individual cells' binaries plus the faint cells' expected background
     pop = dist.sample(seed, part="individual")
-    background = population_backgrounds(pop, study, faint=dist.faint_backgrounds)[ARRAY_BACKGROUND[array]]
+    background = population_backgrounds(pop, study, faint=dist.faint_backgrounds)[settings.arrays.background(array)]
     pta = settings.arrays.array(array, seed=seed.entropy, pool=pool)
     return resolved_table(pop, resolve_in_array(pop, background, array, pta, settings))
 
 
 def resolve_chunk(draws_h5, settings, *, draws=None, pool=None):
-    """Resolve every population of a draws chunk file (:class:`eccpta.population.store.DrawsFile`) in every array.
+    """Resolve every population of a draws chunk file (:class:`eccpta.population.store.DrawsFile`) in every
+    array of the study (``settings.array_names``).
 
     Parameters
     ----------
@@ -112,10 +120,11 @@ def resolve_chunk(draws_h5, settings, *, draws=None, pool=None):
     h_threshold, study = settings.resolve.h_threshold, settings.draws
     if pool is not None and not isinstance(pool, MSPPool):
         pool = MSPPool.from_hdf5(pool)
-    mpta_array = settings.arrays.array("mpta")
+    fixed = fixed_arrays(settings)
     chunk = DrawsFile(draws_h5)
     e0, C, records = chunk.e0, chunk.C, chunk.records
-    backgrounds = {name: chunk.backgrounds(name) for name in set(ARRAY_BACKGROUND.values())}
+    bg_of = {a: settings.arrays.background(a) for a in settings.array_names}
+    backgrounds = {key: chunk.backgrounds(key) for key in set(bg_of.values())}
     keep = None if draws is None else {int(d) for d in draws}
     nres_rows, tables, n_all, snr2_all = [], [], [], []
     for k, rec in enumerate(records):
@@ -129,9 +138,9 @@ def resolve_chunk(draws_h5, settings, *, draws=None, pool=None):
             )
         pop = chunk.binaries(k)
         seed = population_seed(study, model, e0, C, draw).entropy
-        for array in ARRAY_NAMES:
-            hc2, sh, span, cadence = backgrounds[ARRAY_BACKGROUND[array]]
-            pta = mpta_array if array == "mpta" else settings.arrays.array(array, seed=seed, pool=pool)
+        for array in settings.array_names:
+            hc2, sh, span, cadence = backgrounds[bg_of[array]]
+            pta = fixed[array] if array in fixed else settings.arrays.array(array, seed=seed, pool=pool)
             res = resolve_in_array(pop, Background(span, cadence, hc2[k], sh[k]), array, pta, settings)
             ids = {"model": model, "e0": e0, "C": C, "draw": draw, "array": array}
             nres_rows.append(

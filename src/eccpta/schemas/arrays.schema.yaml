@@ -1,8 +1,8 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
 description: >
-  The two pulsar timing arrays (MPTA and SKA), the SKA pulsar pool, the comparison of the pool's
-  population model with the known-MSP catalogue, and the hasasia sensitivity curves
-  (paper Sect. 3.3, 4.2; docs/arrays.md). eccpta.pta.MPTA_DEFAULTS, SKA_DEFAULTS and
+  The two pulsar timing arrays (MPTA and SKA), your own arrays (custom), the SKA pulsar pool, the
+  comparison of the pool's population model with the known-MSP catalogue, and the hasasia
+  sensitivity curves (paper Sect. 3.3, 4.2; docs/arrays.md). eccpta.pta.MPTA_DEFAULTS, SKA_DEFAULTS and
   SKA_POOL_DEFAULTS are read from these defaults.
 type: object
 additionalProperties: false
@@ -87,6 +87,41 @@ properties:
         description: >
           Population id of the SKA draw (seed [seed, curve_draw]) whose sensitivity curves are
           stored and shown in Fig. 2.
+  custom:
+    type: object
+    description: >
+      Your own arrays by name (none by default; a name must not be mpta, ska, ska_white or
+      candidates): each built from a pulsar table with eccpta.pta.PTA.from_table (docs/arrays.md,
+      "Your own array") and resolved, Fisher'd, plotted and reported beside the built-in arrays. An
+      array with the span and cadence of the MPTA or the SKA uses the background binned for it;
+      another span or cadence adds a binned background to every draws file (the draws rerun).
+    default: {}
+    propertyNames:
+      pattern: "^[A-Za-z][A-Za-z0-9_]*$"
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      required: [table, span_yr, cadence_days, snr_threshold]
+      properties:
+        table:
+          type: string
+          minLength: 1
+          description: >
+            CSV pulsar table (columns in docs/arrays.md: name, ra/dec or raj/decj, sigma_w_ns or
+            toa_err_us with toas_per_epoch, optional red/DM noise); a relative path is relative to
+            the working directory (the repository root). Checked row by row before any job.
+        span_yr:
+          type: number
+          exclusiveMinimum: 0
+          description: Observing span T [yr] (at least four cadences).
+        cadence_days:
+          type: number
+          exclusiveMinimum: 0
+          description: Cadence between observations of one pulsar [d].
+        snr_threshold:
+          type: number
+          exclusiveMinimum: 0
+          description: SNR above which a candidate is resolved in this array.
   ska_pool:
     type: object
     description: The pool of SKA-detectable simulated MSPs (seeded by the top-level seed).
