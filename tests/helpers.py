@@ -1,9 +1,10 @@
-"""Shared by the tests: the float comparison and small population studies (a few hundred cells,
-seconds to draw)."""
+"""Shared by the tests: the float comparison, small population studies (a few hundred cells,
+seconds to draw) and the shipped MPTA data as a user table."""
 
 import numpy as np
 import pytest
 
+from eccpta.arrays.pta import read_mpta_table, toas_per_epoch
 from eccpta.population.distribution import cell_grid
 from eccpta.settings import StudySettings
 
@@ -43,3 +44,16 @@ def synthetic_density(study, level=1e-6, seed=3):
     g = cell_grid(study)
     rng = np.random.default_rng(seed)
     return level * rng.uniform(0.5, 1.5, g.shape[:3]) * (10.0 ** (9.0 - g.lm))[None, :, None] ** 2
+
+
+def mpta_table(path, **extra):
+    """The shipped MPTA table as a user table (``PTA.from_table``): positions in rad, the per-TOA rms and
+    TOAs per epoch; ``extra``: more columns. Returns ``path``."""
+    t = read_mpta_table()
+    out = t[["psr"]].rename(columns={"psr": "name"})
+    out["ra"], out["dec"] = np.deg2rad(t["raj_deg"].to_numpy(float)), np.deg2rad(t["decj_deg"].to_numpy(float))
+    out["toa_err_us"], out["toas_per_epoch"] = t["tres_us_par"], toas_per_epoch(t)
+    for key, value in extra.items():
+        out[key] = value
+    out.to_csv(path, index=False)
+    return path

@@ -6,9 +6,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from helpers import approx
+from helpers import approx, mpta_table
 
-from eccpta.arrays.pta import PTA, mpta, read_mpta_table, toas_per_epoch
+from eccpta.arrays.pta import PTA, mpta
 from eccpta.arrays.toas import PulsarTOAs
 from eccpta.constants import DAY, YR
 from eccpta.fisher import fisher_matrix
@@ -21,18 +21,6 @@ from eccpta.snr import snr
 
 SPAN, CAD = 10 * YR, 14 * DAY
 SOURCE = dict(zeta=3e-12, fk=4.1 / SPAN, e=0.5, inc=1.1, psi=0.4, l0=2.3, gamma=0.8, ra=4.0, dec=-0.5)
-
-
-def mpta_table(path, **extra):
-    """The shipped MPTA table as a user table: positions in rad, the per-TOA rms and TOAs per epoch."""
-    t = read_mpta_table()
-    out = t[["psr"]].rename(columns={"psr": "name"})
-    out["ra"], out["dec"] = np.deg2rad(t["raj_deg"].to_numpy(float)), np.deg2rad(t["decj_deg"].to_numpy(float))
-    out["toa_err_us"], out["toas_per_epoch"] = t["tres_us_par"], toas_per_epoch(t)
-    for key, value in extra.items():
-        out[key] = value
-    out.to_csv(path, index=False)
-    return path
 
 
 def powerlaw_background(span, cadence, amplitude=2.4e-15):
