@@ -55,6 +55,16 @@ arrays:
     red_log10_A_max: -14.0
     red_fit_gamma_min: 3.0   # gamma = a log10 A + b fitted to pulsars with gamma > 3
     curve_draw: 0            # population id of the SKA draw shown in Fig. 2
+  # Your own arrays (none by default), each resolved, Fisher'd, plotted and reported beside the MPTA
+  # and the SKA (docs/arrays.md, "Your own array"). Uncomment and point `table` at your CSV:
+  custom: {}
+  # custom:
+  #   mine:                    # the array's name: letters, digits, _; not mpta, ska, ska_white, candidates
+  #     table: my_array.csv    # one row per pulsar (PTA.from_table columns); relative to the run directory
+  #     span_yr: 10.0          # observing span [yr], at least four cadences
+  #     cadence_days: 14.0     # cadence [d]; with the MPTA's or the SKA's span and cadence the stored
+  #                            # backgrounds are reused, any other adds one to the draws (they rerun)
+  #     snr_threshold: 3.0     # a candidate with SNR above it is resolved
   ska_pool:
     size: 100000             # SKA-detectable pulsars in the pool (paper: 1e5)
     chunk: 200000            # MSPs simulated per seeded chunk

@@ -68,7 +68,9 @@ BAD_CUSTOM = {
     "missing file": ("mine", {}, "missing", ["arrays.custom.mine.table", "nowhere.csv", "is not a file"]),
     "name of a built-in array": ("ska", {}, None, ["arrays.custom.ska", "taken"]),
     "name of the candidates' rows": ("candidates", {}, None, ["arrays.custom.candidates", "taken"]),
-    "missing column": ("mine", {}, "name,ra,sigma_w_ns\nJ0001,1.0,100\n", ["arrays.custom.mine.table", "missing column", "dec"]),
+    "missing column": (
+        "mine", {}, "name,ra,sigma_w_ns\nJ0001,1.0,100\n", ["arrays.custom.mine.table", "missing column", "dec"],
+    ),
     "declination out of range": (
         "mine", {}, f"{HEADER}\nJ0001,1.0,0.2,100\nJ0002,1.0,1.7,100\n",
         ["arrays.custom.mine.table", "row 2", "J0002", "'dec'"],

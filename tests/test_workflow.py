@@ -1,6 +1,7 @@
 """The Snakemake workflow: the DAG of the paper config, config validation before any job, and
 an end-to-end run of the tiny config (config/quick.yaml + config/tiny.yaml) in a scratch directory."""
 
+import io
 import json
 import os
 import re
@@ -15,8 +16,11 @@ import h5py
 import pandas as pd
 import pytest
 import yaml
+from helpers import mpta_table
 
 from eccpta.checksums import verify_file
+from eccpta.population.store import DrawsFile
+from eccpta.resolve.catalogue import read_resolved
 
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake", "--snakefile", str(ROOT / "Snakefile")]
@@ -91,6 +95,16 @@ def test_paper_dag_is_small(tmp_path):
         ({"populations": {"models": [0, 1], "n_model_chunks": 5}}, "populations.n_model_chunks"),
         ({"arrays": {"curves": {"n_psr": 200000}}}, "arrays.curves.n_psr"),
         ({"results_dir": ""}, "results_dir"),
+        # your own arrays: the table is read before any job
+        (
+            {
+                "arrays": {
+                    "custom": {"mine": {"table": "no.csv", "span_yr": 10, "cadence_days": 14, "snr_threshold": 3}}
+                }
+            },
+            "arrays.custom.mine.table: 'no.csv' is not a file",
+        ),
+        ({"arrays": {"custom": {"mine": {"tabel": "no.csv"}}}}, "did you mean 'table'"),
     ],
 )
 def test_bad_config_stops_before_any_job(tmp_path, overrides, key):
@@ -233,3 +247,48 @@ def test_killed_run_resumes_with_identical_outputs(tiny_run, tmp_path):
     differ = [str(k) for k in ref if ref[k].read_bytes() != got[k].read_bytes()]
     assert not differ, f"outputs differ after the resumed run: {differ}"
     assert all(verify_file(p) > 0 for p in got.values() if p.suffix == ".h5")
+
+
+def _without_array(table, array):
+    """The rows of ``array`` without the array column, in file order."""
+    return table[table["array"] == array].drop(columns="array").reset_index(drop=True)
+
+
+def test_custom_array_of_the_mpta_data_resolves_as_the_mpta(tiny_run, tmp_path):
+    """``arrays.custom.mine`` = the MPTA's data with its span, cadence and threshold, added to the finished
+    tiny run: no population job reruns, and every preset gives ``mine`` the MPTA's N_res, resolved
+    catalogue and Fisher errors, a Fisher figure, its headline rows and its line in the report, while the
+    built-in arrays' results stay as they were. A new span or cadence reruns the draws."""
+    wd = tmp_path / "wd"
+    shutil.copytree(tiny_run, wd, symlinks=True)
+    mpta_table(wd / "mine.csv")
+    mine = {"table": "mine.csv", "span_yr": 10.0, "cadence_days": 14.0, "snr_threshold": 3.0}
+    (wd / "config" / "mine.yaml").write_text(yaml.safe_dump({"arrays": {"custom": {"mine": mine}}}))
+    (wd / "config" / "long.yaml").write_text(
+        yaml.safe_dump({"arrays": {"custom": {"mine": {**mine, "span_yr": 20.0}}}})
+    )
+    assert job_counts([*TINY, "config/long.yaml"], wd).get("population_draws", 0) >= 1
+    counts = job_counts([*TINY, "config/mine.yaml"], wd)
+    assert counts.get("resolve_chunk", 0) >= 1 and counts.get("fisher_chunk", 0) >= 1, counts
+    assert not [rule for rule in counts if rule.startswith("population")], counts
+    before = {p: p.read_bytes() for p in (wd / "results" / "tiny" / "resolve").glob("*/nres.csv")}
+    run(["--cores", "2", *TINY, "config/mine.yaml"], cwd=wd)
+    res = wd / "results" / "tiny"
+    presets = sorted(p.name for p in (res / "resolve").iterdir() if (p / "nres.csv").exists())
+    assert len(presets) >= 2
+    for preset in presets:
+        nres = pd.read_csv(res / "resolve" / preset / "nres.csv")
+        pd.testing.assert_frame_equal(_without_array(nres, "mine"), _without_array(nres, "mpta"))
+        old = pd.read_csv(io.BytesIO(before[res / "resolve" / preset / "nres.csv"]))
+        pd.testing.assert_frame_equal(nres[nres["array"] != "mine"].reset_index(drop=True), old)
+        sources = pd.concat([read_resolved(p)[0] for p in sorted((res / "resolve" / preset).glob("chunk~*.h5"))])
+        assert (sources["array"] == "mpta").sum() > 0
+        pd.testing.assert_frame_equal(_without_array(sources, "mine"), _without_array(sources, "mpta"))
+        fisher = pd.concat([pd.read_csv(p) for p in sorted((res / "fisher" / preset).glob("fisher_chunk~*.csv"))])
+        pd.testing.assert_frame_equal(_without_array(fisher, "mine"), _without_array(fisher, "mpta"))
+        assert (res / "figures" / preset / "fig_fisher_mine.png").stat().st_size > 0
+    headline = pd.read_csv(res / "tables" / "headline.csv")
+    n_res = headline[headline["quantity"] == "n_res"]
+    pd.testing.assert_frame_equal(_without_array(n_res, "mine"), _without_array(n_res, "mpta"))
+    assert "- **mine** (your array, not in the paper): " in (res / "report" / "comparison.md").read_text()
+    assert all(DrawsFile(p).arrays() == ["mpta", "ska"] for p in (res / "populations" / "draws").glob("*.h5"))
