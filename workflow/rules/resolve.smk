@@ -5,7 +5,8 @@
 
 # what the resolve and Fisher scripts read: seeds and the e0/C grids (population seeds), the
 # signal conventions, the arrays and the candidate and SNR thresholds (and the subsample); the h_th
-# and convention studies also their own settings
+# and convention studies also their own settings, and only the built-in arrays they resolve in (so
+# a custom array reruns neither)
 _RESOLVE_SECTIONS = {
     "seed": config["seed"],
     "populations": {k: config["populations"][k] for k in ("e0_values", "C_values")},
@@ -14,7 +15,11 @@ _RESOLVE_SECTIONS = {
     "arrays": {k: v for k, v in config["arrays"].items() if k != "custom" or v},
     "resolve": {k: config["resolve"][k] for k in ("h_threshold", "snr_threshold", "subsample")},
 }
-_STUDY_SECTIONS = {**_RESOLVE_SECTIONS, "resolve": config["resolve"]}
+_STUDY_SECTIONS = {
+    **_RESOLVE_SECTIONS,
+    "arrays": {k: v for k, v in config["arrays"].items() if k != "custom"},
+    "resolve": config["resolve"],
+}
 
 # The presets (common.smk PRESETS) write side by side in results/resolve/<preset>/.
 
