@@ -19,6 +19,7 @@ from eccpta.population.distribution import model_tracks
 from eccpta.population.draws import draw_chunk
 from eccpta.population.store import DrawsFile
 from eccpta.pta import mpta
+from eccpta.resolve.statistics import fisher_snr_bins
 from eccpta.resolve.study import resolve_chunk
 from eccpta.settings import StudySettings, draw_settings
 
@@ -218,3 +219,9 @@ def test_a_custom_array_of_its_own_span_resolves_against_its_own_background(draw
     np.testing.assert_array_equal(got, want)
     with pytest.raises(ValueError, match="holds no background 'T20yr_dt7d'"):
         resolve_chunk(draws["builtin"].path, settings)
+
+
+def test_fisher_snr_bins_start_at_the_threshold():
+    inf = float("inf")
+    assert fisher_snr_bins("mpta") == (3.0, 10.0, 15.0, inf) and fisher_snr_bins("ska_white") == (5.0, 10.0, 15.0, inf)
+    assert fisher_snr_bins("mine", 4) == (4.0, 10.0, 15.0, inf) and fisher_snr_bins("mine", 12.0) == (12.0, 15.0, inf)

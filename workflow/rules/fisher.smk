@@ -23,6 +23,7 @@ rule fisher_chunk:
 _FISHER_FIGURES = {"ska": "fig08_fisher_ska", "mpta": "figA1_fisher_mpta"} | {
     name: f"fig_fisher_{name}" for name in CUSTOM
 }
+_FIGURE_ARRAY = {v: k for k, v in _FISHER_FIGURES.items()}
 
 
 rule fisher_figures:
@@ -41,11 +42,10 @@ rule fisher_figures:
     wildcard_constraints:
         figure="|".join(_FISHER_FIGURES.values()),
     params:
-        array=lambda wc: {v: k for k, v in _FISHER_FIGURES.items()}[wc.figure],
-        title=lambda wc: (
-            f"{array_label({v: k for k, v in _FISHER_FIGURES.items()}[wc.figure])} resolved sources, "
-            f"{wc.conventions} conventions"
-        ),
+        array=lambda wc: _FIGURE_ARRAY[wc.figure],
+        # a custom array's threshold (its lowest SNR bin); the paper's for the SKA and the MPTA
+        snr_threshold=lambda wc: CUSTOM.get(_FIGURE_ARRAY[wc.figure], {}).get("snr_threshold"),
+        title=lambda wc: f"{array_label(_FIGURE_ARRAY[wc.figure])} resolved sources, {wc.conventions} conventions",
     script:
         "../scripts/fisher_figures.py"
 

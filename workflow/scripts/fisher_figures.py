@@ -12,7 +12,7 @@ from eccpta.provenance import atomic_output, write_csv
 
 sm = snakemake
 table = pd.concat([pd.read_csv(p, keep_default_na=False, na_values=[""]) for p in sm.input.csv], ignore_index=True)
-medians = error_medians(table, sm.params.array)
+medians = error_medians(table, sm.params.array, sm.params.snr_threshold)
 write_csv(sm.output.table, medians, float_format="%.4g")
 print(medians.to_string(index=False), file=sys.stderr)
 with atomic_output(sm.output.png) as png, atomic_output(sm.output.pdf) as pdf:

@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from ..resolve.statistics import fisher_snr_bins
 from .style import array_label, pyplot
 
 __all__ = ["ERROR_PANELS", "snr_bins", "error_medians", "plot_fisher_errors"]
@@ -23,16 +24,17 @@ ERROR_PANELS = (
 E_EDGES = (0.0, 0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0)
 
 
-def snr_bins(array):
-    """SNR bin edges of an array's figure: (5 or 3, 10, 15, inf) (paper Fig. 8 / A1)."""
-    return (3.0 if array == "mpta" else 5.0, 10.0, 15.0, np.inf)
+def snr_bins(array, snr_threshold=None):
+    """SNR bin edges of an array's figure: (5 or 3, 10, 15, inf) (paper Fig. 8 / A1), from
+    ``snr_threshold`` for a custom array (:func:`eccpta.resolve.statistics.fisher_snr_bins`)."""
+    return fisher_snr_bins(array, snr_threshold)
 
 
 def _label(lo, hi):
     return f"SNR {lo:g}-{hi:g}" if np.isfinite(hi) else f"SNR > {lo:g}"
 
 
-def error_medians(table, array):
+def error_medians(table, array, snr_threshold=None):
     """Median and 16/84 percentiles of each error of :data:`ERROR_PANELS` per (SNR bin, e bin).
 
     Parameters
@@ -40,6 +42,8 @@ def error_medians(table, array):
     table : pandas.DataFrame
         :func:`eccpta.fisher.study.fisher_chunk` rows.
     array : str
+    snr_threshold : float, optional
+        The lowest SNR bin's edge of a custom array (:func:`snr_bins`).
 
     Returns
     -------
@@ -48,7 +52,7 @@ def error_medians(table, array):
         angles in degrees, areas in deg^2).
     """
     t = table[table["array"] == array]
-    edges = snr_bins(array)
+    edges = snr_bins(array, snr_threshold)
     rows = []
     for lo, hi in zip(edges[:-1], edges[1:]):
         in_snr = t[(t["snr"] >= lo) & (t["snr"] < hi)]

@@ -11,11 +11,10 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from ..resolve.statistics import source_statistics
+from ..resolve.statistics import fisher_snr_bins, source_statistics
 
 __all__ = [
     "HEADLINE_COLUMNS",
-    "fisher_snr_edges",
     "nres_rows",
     "source_rows",
     "fisher_rows",
@@ -24,17 +23,6 @@ __all__ = [
 ]
 
 HEADLINE_COLUMNS = ("quantity", "conventions", "populations", "array", "e0", "selection", "value", "p16", "p84", "n")
-#: the paper's SNR bins of the Fisher errors (lower edge per array, 10, 15, inf)
-_FISHER_SNR = {"ska": (5.0, 10.0, 15.0, np.inf), "mpta": (3.0, 10.0, 15.0, np.inf)}
-
-
-def fisher_snr_edges(array, snr_thresholds=None):
-    """SNR bin edges of ``array``'s Fisher rows: the paper's for the SKA and the MPTA; otherwise from the
-    array's threshold in ``snr_thresholds`` (``{array: SNR}``; default 5) through those of 10 and 15 above it."""
-    if array in _FISHER_SNR:
-        return _FISHER_SNR[array]
-    lo = float((snr_thresholds or {}).get(array, 5.0))
-    return (lo, *(e for e in (10.0, 15.0) if e > lo), np.inf)
 
 
 def _row(quantity, preset, pops, array, e0, value, *, selection="", p16=np.nan, p84=np.nan, n=np.nan):
@@ -175,12 +163,12 @@ def fisher_rows(fisher, preset, pops, snr_thresholds=None):
         Per-source Fisher errors (``fisher_chunk~*.csv``: array, snr, e, d_fk_rel, sky_area_deg2,
         d_zeta_rel, d_l0 [rad], d_e, d_zeta_rel_inc_known, d_l0_gamma_known [rad]).
     snr_thresholds : dict, optional
-        ``{array: SNR threshold}`` of the custom arrays (:func:`fisher_snr_edges`).
+        ``{array: SNR threshold}`` of the custom arrays (:func:`eccpta.resolve.statistics.fisher_snr_bins`).
     """
     deg = 180 / np.pi
     rows = []
     for array, by_array in fisher.groupby("array", sort=True):
-        edges = fisher_snr_edges(array, snr_thresholds)
+        edges = fisher_snr_bins(array, (snr_thresholds or {}).get(array))
         for lo, hi in zip(edges[:-1], edges[1:]):
             g = by_array[(by_array["snr"] > lo) & (by_array["snr"] <= hi)]
             snr = f"SNR {lo:g}-{hi:g}" if np.isfinite(hi) else f"SNR > {lo:g}"
@@ -249,7 +237,7 @@ def headline_table(presets, sources, fisher, spans, subsample_draws, drift=None,
     drift : dict, optional
         ``{preset: rows of the Fig. 9 and 10 tables}`` (:func:`drift_rows`).
     snr_thresholds : dict, optional
-        ``{array: SNR threshold}`` of the custom arrays (their Fisher SNR bins, :func:`fisher_snr_edges`).
+        ``{array: SNR threshold}`` of the custom arrays (their Fisher SNR bins).
 
     Returns
     -------

@@ -5,12 +5,19 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["SNR_SPLIT", "E_SPLIT", "source_statistics"]
+__all__ = ["SNR_SPLIT", "E_SPLIT", "fisher_snr_bins", "source_statistics"]
 
 #: Sect. 5.1: "90% of the detected systems present SNR < 15" (SKA)
 SNR_SPLIT = 15.0
 #: abstract: the resolved binaries "prefer low eccentricity values (< 0.6)"
 E_SPLIT = 0.6
+
+
+def fisher_snr_bins(array, snr_threshold=None):
+    """SNR bin edges of an array's Fisher errors (Figs 8, A1): from its threshold, the paper's 3 for the
+    MPTA and 5 for the SKA, or ``snr_threshold`` (a custom array's), through 10 and 15 (those above it) to inf."""
+    lo = float(snr_threshold) if snr_threshold is not None else (3.0 if array == "mpta" else 5.0)
+    return (lo, *(e for e in (10.0, 15.0) if e > lo), np.inf)
 
 
 def source_statistics(table, span):
