@@ -105,6 +105,10 @@ population_models:
   # (i + 1/2)/n_models of measured_a_yr in rank order (our as-built candidates stay below the
   # measured amplitude: docs/population_models.md); none = the as-built densities.
   calibration: measured
+  # How the calibration reaches each target: density = the merger-rate density scaled (the
+  # binaries' number); mbh_mass = the MBH-bulge normalisation shifted per model, root-found (the
+  # binaries' masses; the density unchanged).
+  calibration_by: density
   # The measured GWB amplitude at 1/yr for gamma = 13/3: NANOGrav 15 yr (Agazie et al. 2023),
   # median and 90% credible interval.
   measured_a_yr: {median: 2.4e-15, low: 1.8e-15, high: 3.1e-15, credible: 0.9}

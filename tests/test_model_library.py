@@ -175,6 +175,51 @@ def test_calibrated_library_has_the_measured_median_and_the_as_built_one_is_kept
     assert [m["model_key"] for m in as_built] == [m["model_key"] for m in models]
 
 
+def test_shifted_relation_raises_every_mass_and_keeps_the_number_density():
+    """A shift s of the MBH-bulge normalisation moves the pair density by s dex in both masses
+    (exactly, on a grid multiple of the spacing) and keeps its integral; the key round-trips."""
+    cfg = settings.population_models_settings(QUICK)
+    for rel in ("kormendy_ho_2013", "graham_scott_2013"):
+        m = pop.PopulationModel("tomczak2014", "best", "xu2012", "lotz2010", rel)
+        shifted = pop.PopulationModel("tomczak2014", "best", "xu2012", "lotz2010", rel, 0.25)
+        assert pop.PopulationModel.from_key(shifted.key) == shifted and shifted.key.endswith("+mbh_shift_dex=0.250000")
+        d0, d1 = pop.MergerRateDensity(m, cfg), pop.MergerRateDensity(shifted, cfg)
+        n0, n1 = d0.pair_density([0.4])[0], d1.pair_density([0.4])[0]
+        assert n1.sum() == approx(n0.sum(), rel=1e-9)  # the merger-rate density is unchanged
+        k = 5  # 0.25 dex = 5 cells of 0.05 dex
+        np.testing.assert_allclose(n1[k:, k:], n0[:-k, :-k], rtol=1e-9, atol=1e-12 * n0.max())
+        # A_yr rises by 5/6 of the shift (no mass leaves the grid), fast path = pair density
+        a0, a1 = ml.candidate_a_yr([m, shifted], cfg)
+        assert a1 / a0 == approx(10 ** (0.25 * 5 / 6), rel=1e-6)
+    with pytest.raises(ValueError, match="mbh_shift_dex"):
+        pop.PopulationModel("tomczak2014", "best", "xu2012", "lotz2010", rel, float("nan"))
+
+
+def test_mass_calibration_reaches_the_target_with_the_density_unchanged():
+    """calibration_by: mbh_mass gives every model the density calibration's target A_yr (within
+    2%, measured independently on its pair density) with density_scale 1 and the as-built number
+    of mergers."""
+    dens = ml.build_library(settings.population_models_settings(QUICK))[1]
+    _, mass, summary = ml.build_library(settings.population_models_settings({**QUICK, "calibration_by": "mbh_mass"}))
+    target = np.array([float(m["A_yr"]) for m in dens])
+    assert [m["candidate_id"] for m in mass] == [m["candidate_id"] for m in dens]
+    assert all(float(m["density_scale"]) == 1.0 for m in mass)
+    np.testing.assert_allclose([float(m["A_yr"]) for m in mass], target, rtol=1e-4)
+    assert summary["mbh_shift_dex"]["p50"] == approx(
+        1.2 * np.log10(np.median(target / summary["selected_A_yr_built"]["p50"])), abs=0.1
+    )
+    cfg = settings.population_models_settings(QUICK)
+    for j in (0, 50, 107):
+        m = pop.PopulationModel.from_key(mass[j]["model_key"])
+        base = pop.PopulationModel.from_key(dens[j]["model_key"])
+        assert m.mbh_shift_dex != 0 and base.mbh_shift_dex == 0
+        d, d0 = pop.MergerRateDensity(m, cfg), pop.MergerRateDensity(base, cfg)
+        nab = d.pair_density(d.grids.z)
+        a = ml.gwb_amplitude_from_pair_density(d.grids.z, d.grids.dz, d.grids.y, nab)
+        assert a == approx(target[j], rel=0.02)
+        assert nab.sum() == approx(d0.pair_density(d.grids.z).sum(), rel=1e-3)
+
+
 def test_build_library_selects_108_in_range_and_is_deterministic():
     band = settings.population_models_settings({**QUICK, "selection": "band", "calibration": "none"})
     rows, models, summary = ml.build_library(band)

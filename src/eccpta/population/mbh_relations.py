@@ -82,6 +82,12 @@ class MBHBulgeRelation:
         """A copy with a different intrinsic scatter [dex]."""
         return dataclasses.replace(self, scatter_dex=float(scatter_dex))
 
+    def shifted(self, shift_dex: float):
+        """A copy whose normalisation is raised by ``shift_dex`` [dex]: every M_BH x 10^shift_dex."""
+        if not np.isfinite(shift_dex):
+            raise ValueError(f"shift_dex must be finite, got {shift_dex!r}")
+        return dataclasses.replace(self, alpha=self.alpha + float(shift_dex))
+
 
 @dataclass(frozen=True)
 class BentMBHBulgeRelation(MBHBulgeRelation):
@@ -103,6 +109,10 @@ class BentMBHBulgeRelation(MBHBulgeRelation):
             f"log10 M_BH = min(log10({self.ratio:g} M_bulge), "
             f"{self.alpha:g} + {self.beta:g} log10(M_bulge/{self.m_ref:.3g}))"
         )
+
+    def shifted(self, shift_dex: float):
+        """A copy with both branches raised by ``shift_dex`` [dex]."""
+        return dataclasses.replace(super().shifted(shift_dex), ratio=self.ratio * 10.0 ** float(shift_dex))
 
     def mean_log10_mbh(self, log10_mbulge) -> np.ndarray:
         lb = np.asarray(log10_mbulge, dtype=float)

@@ -43,7 +43,11 @@ from .galaxies import (
 from .mbh_relations import mbh_mass_kernel, mbh_relation_library
 from .parameters import PopulationModelsSettings
 
+#: tag of a shifted MBH-bulge normalisation in a model key (:attr:`PopulationModel.key`)
+SHIFT_TAG = "mbh_shift_dex="
+
 __all__ = [
+    "SHIFT_TAG",
     "Grids",
     "make_grids",
     "PopulationModel",
@@ -120,6 +124,10 @@ class PopulationModel:
         kitzbichler_white_2008 or lotz2010.
     mbh_relation : str
         kormendy_ho_2013, mcconnell_ma_2013 or graham_scott_2013.
+    mbh_shift_dex : float
+        Shift of the MBH-bulge relation's normalisation [dex] (every M_BH x 10^shift; 0: the
+        relation as published). The mass calibration of the library sets it
+        (``population_models.calibration_by: mbh_mass``).
     """
 
     gsmf: str
@@ -127,8 +135,11 @@ class PopulationModel:
     pair_fraction: str
     merger_timescale: str
     mbh_relation: str
+    mbh_shift_dex: float = 0.0
 
     def __post_init__(self):
+        if not np.isfinite(self.mbh_shift_dex):
+            raise ValueError(f"mbh_shift_dex must be finite, got {self.mbh_shift_dex!r}")
         checks = (
             ("gsmf", gsmf_library()),
             ("gsmf_variant", VARIANTS),
@@ -142,27 +153,36 @@ class PopulationModel:
 
     @property
     def key(self) -> str:
-        """Unique text key, e.g. ``tomczak2014.upper+xu2012+lotz2010+kormendy_ho_2013``."""
-        return f"{self.gsmf}.{self.gsmf_variant}+{self.pair_fraction}+{self.merger_timescale}+{self.mbh_relation}"
+        """Unique text key, e.g. ``tomczak2014.upper+xu2012+lotz2010+kormendy_ho_2013``; a shifted
+        relation adds ``+mbh_shift_dex=<shift, 6 decimals>``."""
+        key = f"{self.gsmf}.{self.gsmf_variant}+{self.pair_fraction}+{self.merger_timescale}+{self.mbh_relation}"
+        return key + (f"+{SHIFT_TAG}{self.mbh_shift_dex:.6f}" if self.mbh_shift_dex else "")
 
     @classmethod
     def from_key(cls, key: str) -> PopulationModel:
         """Inverse of :attr:`key`."""
+        parts = key.split("+")
+        shift = 0.0
         try:
-            g, p, t, r = key.split("+")
+            if len(parts) == 5 and parts[4].startswith(SHIFT_TAG):
+                shift = float(parts.pop()[len(SHIFT_TAG) :])
+            g, p, t, r = parts
             gsmf, variant = g.split(".")
         except ValueError:
-            raise ValueError(f"model key must look like 'gsmf.variant+pair+timescale+relation', got {key!r}") from None
-        return cls(gsmf, variant, p, t, r)
+            raise ValueError(
+                f"model key must look like 'gsmf.variant+pair+timescale+relation[+{SHIFT_TAG}<dex>]', got {key!r}"
+            ) from None
+        return cls(gsmf, variant, p, t, r, shift)
 
     @property
     def ingredients(self):
         """(GSMF, PairFraction, MergerTimescale, MBHBulgeRelation) objects."""
+        rel = mbh_relation_library()[self.mbh_relation]
         return (
             gsmf_library()[self.gsmf],
             pair_fraction_library()[self.pair_fraction],
             merger_timescale_library()[self.merger_timescale],
-            mbh_relation_library()[self.mbh_relation],
+            rel.shifted(self.mbh_shift_dex) if self.mbh_shift_dex else rel,
         )
 
     @property
@@ -181,7 +201,8 @@ def _as_model(model) -> PopulationModel:
         return PopulationModel.from_key(model)
     if isinstance(model, dict):
         return PopulationModel(
-            *(model[k] for k in ("gsmf", "gsmf_variant", "pair_fraction", "merger_timescale", "mbh_relation"))
+            *(model[k] for k in ("gsmf", "gsmf_variant", "pair_fraction", "merger_timescale", "mbh_relation")),
+            float(model.get("mbh_shift_dex", 0.0)),
         )
     raise ValueError(f"model must be a PopulationModel, key string or dict, got {type(model)}")
 
@@ -245,19 +266,31 @@ def galaxy_merger_rate_grid(model, grids: Grids, cfg: PopulationModelsSettings, 
     return phi[:, :, None] * F[:, None, :] / t * dt_dz_gyr(z, cosmo)[:, None, None]
 
 
-@functools.lru_cache(maxsize=64)
-def _mass_kernels(relation_key: str, galaxy_type: str, cfg: PopulationModelsSettings, q_min: float):
+def _mass_kernels(relation_key, galaxy_type, cfg, q_min, shift_dex=0.0):
     """Kernels of log10 M_BH for primaries gA (Nx, Ny) and companions gB (Nx, Nq, Ny)."""
     g = make_grids(cfg, q_min)
     rel = mbh_relation_library()[relation_key]
+    rel = rel.shifted(shift_dex) if shift_dex else rel
     n_fb = int(cfg.n_bulge_fraction_nodes)
     ga = mbh_mass_kernel(rel, g.y, g.x, galaxy_type, n_fb)
     gb = mbh_mass_kernel(rel, g.y, g.x[:, None] + np.log10(g.q)[None, :], galaxy_type, n_fb)
     return ga, gb
 
 
-def mass_kernels(relation_key: str, galaxy_type: str, cfg: PopulationModelsSettings, q_min: float):
-    """Cached MBH mass kernels (see :func:`eccpta.population.mbh_relations.mbh_mass_kernel`).
+_cached_mass_kernels = functools.lru_cache(maxsize=64)(_mass_kernels)
+
+
+def mass_kernels(
+    relation_key: str,
+    galaxy_type: str,
+    cfg: PopulationModelsSettings,
+    q_min: float,
+    shift_dex: float = 0.0,
+    *,
+    cache: bool = True,
+):
+    """MBH mass kernels (see :func:`eccpta.population.mbh_relations.mbh_mass_kernel`) of a relation
+    whose normalisation is shifted by ``shift_dex`` [dex]; cached unless ``cache`` is false.
 
     Returns
     -------
@@ -268,7 +301,9 @@ def mass_kernels(relation_key: str, galaxy_type: str, cfg: PopulationModelsSetti
     """
     if galaxy_type not in GALAXY_TYPES:
         raise ValueError(f"galaxy_type must be 'early' or 'late', got {galaxy_type!r}")
-    return _mass_kernels(relation_key, galaxy_type, cfg, float(q_min))
+    return (_cached_mass_kernels if cache else _mass_kernels)(
+        relation_key, galaxy_type, cfg, float(q_min), float(shift_dex)
+    )
 
 
 class MergerRateDensity:
@@ -312,7 +347,7 @@ class MergerRateDensity:
         g = self.grids
         out = np.zeros((z.size, g.y.size, g.y.size))
         for t in GALAXY_TYPES:
-            ga, gb = mass_kernels(self.model.mbh_relation, t, self.config, g.q_min)
+            ga, gb = mass_kernels(self.model.mbh_relation, t, self.config, g.q_min, self.model.mbh_shift_dex)
             rate = galaxy_merger_rate_grid(self.model, g, self.config, t, z)  # (Nz, Nx, Nq)
             h = np.einsum("zxq,xqb->zxb", rate * (g.dx[:, None] * g.dq[None, :]), gb)
             out += np.einsum("xa,zxb->zab", ga, h)

@@ -117,15 +117,18 @@ def gwb_amplitude_from_pair_density(z, z_weights, y_grid, n_ab, f_hz: float = F_
     return float(a_yr_from_moment(np.sum(w * per_z * (1.0 + z) ** (-1.0 / 3.0)), f_hz))
 
 
-def chirp_moment_kernel(relation_key: str, galaxy_type: str, cfg: PopulationModelsSettings, q_min: float):
+def chirp_moment_kernel(
+    relation_key: str, galaxy_type: str, cfg: PopulationModelsSettings, q_min: float, shift_dex: float = 0.0
+):
     """E[Mc^(5/3) | M*, q*] [Msun^(5/3)] on the (x, q) grid, shape (Nx, Nq).
 
     The expectation is over both MBHs' bulge fractions and intrinsic scatter, with the same
     kernels as :class:`eccpta.population.merger_rate.MergerRateDensity` (so the A_yr of a model equals that of
-    its pair density integrated on the grid).
+    its pair density integrated on the grid); ``shift_dex`` raises the relation's normalisation
+    (shifted kernels are not cached).
     """
     g = make_grids(cfg, q_min)
-    ga, gb = mass_kernels(relation_key, galaxy_type, cfg, q_min)
+    ga, gb = mass_kernels(relation_key, galaxy_type, cfg, q_min, shift_dex, cache=not shift_dex)
     mc53 = chirp_mass_53(g.y[:, None], g.y[None, :])
     t = np.einsum("xqb,ab->xqa", gb, mc53)
     return np.einsum("xa,xqa->xq", ga, t) * g.dy * g.dy
@@ -169,10 +172,10 @@ def candidate_a_yr(candidates, config=None) -> np.ndarray:
             kp = (m.gsmf, m.gsmf_variant, t)
             if kp not in phi_cache:
                 phi_cache[kp] = gsmf.phi(grids.x[None, :], grids.z[:, None], t, m.gsmf_variant, sys_dex)
-            kk = (m.mbh_relation, t, pair.q_min)
+            kk = (m.mbh_relation, t, pair.q_min, m.mbh_shift_dex)
             if kk not in kern_cache:
-                kern_cache[kk] = chirp_moment_kernel(m.mbh_relation, t, cfg, pair.q_min)
-            kg = (m.pair_fraction, m.merger_timescale, m.mbh_relation, t)
+                kern_cache[kk] = chirp_moment_kernel(m.mbh_relation, t, cfg, pair.q_min, m.mbh_shift_dex)
+            kg = (m.pair_fraction, m.merger_timescale, m.mbh_relation, m.mbh_shift_dex, t)
             if kg not in g_cache:
                 F = pair.differential(grids.z[:, None], grids.q[None, :])
                 tt = tau.tau_gyr(grids.z[:, None, None], grids.x[None, :, None], grids.q[None, None, :])
@@ -292,6 +295,56 @@ def calibration_scales(log10_a_selected, measured):
     return 10.0 ** (2 * (target - la))
 
 
+def mass_calibration_shifts(models, a_target, config=None, *, tol_dex=1e-5, max_iter=30):
+    """Shift of each model's MBH-bulge normalisation [dex, rounded to 1e-6] that brings its A_yr
+    to ``a_target`` with its merger-rate density unchanged.
+
+    A uniform shift s raises every M_BH by s dex, so Mc^(5/3) by 5s/3 and A_yr by 5s/6 dex, except
+    for the mass the shift moves across the ends of the log10 M_BH grid; the shift is therefore
+    root-found (secant in log10 A_yr, started at 6/5 log10(A_target/A_yr)) on the library's own
+    A_yr (:func:`candidate_a_yr`).
+
+    Parameters
+    ----------
+    models : sequence of PopulationModel
+        Unshifted models, shape (n,).
+    a_target : array_like
+        Target A_yr of each model, shape (n,).
+    config : PopulationModelsSettings, optional
+    tol_dex : float
+        Convergence: |log10 A_yr - log10 a_target| below this.
+
+    Returns
+    -------
+    shifts : ndarray (n,)
+        [dex].
+    a_yr : ndarray (n,)
+        A_yr of the models with the rounded shifts.
+    """
+    cfg = config or PopulationModelsSettings.parse()
+    target = np.log10(np.asarray(a_target, dtype=float))
+    shifts, reached = np.empty(target.size), np.empty(target.size)
+
+    def log_a(m, s):
+        return float(np.log10(candidate_a_yr([dataclasses.replace(m, mbh_shift_dex=float(s))], cfg)[0]))
+
+    for i, (m, t) in enumerate(zip(models, target)):
+        if m.mbh_shift_dex:
+            raise ValueError(f"model {m.key} is already shifted")
+        s0, f0 = 0.0, log_a(m, 0.0) - t
+        s1 = round(1.2 * -f0, 6)
+        f1 = log_a(m, s1) - t
+        for _ in range(max_iter):
+            if abs(f1) < tol_dex or f1 == f0:
+                break
+            s0, s1, f0 = s1, round(s1 - f1 * (s1 - s0) / (f1 - f0), 6), f1
+            f1 = log_a(m, s1) - t
+        if abs(f1) >= max(tol_dex, 1e-6):
+            raise RuntimeError(f"mass calibration of {m.key} did not converge (log10 A_yr off by {f1:.2g} dex)")
+        shifts[i], reached[i] = s1, 10.0 ** (f1 + t)
+    return shifts, reached
+
+
 def _describe(m: PopulationModel) -> dict:
     gsmf, pair, tau, rel = m.ingredients
     return {
@@ -358,15 +411,24 @@ def build_library(config=None):
         }
         rows.append(row)
     scales = calibration_scales(la[sel], measured) if cfg.calibration == "measured" else np.ones(sel.size)
+    by_mass = cfg.calibration == "measured" and cfg.calibration_by == "mbh_mass"
+    a_drawn, la_drawn = a[sel] * np.sqrt(scales), la[sel] + 0.5 * np.log10(scales)
+    shifts = np.zeros(sel.size)
+    if by_mass:  # the same targets, reached by the masses: densities unchanged
+        shifts, a_drawn = mass_calibration_shifts([cands[i] for i in sel], a_drawn, cfg)
+        scales, la_drawn = np.ones(sel.size), np.log10(a_drawn)
     models = []
-    for j, (i, k) in enumerate(zip(sel, scales)):
+    for j, (i, k, s, ad, lad) in enumerate(zip(sel, scales, shifts, a_drawn, la_drawn)):
         r = dict(rows[i])
         r.pop("selected")
-        # A_yr: the amplitude the populations are drawn with (density x density_scale)
+        if s:
+            r.update(_describe(dataclasses.replace(cands[i], mbh_shift_dex=float(s))))
+        # A_yr: the amplitude the populations are drawn with (density x density_scale, masses
+        # x 10^mbh_shift_dex: the model key's shift)
         r.update(
             {
-                "A_yr": f"{a[i] * np.sqrt(k):.6e}",
-                "log10_A_yr": f"{la[i] + 0.5 * np.log10(k):.5f}",
+                "A_yr": f"{ad:.6e}",
+                "log10_A_yr": f"{lad:.5f}",
                 "A_yr_built": f"{a[i]:.6e}",
                 "density_scale": f"{k:.9g}",
             }
@@ -394,6 +456,7 @@ def build_library(config=None):
         "selected_A_yr_built": stats(a[sel]),
         "selected_A_yr": stats(a_drawn),
         "density_scale": stats(scales),
+        **({"calibration_by": cfg.calibration_by, "mbh_shift_dex": stats(shifts)} if by_mass else {}),
     }
     return rows, models, summary
 

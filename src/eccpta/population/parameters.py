@@ -84,6 +84,7 @@ class PopulationModelsSettings:
     complete_if_short: bool
     selection: str
     calibration: str
+    calibration_by: str
     measured_a_yr: MeasuredAmplitude
 
     @classmethod

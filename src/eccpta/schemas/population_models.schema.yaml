@@ -113,6 +113,14 @@ properties:
       its A_yr equals the quantile (i + 1/2)/n_models of measured_a_yr in rank order (the models'
       ordering and shapes are kept). models.csv gives the A_yr the populations are drawn with,
       A_yr_built and density_scale.
+  calibration_by:
+    enum: [density, mbh_mass]
+    default: density
+    description: >
+      How calibration = measured reaches each model's target A_yr: density = its merger-rate
+      density scaled by (A_target/A_yr)^2 (models.csv density_scale); mbh_mass = its MBH-bulge
+      normalisation shifted (every M_BH x 10^shift, the shift root-found per model and carried in
+      its model_key as +mbh_shift_dex=...) with the density unchanged.
   measured_a_yr:
     type: object
     additionalProperties: false
