@@ -21,6 +21,7 @@ include: "workflow/rules/populations.smk"
 include: "workflow/rules/resolve.smk"
 include: "workflow/rules/fisher.smk"
 include: "workflow/rules/figures.smk"
+include: "workflow/rules/robustness.smk"
 include: "workflow/rules/report.smk"
 
 

@@ -189,3 +189,25 @@ resolve:
     conventions: [timing]
   # Draws the headline preset resolves: null = every population (the study), or a list of draws.
   draws: null
+
+# The robustness study (rule robustness_study, its own target: `snakemake --cores 2 robustness_study`;
+# docs/resolve.md "Which claims are robust"): a seeded subsample drawn and resolved under the
+# baseline (this config) and each variant one switch away from it, in results_dir/tables/robustness.csv.
+robustness:
+  # The comparison report cites the variant that moves each differing claim most (then rule all
+  # runs the study too).
+  enabled: false
+  # The subsample: model ids (null = all population_models.n_models), e0 (the e0 ratio is the
+  # largest over the smallest), C (each one alone is a variant) and draws, with the study's seeds.
+  models: null
+  e0_values: [0.0, 0.5, 0.9]
+  C_values: [0.1, 1.0, 10.0]
+  draws: [0]
+  # Convention presets every population is resolved with (add timing: about 3x the time).
+  presets: [paper]
+  # Variants besides the baseline (eccpta.resolve.robustness.study_variants); null = all.
+  variants: null
+  # Factor on the SKA red-noise amplitudes of the scaled-red-noise variant.
+  red_noise_factor: 3.0
+  # Processes of the study job.
+  workers: 2

@@ -47,3 +47,11 @@ resolve:
     h_thresholds: [1.0e-17, 3.0e-17, 6.0e-17, 2.0e-16]
   convention_study:
     n_populations: 4
+
+# Robustness study: three models, e0 in {0, 0.9}, the quick C, the baseline and the mass
+# calibration (about a minute).
+robustness:
+  models: [0, 53, 107]
+  e0_values: [0.0, 0.9]
+  C_values: [1.0]
+  variants: [calibration_by_mbh_mass]

@@ -24,3 +24,7 @@ populations:
   models: [0, 107]
   e0_values: [0.0, 0.9]
   deep_e0_values: [0.0, 0.9]
+
+# Robustness study: the tiny models and e0 (its baseline and mass calibration).
+robustness:
+  models: [0, 107]

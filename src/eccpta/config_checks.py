@@ -98,4 +98,30 @@ def cross_key_errors(config):
                 f"arrays.{name}.span_yr = {a['span_yr']} is shorter than four cadences "
                 f"(arrays.{name}.cadence_days = {a['cadence_days']}): no frequency bin above 1/T"
             )
+    return errors + _robustness_errors(config.get("robustness"), pop, lib)
+
+
+def _robustness_errors(rob, pop, lib):
+    """The robustness subsample must use the study's seeds: its e0, C and draws in the population grids."""
+    if not rob:
+        return []
+    errors = []
+    for key, grid in (("e0_values", pop["e0_values"]), ("C_values", pop["C_values"])):
+        bad = [v for v in rob[key] if float(v) not in [float(g) for g in grid]]
+        if bad:
+            errors.append(f"robustness.{key} {bad} are not in populations.{key} {list(grid)}")
+    bad = [d for d in rob["draws"] if not 0 <= int(d) < int(pop["n_draws"])]
+    if bad:
+        errors.append(f"robustness.draws {bad} must lie in 0..populations.n_draws-1 = {int(pop['n_draws']) - 1}")
+    bad = [m for m in rob["models"] or [] if not 0 <= int(m) < int(lib["n_models"])]
+    if bad:
+        errors.append(
+            f"robustness.models {bad} must lie in 0..population_models.n_models-1 = {int(lib['n_models']) - 1}"
+        )
+    from .resolve.robustness import study_variants
+
+    try:
+        study_variants({"population_models": lib}, rob)
+    except ValueError as err:
+        errors.append(str(err))
     return errors

@@ -21,7 +21,8 @@ from eccpta.settings import (
 # schema, workflow/schemas/<section>.schema.yaml, which also fills in the defaults.
 # A bad key or value stops the run here, before any job starts, with the key named: first
 # unknown keys (with the nearest valid one), then the schemas, then the constraints across keys.
-_SECTIONS = ("signal", "arrays", "population_models", "populations", "resolve")
+_SECTIONS = ("signal", "arrays", "population_models", "populations", "resolve", "robustness")
+config.setdefault("robustness", {})
 _SCHEMAS = Path(workflow.basedir) / "workflow" / "schemas"
 _unknown = unknown_keys(
     config,

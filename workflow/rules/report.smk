@@ -18,6 +18,8 @@ rule report_comparison:
         presets=rules.resolve_presets.output.table,
         conventions=rules.resolve_convention_study.output.summary,
         decomposition=rules.resolve_e0_decomposition.output.table,
+        # the robustness study's table, only with robustness.enabled (it is its own target)
+        robustness=[rules.robustness_study.output.table] if config["robustness"]["enabled"] else [],
     output:
         headline=results("tables/headline.csv"),
         table=results("report/comparison.csv"),

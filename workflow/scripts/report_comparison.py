@@ -36,6 +36,8 @@ context = {
     "decomposition": pd.read_csv(sm.input.decomposition),
     "fisher": fisher[presets[0]],
 }
+if sm.input.robustness:
+    context["robustness"] = pd.read_csv(sm.input.robustness[0])
 table = comparison_table(headline, context, presets)
 write_csv(sm.output.table, table)
 cited = [
@@ -43,6 +45,7 @@ cited = [
     sm.input.presets,
     sm.input.conventions,
     sm.input.decomposition,
+    *sm.input.robustness,
     *drift_files,
     f"{n_resolved} resolved catalogues (resolve/<preset>/chunk~*.h5)",
     f"{n_fisher} Fisher tables (fisher/<preset>/fisher_chunk~*.csv)",

@@ -130,7 +130,7 @@ def chirp_moment_kernel(
     g = make_grids(cfg, q_min)
     ga, gb = mass_kernels(relation_key, galaxy_type, cfg, q_min, shift_dex, cache=not shift_dex)
     mc53 = chirp_mass_53(g.y[:, None], g.y[None, :])
-    t = np.einsum("xqb,ab->xqa", gb, mc53)
+    t = (gb.reshape(-1, g.y.size) @ mc53.T).reshape(gb.shape)  # sum_b gb[x, q, b] mc53[a, b]
     return np.einsum("xa,xqa->xq", ga, t) * g.dy * g.dy
 
 

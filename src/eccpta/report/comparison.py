@@ -15,7 +15,15 @@ import pandas as pd
 
 from .. import paper
 
-__all__ = ["Claim", "PAPER_CLAIMS", "comparison_table", "comparison_summary", "comparison_markdown"]
+__all__ = [
+    "Claim",
+    "PAPER_CLAIMS",
+    "ROBUSTNESS_COLUMNS",
+    "robustness_cause",
+    "comparison_table",
+    "comparison_summary",
+    "comparison_markdown",
+]
 
 
 @dataclass(frozen=True)
@@ -398,6 +406,48 @@ def _white_cause(claim, headline, preset):
     )
 
 
+#: the robustness.csv column (:mod:`eccpta.resolve.robustness`) of each claim it measures
+ROBUSTNESS_COLUMNS = {
+    "nres_mpta_0": "nres_median_mpta_e0_0",
+    "nres_mpta_09": "e0_ratio_mpta",
+    "nres_ska_0": "nres_median_ska_e0_0",
+    "nres_ska_09": "e0_ratio_ska",
+    "mc_ska": "median_log10_mc_ska",
+    "mc_mpta": "median_log10_mc_mpta",
+    "f2_ska": "median_log10_f2_ska",
+    "f2_mpta": "median_log10_f2_mpta",
+    "z_peak_ska": "peak_z_ska",
+    "z_peak_mpta": "peak_z_mpta",
+    "D_f_ska_resolved": "frac_D_f_above_1_ska",
+}
+
+
+def robustness_cause(claim_key, robustness, preset):
+    """The variant of the robustness study (robustness.csv) that moves a claim's value most from
+    the baseline, and by how much ('' where the table has no such column or value)."""
+    col = ROBUSTNESS_COLUMNS.get(claim_key)
+    t = robustness[robustness["preset"] == preset]
+    if t.empty:
+        t = robustness[robustness["preset"] == robustness["preset"].iloc[0]]
+    if col is None or col not in t or not (t["variant"] == "baseline").any():
+        return ""
+    t = t.set_index("variant")
+    base = float(t.loc["baseline", col])
+    change = (t[col].astype(float) - base).drop("baseline").dropna()
+    if not np.isfinite(base) or change.empty:
+        return ""
+    top = change.abs().idxmax()
+    se = ""
+    if col.startswith("e0_ratio_"):
+        err = col.replace("e0_ratio_", "e0_ratio_se_")
+        se = f" (± {float(t.loc['baseline', err]):.2g} → ± {float(t.loc[top, err]):.2g})"
+    return (
+        f"robustness study (robustness.csv, {t['preset'].iloc[0]} preset, {int(t.loc['baseline', 'n_populations'])} "
+        f"populations per variant): {col} {base:.3g} in the baseline; the variant that moves it most is {top} "
+        f"({t.loc[top, 'config_diff']}): {float(t.loc[top, col]):.3g} ({change[top]:+.3g}){se}"
+    )
+
+
 def _cause(claim, verdict, context):
     """Cause of a difference, from the experiments in ``context``; '' where none applies."""
     notes = []
@@ -430,6 +480,9 @@ def _cause(claim, verdict, context):
         )
     if headline is not None and claim.key == "f2_ska":
         notes.append(_white_cause(claim, headline, preset))
+    moved = robustness_cause(claim.key, context["robustness"], preset) if "robustness" in context else ""
+    if moved and not verdict.startswith("agrees"):
+        notes.append(moved)
     if verdict == "differs" and not notes:
         notes.append("not isolated by an experiment of the pipeline")
     return "; ".join(n for n in notes if n)
@@ -445,8 +498,8 @@ def comparison_table(headline, context, presets=("paper", "timing")):
         :func:`eccpta.report.headline.headline_table`.
     context : dict
         ``headline_preset`` (str) and optionally ``conventions`` (convention_summary.csv),
-        ``decomposition`` (e0_decomposition.csv) and ``fisher`` (the headline preset's per-source
-        Fisher errors).
+        ``decomposition`` (e0_decomposition.csv), ``fisher`` (the headline preset's per-source
+        Fisher errors) and ``robustness`` (robustness.csv).
     presets : sequence of str
 
     Returns

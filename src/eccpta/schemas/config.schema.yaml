@@ -37,4 +37,8 @@ properties:
   resolve:
     type: object
     description: Candidates, SNR thresholds and the resolve-and-subtract loop (resolve.schema.yaml).
+  robustness:
+    type: object
+    default: {}
+    description: The robustness study, one switch at a time (robustness.schema.yaml).
 required: [seed, signal, arrays, population_models, populations, resolve]

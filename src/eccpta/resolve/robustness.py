@@ -1,0 +1,388 @@
+"""Which modelling choices carry the headline numbers: the robustness study.
+
+Each *variant* is the study's baseline with exactly one *switch* changed (:data:`SWITCHES`): how
+the library reaches the measured amplitude (``population_models.calibration``,
+``calibration_by``, ``selection``), the SKA red noise (off, or its amplitude scaled), the C grid
+(one C value alone) and the library split by one ingredient (MBH-bulge relation, merger
+timescale). Every variant resolves the same seeded subsample: model ids ``robustness.models``,
+e0 in ``robustness.e0_values``, C in ``robustness.C_values`` and draws ``robustness.draws``, each
+population with the study's seed ``SeedSequence([seed, model, e0 index, C index, draw])``
+(:func:`eccpta.population.distribution.population_seed`), so a variant that keeps the library
+draws exactly the baseline's binaries. Variants that share a library (the same
+``population_models`` switches) share its draws: each library is built and drawn once
+(:func:`library_populations`), and the variants are selections of its resolved sources.
+
+A population is drawn as the workflow draws it (its individual cells, h_cut =
+``populations.storage_h_min``, and the faint cells' expected background), and resolved in the
+MPTA and in the variant's SKA with every preset of ``robustness.presets``.
+"""
+
+from __future__ import annotations
+
+import json
+from concurrent.futures import ProcessPoolExecutor
+
+import numpy as np
+import pandas as pd
+
+from ..arrays.pta import PTA
+from ..population.diagnostics import frequency_drift
+from ..population.distribution import (
+    Distribution,
+    model_density,
+    model_tracks,
+    population_backgrounds,
+    population_seed,
+)
+from ..population.draws import a_yr_from_background
+from ..population.model_library import build_library
+from ..settings import StudySettings, population_models_settings
+from .iterate import resolved_table
+from .study import ARRAY_BACKGROUND, resolve_in_array
+
+__all__ = [
+    "SWITCHES",
+    "baseline_switches",
+    "study_variants",
+    "config_diff",
+    "scaled_red_noise",
+    "library_populations",
+    "variant_rows",
+    "robustness_study",
+]
+
+#: the switches a variant can change, with what each means
+SWITCHES = {
+    "population_models.selection": "library selection (band | measured)",
+    "population_models.calibration": "calibration to the measured amplitude (measured | none)",
+    "population_models.calibration_by": "how the calibration reaches it (density | mbh_mass)",
+    "arrays.ska.red_noise_scale": "SKA red-noise amplitude factor (0: white noise only)",
+    "C_values": "C values of the subsample",
+    "library.mbh_relation": "models of one MBH-bulge relation only (all: every model)",
+    "library.merger_timescale": "models of one merger-timescale prescription only (all: every model)",
+}
+#: the library-building switches (variants equal in these share a library and its draws)
+LIBRARY_SWITCHES = tuple(k for k in SWITCHES if k.startswith("population_models."))
+
+
+def baseline_switches(config, robustness) -> dict:
+    """The baseline's value of every switch: the config's library settings, the SKA as configured
+    (scale 1), ``robustness.C_values`` and the whole library."""
+    pm = population_models_settings(config.get("population_models"))
+    return {
+        "population_models.selection": pm.selection,
+        "population_models.calibration": pm.calibration,
+        "population_models.calibration_by": pm.calibration_by,
+        "arrays.ska.red_noise_scale": 1.0,
+        "C_values": tuple(float(c) for c in robustness["C_values"]),
+        "library.mbh_relation": "all",
+        "library.merger_timescale": "all",
+    }
+
+
+def _alternatives(base, robustness):
+    """(variant name, switch, value) of every one-switch change of the baseline."""
+    other = {"band": "measured", "measured": "band", "none": "measured", "density": "mbh_mass", "mbh_mass": "density"}
+    out = [
+        (f"selection_{other[base['population_models.selection']]}", "population_models.selection", None),
+        (f"calibration_{other[base['population_models.calibration']]}", "population_models.calibration", None),
+        (f"calibration_by_{other[base['population_models.calibration_by']]}", "population_models.calibration_by", None),
+        ("ska_white", "arrays.ska.red_noise_scale", 0.0),
+        (
+            f"ska_red_x{robustness['red_noise_factor']:g}",
+            "arrays.ska.red_noise_scale",
+            float(robustness["red_noise_factor"]),
+        ),
+    ]
+    out = [(n, k, other[base[k]] if v is None else v) for n, k, v in out]
+    if len(base["C_values"]) > 1:
+        out += [(f"C_{c:g}", "C_values", (c,)) for c in base["C_values"]]
+    from ..population.galaxies import merger_timescale_library
+    from ..population.mbh_relations import mbh_relation_library
+
+    out += [(f"mbh_relation_{r}", "library.mbh_relation", r) for r in mbh_relation_library()]
+    out += [(f"merger_timescale_{t}", "library.merger_timescale", t) for t in merger_timescale_library()]
+    return out
+
+
+def study_variants(config, robustness) -> dict:
+    """``{name: switches}`` of the baseline and every variant of ``robustness.variants`` (null:
+    all), each a complete setting of :data:`SWITCHES`, in a fixed order (baseline first)."""
+    base = baseline_switches(config, robustness)
+    variants = {"baseline": dict(base)}
+    for name, key, value in _alternatives(base, robustness):
+        variants[name] = {**base, key: value}
+    wanted = robustness.get("variants")
+    if wanted is not None:
+        unknown = [v for v in wanted if v not in variants]
+        if unknown:
+            raise ValueError(f"robustness.variants: unknown variant(s) {unknown}; known: {list(variants)}")
+        variants = {k: v for k, v in variants.items() if k == "baseline" or k in wanted}
+    return variants
+
+
+def config_diff(base, switches) -> dict:
+    """``{switch: [baseline value, variant value]}`` of the switches that differ."""
+    return {k: [_plain(base[k]), _plain(v)] for k, v in switches.items() if _plain(base[k]) != _plain(v)}
+
+
+def _plain(v):
+    return list(v) if isinstance(v, tuple) else v
+
+
+def scaled_red_noise(pta: PTA, factor: float) -> PTA:
+    """The same pulsars with every red-noise amplitude x ``factor`` (> 0; spectral indices kept;
+    DM noise unchanged)."""
+    if not factor > 0:
+        raise ValueError(f"factor must be > 0, got {factor!r}")
+    return PTA(
+        pta.psr_ra,
+        pta.psr_dec,
+        pta.span,
+        pta.cadence,
+        pta.sigma_w,
+        red_log10_A=pta.red_log10_A + np.log10(factor),
+        red_gamma=pta.red_gamma,
+        dm_log10_A=pta.dm_log10_A,
+        dm_gamma=pta.dm_gamma,
+        names=pta.names,
+        toas=pta.toas,
+    )
+
+
+def _ska_arrays(settings, seed, scales, pool):
+    """``{scale: (threshold array name, PTA)}`` of the SKA draw of a population's ``seed``."""
+    out = {}
+    red = settings.arrays.array("ska", seed=seed, pool=pool)
+    for s in scales:
+        if s == 0:
+            out[s] = ("ska_white", red.white_only())
+        elif s == 1:
+            out[s] = ("ska", red)
+        else:
+            out[s] = ("ska", scaled_red_noise(red, s))
+    return out
+
+
+def _model_task(args):
+    """Draw and resolve every population of one model of a library (a worker's job)."""
+    settings, presets, model_id, model_key, density_scale, e0_values, C_values, draws, scales, pool = args
+    study = settings.draws
+    dens = model_density(model_key, study) * float(density_scale)
+    mpta = settings.arrays.array("mpta")
+    by_preset = {p: settings.with_conventions(p) for p in presets}
+    pops, tables = [], []
+    for C in C_values:
+        for e0 in e0_values:
+            dist = Distribution(dens, _tracks(C, e0, study), study, h_individual=study.populations.storage_h_min)
+            for draw in draws:
+                seed = population_seed(study, model_id, e0, C, draw)
+                pop = dist.sample(seed, part="individual")
+                bgs = population_backgrounds(pop, study, faint=dist.faint_backgrounds)
+                ids = {"model": int(model_id), "e0": float(e0), "C": float(C), "draw": int(draw)}
+                a_yr = a_yr_from_background(bgs["ska"], study.populations.a_yr_f_max)
+                arrays = {("mpta", 1.0): ("mpta", mpta)}
+                arrays.update({("ska", s): a for s, a in _ska_arrays(settings, seed.entropy, scales, pool).items()})
+                for preset, st in by_preset.items():
+                    for (array, scale), (name, pta) in arrays.items():
+                        res = resolve_in_array(pop, bgs[ARRAY_BACKGROUND[name]], name, pta, st)
+                        row = {**ids, "preset": preset, "array": array, "red_noise_scale": scale}
+                        pops.append(
+                            {**row, "A_yr": a_yr, "n_res": int(res.index.size), "n_candidates": res.n_candidates}
+                        )
+                        t = resolved_table(pop, res)[["mc", "q", "z", "fk", "e", "f2", "snr"]]
+                        tables.append(t.assign(**row))
+    return pops, tables
+
+
+_TRACKS = {}
+
+
+def _tracks(C, e0, study):
+    """Tracks of (C, e0), cached per worker process."""
+    key = (float(C), float(e0), study)
+    if key not in _TRACKS:
+        _TRACKS[key] = model_tracks(C, e0, study)
+    return _TRACKS[key]
+
+
+def library_populations(settings, library_models, robustness, *, scales=(1.0,), pool=None, workers=1):
+    """Draw and resolve the subsample of one library.
+
+    Parameters
+    ----------
+    settings : StudySettings
+    library_models : list of dict
+        The library's models.csv rows (:func:`eccpta.population.model_library.build_library`).
+    robustness : dict
+        The ``robustness`` section (models, e0_values, C_values, draws, presets).
+    scales : sequence of float
+        SKA red-noise scales to resolve with (0: white noise only).
+    workers : int
+        Processes (one model per task; the result does not depend on it).
+
+    Returns
+    -------
+    populations : pandas.DataFrame
+        Per population (model, e0, C, draw) and (preset, array, red_noise_scale): A_yr (of the
+        population's SKA background), n_res and n_candidates.
+    sources : pandas.DataFrame
+        The resolved sources: model, e0, C, draw, preset, array, red_noise_scale, mc, q, z, fk, e, f2, snr.
+    """
+    ids = robustness["models"] if robustness["models"] is not None else range(len(library_models))
+    tasks = []
+    for i in ids:
+        m = library_models[int(i)]
+        tasks.append(
+            (
+                settings,
+                tuple(robustness["presets"]),
+                int(m["model_id"]),
+                m["model_key"],
+                float(m["density_scale"]),
+                tuple(robustness["e0_values"]),
+                tuple(robustness["C_values"]),
+                tuple(robustness["draws"]),
+                tuple(scales),
+                pool,
+            )
+        )
+    if workers > 1:
+        with ProcessPoolExecutor(max_workers=int(workers)) as ex:
+            results = list(ex.map(_model_task, tasks))
+    else:
+        results = [_model_task(t) for t in tasks]
+    pops = pd.DataFrame([r for p, _ in results for r in p])
+    tables = [t for _, ts in results for t in ts]
+    sources = pd.concat(tables, ignore_index=True) if tables else pd.DataFrame()
+    return pops, sources
+
+
+def _stats(v, q=50):
+    v = np.asarray(v, dtype=float)
+    return float(np.percentile(v, q)) if v.size else np.nan
+
+
+def _ratio(hi, lo):
+    """mean(hi)/mean(lo) of independent samples and its delta-method standard error."""
+    hi, lo = np.asarray(hi, float), np.asarray(lo, float)
+    if hi.size < 2 or lo.size < 2 or lo.mean() == 0:
+        return np.nan, np.nan
+    r = hi.mean() / lo.mean()
+    rel2 = hi.var(ddof=1) / hi.size / max(hi.mean(), 1e-300) ** 2 + lo.var(ddof=1) / lo.size / lo.mean() ** 2
+    return float(r), float(r * np.sqrt(rel2)) if hi.mean() > 0 else np.nan
+
+
+def variant_rows(name, switches, base, library_models, pops, sources, robustness, spans):
+    """The robustness.csv rows of one variant (one per preset): see :func:`robustness_study`."""
+    from ..report.headline import redshift_peak
+
+    keep = pd.Series(True, index=pd.RangeIndex(len(library_models)))
+    lib = pd.DataFrame(library_models).set_index("model_id")
+    for key, col in (("library.mbh_relation", "mbh_relation"), ("library.merger_timescale", "merger_timescale")):
+        if switches[key] != "all":
+            keep &= (lib[col] == switches[key]).to_numpy()
+    models = set(lib.index[keep.to_numpy()])
+    cs = {float(c) for c in switches["C_values"]}
+    scale = float(switches["arrays.ska.red_noise_scale"])
+
+    def select(t):
+        return t[t["model"].isin(models) & t["C"].isin(cs)]
+
+    p_all, s_all = select(pops), select(sources) if len(sources) else sources
+    a_yr = p_all.drop_duplicates(["model", "e0", "C", "draw"])
+    e0s = sorted(float(e) for e in robustness["e0_values"])
+    rows = []
+    for preset in robustness["presets"]:
+        row = {
+            "variant": name,
+            "preset": preset,
+            "config_diff": json.dumps(config_diff(base, switches), sort_keys=True),
+            "n_models": len(models & {int(m) for m in a_yr["model"]}),
+            "n_populations": int(len(a_yr)),
+            "A_yr_library_median": _stats(lib.loc[sorted(models & set(a_yr["model"])), "A_yr"].astype(float)),
+            "A_yr_populations_median": _stats(a_yr["A_yr"]),
+        }
+        for array in ("mpta", "ska"):
+            sc = 1.0 if array == "mpta" else scale
+            p = p_all[(p_all["preset"] == preset) & (p_all["array"] == array) & (p_all["red_noise_scale"] == sc)]
+            if array == "ska":
+                row["candidates_mean"] = float(p["n_candidates"].mean()) if len(p) else np.nan
+            for e0 in e0s:
+                n = p[np.isclose(p["e0"], e0)]["n_res"]
+                row[f"nres_median_{array}_e0_{e0:g}"] = _stats(n)
+                row[f"nres_mean_{array}_e0_{e0:g}"] = float(n.mean()) if len(n) else np.nan
+            lo, hi = (p[np.isclose(p["e0"], e)]["n_res"] for e in (e0s[0], e0s[-1]))
+            row[f"e0_ratio_{array}"], row[f"e0_ratio_se_{array}"] = _ratio(hi, lo)
+            s = s_all[(s_all["preset"] == preset) & (s_all["array"] == array) & (s_all["red_noise_scale"] == sc)]
+            row[f"n_sources_{array}"] = int(len(s))
+            row[f"median_log10_mc_{array}"] = _stats(np.log10(s["mc"])) if len(s) else np.nan
+            row[f"median_z_{array}"] = _stats(s["z"]) if len(s) else np.nan
+            row[f"peak_z_{array}"] = redshift_peak(s["z"].to_numpy(float)) if len(s) else np.nan
+            row[f"median_log10_f2_{array}"] = _stats(np.log10(s["f2"])) if len(s) else np.nan
+            row[f"frac_e_below_0.6_{array}"] = float((s["e"] < 0.6).mean()) if len(s) else np.nan
+            if array == "ska":
+                d_f = frequency_drift(s["mc"], s["z"], s["fk"], s["e"], spans["ska"]) if len(s) else np.zeros(0)
+                row["frac_D_f_above_1_ska"] = float((d_f > 1).mean()) if len(s) else np.nan
+        rows.append(row)
+    return rows
+
+
+def robustness_study(config, robustness, *, pool=None, workers=1, log=None):
+    """The robustness table: one row per (variant, preset).
+
+    Parameters
+    ----------
+    config : dict
+        The full config (its ``population_models`` section is the baseline library).
+    robustness : dict
+        The ``robustness`` section: ``models`` (ids; null = all), ``e0_values``, ``C_values``,
+        ``draws``, ``presets``, ``variants`` (null = all), ``red_noise_factor``.
+    pool : path or MSPPool, optional
+    workers : int
+    log : file, optional
+
+    Returns
+    -------
+    table : pandas.DataFrame
+        Columns variant, preset, config_diff (JSON ``{switch: [baseline, variant]}``), n_models,
+        n_populations, A_yr_library_median (models.csv A_yr of the models used), A_yr_populations_median
+        (the drawn populations' SKA-background A_yr), candidates_mean (binaries with h > h_th per
+        population), per array (mpta, ska) and e0: nres_median_, nres_mean_; per array: e0_ratio_
+        (mean N_res at the largest e0 over the smallest) and its standard error e0_ratio_se_,
+        n_sources_, median_log10_mc_ [Msun], median_z_, peak_z_ (the redshift histogram's peak,
+        0.05 bins), median_log10_f2_ [Hz], frac_e_below_0.6_; frac_D_f_above_1_ska.
+    sources : pandas.DataFrame
+        Every resolved source of every library (with a ``library`` column).
+    """
+    settings = StudySettings.parse(config)
+    variants = study_variants(config, robustness)
+    base = variants["baseline"]
+    spans = {name: t.span for name, t in settings.arrays.timing}
+    libraries = {}
+    for name, sw in variants.items():
+        libraries.setdefault(tuple(sw[k] for k in LIBRARY_SWITCHES), []).append(name)
+    rows, all_sources = [], []
+    for lib_key, names in libraries.items():
+        section = {
+            **config.get("population_models", {}),
+            **dict(zip((k.split(".")[1] for k in LIBRARY_SWITCHES), lib_key)),
+        }
+        _, models, _ = build_library(population_models_settings(section))
+        scales = sorted({float(variants[n]["arrays.ska.red_noise_scale"]) for n in names})
+        pops, sources = library_populations(settings, models, robustness, scales=scales, pool=pool, workers=workers)
+        if log is not None:
+            print(
+                f"library {dict(zip(LIBRARY_SWITCHES, lib_key))}: {len(pops)} rows, {len(sources)} sources",
+                file=log,
+                flush=True,
+            )
+        for n in names:
+            rows.extend(variant_rows(n, variants[n], base, models, pops, sources, robustness, spans))
+        if len(sources):
+            all_sources.append(sources.assign(library=json.dumps(dict(zip(LIBRARY_SWITCHES, lib_key)), sort_keys=True)))
+    order = {n: i for i, n in enumerate(variants)}
+    table = pd.DataFrame(rows).sort_values(
+        ["variant", "preset"], key=lambda c: c.map(order) if c.name == "variant" else c
+    )
+    return table.reset_index(drop=True), (pd.concat(all_sources, ignore_index=True) if all_sources else pd.DataFrame())
