@@ -12,9 +12,10 @@ draws exactly the baseline's binaries. Variants that share a library (the same
 ``population_models`` switches) share its draws: each library is built and drawn once
 (:func:`library_populations`), and the variants are selections of its resolved sources.
 
-A population is drawn as the workflow draws it (its individual cells, h_cut =
-``populations.storage_h_min``, and the faint cells' expected background), and resolved in the
-MPTA and in the variant's SKA with every preset of ``robustness.presets``.
+A population is drawn as the workflow draws it (the binaries of its individual cells, with the
+study's storage cut :func:`eccpta.population.draws.storage_cut`, and the faint cells' expected
+background), so the baseline's populations are the study's own, and resolved in the MPTA and in
+the variant's SKA with every preset of ``robustness.presets``.
 """
 
 from __future__ import annotations
@@ -34,7 +35,9 @@ from ..population.distribution import (
     population_backgrounds,
     population_seed,
 )
-from ..population.draws import a_yr_from_background
+from ..population.draws import a_yr_from_background, storage_cut
+from ..population.galaxies import merger_timescale_library
+from ..population.mbh_relations import mbh_relation_library
 from ..population.model_library import build_library
 from ..settings import StudySettings, population_models_settings
 from .iterate import resolved_table
@@ -82,24 +85,22 @@ def baseline_switches(config, robustness) -> dict:
 
 def _alternatives(base, robustness):
     """(variant name, switch, value) of every one-switch change of the baseline."""
-    other = {"band": "measured", "measured": "band", "none": "measured", "density": "mbh_mass", "mbh_mass": "density"}
-    out = [
-        (f"selection_{other[base['population_models.selection']]}", "population_models.selection", None),
-        (f"calibration_{other[base['population_models.calibration']]}", "population_models.calibration", None),
-        (f"calibration_by_{other[base['population_models.calibration_by']]}", "population_models.calibration_by", None),
+    other = {  # the other value of each two-valued library switch
+        "selection": {"band": "measured", "measured": "band"},
+        "calibration": {"measured": "none", "none": "measured"},
+        "calibration_by": {"density": "mbh_mass", "mbh_mass": "density"},
+    }
+    out = []
+    for name, values in other.items():
+        v = values[base[f"population_models.{name}"]]
+        out.append((f"{name}_{v}", f"population_models.{name}", v))
+    factor = float(robustness["red_noise_factor"])
+    out += [
         ("ska_white", "arrays.ska.red_noise_scale", 0.0),
-        (
-            f"ska_red_x{robustness['red_noise_factor']:g}",
-            "arrays.ska.red_noise_scale",
-            float(robustness["red_noise_factor"]),
-        ),
+        (f"ska_red_x{factor:g}", "arrays.ska.red_noise_scale", factor),
     ]
-    out = [(n, k, other[base[k]] if v is None else v) for n, k, v in out]
     if len(base["C_values"]) > 1:
         out += [(f"C_{c:g}", "C_values", (c,)) for c in base["C_values"]]
-    from ..population.galaxies import merger_timescale_library
-    from ..population.mbh_relations import mbh_relation_library
-
     out += [(f"mbh_relation_{r}", "library.mbh_relation", r) for r in mbh_relation_library()]
     out += [(f"merger_timescale_{t}", "library.merger_timescale", t) for t in merger_timescale_library()]
     return out
@@ -174,8 +175,12 @@ def _model_task(args):
     pops, tables = [], []
     for C in C_values:
         for e0 in e0_values:
-            dist = Distribution(dens, _tracks(C, e0, study), study, h_individual=study.populations.storage_h_min)
+            tracks, dists = _tracks(C, e0, study), {}
             for draw in draws:
+                cut = storage_cut(study, e0, C, draw)
+                if cut not in dists:
+                    dists[cut] = Distribution(dens, tracks, study, h_individual=cut)
+                dist = dists[cut]
                 seed = population_seed(study, model_id, e0, C, draw)
                 pop = dist.sample(seed, part="individual")
                 bgs = population_backgrounds(pop, study, faint=dist.faint_backgrounds)

@@ -1,0 +1,180 @@
+"""The robustness study: one switch per variant, the red-noise scaling, the table's statistics
+against direct computations, and its populations equal to the study's."""
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+from helpers import approx
+
+from eccpta.arrays.pta import PTA
+from eccpta.constants import DAY, YR
+from eccpta.population.diagnostics import frequency_drift
+from eccpta.population.model_library import build_library, table_csv
+from eccpta.resolve import robustness as rb
+from eccpta.resolve.study import resolve_population
+from eccpta.schema import schema_defaults
+from eccpta.settings import StudySettings, population_models_settings
+
+ROOT = Path(__file__).resolve().parents[1]
+ROB = {**schema_defaults("robustness"), "red_noise_factor": 3.0}
+
+
+def test_every_variant_differs_from_the_baseline_in_exactly_one_switch():
+    config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    variants = rb.study_variants(config, ROB)
+    base = variants["baseline"]
+    assert list(variants)[0] == "baseline" and set(base) == set(rb.SWITCHES)
+    assert rb.config_diff(base, base) == {}
+    for name, sw in list(variants.items())[1:]:
+        diff = rb.config_diff(base, sw)
+        assert len(diff) == 1, (name, diff)
+        ((key, (old, new)),) = diff.items()
+        assert old == rb._plain(base[key]) and new != old
+    # the issue's variants: the mass calibration, no calibration, the band, the SKA noise, each C,
+    # the library split by relation and by merger timescale
+    assert {"calibration_by_mbh_mass", "calibration_none", "selection_band", "ska_white", "ska_red_x3"} <= set(variants)
+    assert {"C_0.1", "C_1", "C_10", "mbh_relation_kormendy_ho_2013", "merger_timescale_lotz2010"} <= set(variants)
+    assert variants["ska_red_x3"]["arrays.ska.red_noise_scale"] == 3.0
+    # a config whose baseline is the mass calibration gets the density one as its variant
+    flipped = rb.study_variants({"population_models": {"calibration_by": "mbh_mass"}}, ROB)
+    assert "calibration_by_density" in flipped
+    chosen = rb.study_variants(config, {**ROB, "variants": ["ska_white"]})
+    assert list(chosen) == ["baseline", "ska_white"]
+    with pytest.raises(ValueError, match="robustness.variants"):
+        rb.study_variants(config, {**ROB, "variants": ["no_such_variant"]})
+
+
+def test_scaled_red_noise_multiplies_the_red_psd_by_the_factor_squared():
+    pta = PTA(
+        [0.1, 1.0, 2.0],
+        [0.2, -0.3, 0.5],
+        10 * YR,
+        14 * DAY,
+        1e-7,
+        red_log10_A=[-14.5, np.nan, -14.0],
+        red_gamma=[3.5, np.nan, 4.0],
+    )
+    f = np.geomspace(1e-9, 1e-7, 7)
+    x3 = rb.scaled_red_noise(pta, 3.0)
+    np.testing.assert_allclose(x3.red_psd(f), 9 * pta.red_psd(f), rtol=1e-12, atol=0)
+    np.testing.assert_array_equal(x3.white_psd, pta.white_psd)
+    np.testing.assert_allclose(rb.scaled_red_noise(pta, 1.0).noise_psd(f), pta.noise_psd(f), rtol=1e-15, atol=0)
+    with pytest.raises(ValueError, match="factor"):
+        rb.scaled_red_noise(pta, 0.0)
+
+
+def _synthetic():
+    """A library of 4 models, their populations at two e0 and two C, and resolved sources."""
+    rng = np.random.default_rng(5)
+    lib = [
+        {"model_id": i, "A_yr": 1e-15 * (i + 1), "mbh_relation": r, "merger_timescale": t}
+        for i, (r, t) in enumerate([("a", "x"), ("b", "x"), ("a", "y"), ("b", "y")])
+    ]
+    pops, srcs = [], []
+    for m in range(4):
+        for C in (0.1, 1.0):
+            for e0 in (0.0, 0.9):
+                for array, scale in (("mpta", 1.0), ("ska", 1.0), ("ska", 0.0)):
+                    n = int(rng.integers(1, 9))
+                    ids = {"model": m, "e0": e0, "C": C, "draw": 0, "preset": "paper", "array": array}
+                    pops.append(
+                        {
+                            **ids,
+                            "red_noise_scale": scale,
+                            "A_yr": 2e-15 + m * 1e-16,
+                            "n_res": n,
+                            "n_candidates": 100 + m,
+                        }
+                    )
+                    srcs.append(
+                        pd.DataFrame(
+                            {
+                                "mc": 10 ** rng.uniform(8.5, 9.8, n),
+                                "q": rng.uniform(0.1, 1, n),
+                                "z": rng.uniform(0.01, 1.2, n),
+                                "fk": 10 ** rng.uniform(-8.8, -7.5, n),
+                                "e": rng.uniform(0, 0.9, n),
+                                "snr": rng.uniform(5, 30, n),
+                            }
+                        ).assign(f2=lambda d: 2 * d["fk"], **ids, red_noise_scale=scale)
+                    )
+    return lib, pd.DataFrame(pops), pd.concat(srcs, ignore_index=True)
+
+
+def test_variant_rows_match_direct_statistics():
+    lib, pops, srcs = _synthetic()
+    rob = {**ROB, "e0_values": [0.0, 0.9], "C_values": [0.1, 1.0], "presets": ["paper"]}
+    base = rb.baseline_switches({}, rob)
+    spans = {"mpta": 10 * YR, "ska": 30 * YR}
+    for switches, models, cs, scale in (
+        (base, {0, 1, 2, 3}, {0.1, 1.0}, 1.0),
+        ({**base, "library.mbh_relation": "a"}, {0, 2}, {0.1, 1.0}, 1.0),
+        ({**base, "C_values": (1.0,)}, {0, 1, 2, 3}, {1.0}, 1.0),
+        ({**base, "arrays.ska.red_noise_scale": 0.0}, {0, 1, 2, 3}, {0.1, 1.0}, 0.0),
+    ):
+        (row,) = rb.variant_rows("v", switches, base, lib, pops, srcs, rob, spans)
+        assert len(json.loads(row["config_diff"])) == (0 if switches is base else 1)
+        p = pops[pops["model"].isin(models) & pops["C"].isin(cs)]
+        s = srcs[srcs["model"].isin(models) & srcs["C"].isin(cs)]
+        assert row["n_populations"] == len(models) * len(cs) * 2 and row["n_models"] == len(models)
+        ska = p[(p["array"] == "ska") & (p["red_noise_scale"] == scale)]
+        lo, hi = ska[ska["e0"] == 0.0]["n_res"].to_numpy(float), ska[ska["e0"] == 0.9]["n_res"].to_numpy(float)
+        assert row["nres_median_ska_e0_0"] == approx(np.median(lo)) and row["nres_mean_ska_e0_0.9"] == approx(hi.mean())
+        r = hi.mean() / lo.mean()
+        se = r * np.sqrt(hi.var(ddof=1) / hi.size / hi.mean() ** 2 + lo.var(ddof=1) / lo.size / lo.mean() ** 2)
+        assert row["e0_ratio_ska"] == approx(r) and row["e0_ratio_se_ska"] == approx(se)
+        ss = s[(s["array"] == "ska") & (s["red_noise_scale"] == scale)]
+        assert row["n_sources_ska"] == len(ss)
+        assert row["median_log10_f2_ska"] == approx(np.median(np.log10(ss["f2"])))
+        assert row["median_z_ska"] == approx(np.median(ss["z"]))
+        assert row["frac_e_below_0.6_ska"] == approx(np.mean(ss["e"] < 0.6))
+        d_f = frequency_drift(ss["mc"], ss["z"], ss["fk"], ss["e"], spans["ska"])
+        assert row["frac_D_f_above_1_ska"] == approx(np.mean(d_f > 1))
+        assert row["A_yr_library_median"] == approx(np.median([lib[m]["A_yr"] for m in models]))
+        sm = s[s["array"] == "mpta"]
+        assert row["median_log10_mc_mpta"] == approx(np.median(np.log10(sm["mc"])))
+        assert not any(np.isnan(v) for v in row.values() if isinstance(v, float))
+
+
+def _merge(base, over):
+    """``over`` on top of ``base``, recursively (Snakemake's --configfile layering)."""
+    out = dict(base)
+    for k, v in over.items():
+        out[k] = _merge(base.get(k, {}), v) if isinstance(v, dict) else v
+    return out
+
+
+@pytest.fixture(scope="module")
+def quick_config(tmp_path_factory):
+    """config.yaml + quick.yaml + tiny.yaml, with its library written to a scratch models.csv."""
+    config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    for name in ("quick.yaml", "tiny.yaml"):
+        config = _merge(config, yaml.safe_load((ROOT / "config" / name).read_text()))
+    path = tmp_path_factory.mktemp("lib") / "models.csv"
+    path.write_text(table_csv(build_library(population_models_settings(config["population_models"]))[1]))
+    config["populations"]["models_csv"] = str(path)
+    return config
+
+
+def test_the_study_on_real_populations_is_the_studys_own(quick_config):
+    """The baseline resolves exactly the study's populations (same seeds, tiers and library), the
+    white-noise variant shares its draws, and no population column is NaN."""
+    rob = {**ROB, "models": [0], "e0_values": [0.0, 0.9], "C_values": [1.0], "variants": ["ska_white"], "workers": 1}
+    table, sources = rb.robustness_study(quick_config, rob)
+    assert list(table["variant"]) == ["baseline", "ska_white"]
+    settings = StudySettings.parse(quick_config)
+    for e0 in (0.0, 0.9):
+        for array, col in (("mpta", "mpta"), ("ska", "ska"), ("ska_white", "ska")):
+            ours = resolve_population(0, e0, 1.0, 0, array, settings=settings)
+            row = table.iloc[int(array == "ska_white")]
+            assert row[f"nres_median_{col}_e0_{e0:g}"] == len(ours)
+    for col in table.columns:
+        if col.startswith(("nres_", "n_", "A_yr", "candidates")):
+            assert table[col].notna().all(), col
+    for array in ("mpta", "ska"):
+        has = table[f"n_sources_{array}"] > 0
+        assert table.loc[has, [f"median_log10_f2_{array}", f"median_z_{array}"]].notna().all().all()
