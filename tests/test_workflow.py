@@ -190,6 +190,34 @@ def test_gallery_builds_from_a_finished_run(tiny_run, tmp_path):
     assert "| paper (all) | 0 |" in page and "- **published** (Truant et al.)" in page
 
 
+def test_robustness_study_is_its_own_target_and_the_report_cites_it(tiny_run, tmp_path):
+    """`snakemake robustness_study` (not part of `all`) writes one row per variant, each one switch
+    from the baseline, with no NaN where populations exist, and its figure; with
+    robustness.enabled the comparison report reads it and cites the variant that moves a claim."""
+    wd = tmp_path / "wd"
+    shutil.copytree(tiny_run, wd, symlinks=True)
+    assert "Nothing to be done" in run(["-n", "--cores", "2", *TINY], cwd=wd).stdout  # not in `all`
+    run(["--cores", "2", "robustness_study", *TINY], cwd=wd)
+    out = wd / "results" / "tiny"
+    table = pd.read_csv(out / "tables" / "robustness.csv")
+    assert list(table["variant"]) == ["baseline", "calibration_by_mbh_mass"] and set(table["preset"]) == {"paper"}
+    assert [json.loads(d) for d in table["config_diff"]] == [
+        {},
+        {"population_models.calibration_by": ["density", "mbh_mass"]},
+    ]
+    assert (table["n_populations"] == 4).all()
+    population_columns = [c for c in table if c.startswith(("nres_", "n_", "A_yr", "candidates"))]
+    assert table[population_columns].notna().all().all()
+    assert (out / "figures" / "robustness.png").stat().st_size > 0
+    (wd / "config" / "robust.yaml").write_text(yaml.safe_dump({"robustness": {"enabled": True}}))
+    counts = job_counts([*TINY, "config/robust.yaml"], wd)
+    assert counts.get("report_comparison") == 1 and set(counts) <= {"report_comparison", "all", "total"}, counts
+    run(["--cores", "2", *TINY, "config/robust.yaml"], cwd=wd)
+    report = (out / "report" / "comparison.md").read_text()
+    assert "robustness study (robustness.csv, paper preset, 4 populations per variant)" in report
+    assert "results/tiny/tables/robustness.csv" in report
+
+
 def test_corrupted_or_truncated_draws_file_stops_the_job_naming_it(tiny_run, tmp_path):
     """Rows swapped in a draws file (same size, valid values) or a truncated file: the job that
     reads it fails, and the message names the file."""
