@@ -211,7 +211,9 @@ def test_robustness_study_is_its_own_target_and_the_report_cites_it(tiny_run, tm
     assert (out / "figures" / "robustness.png").stat().st_size > 0
     (wd / "config" / "robust.yaml").write_text(yaml.safe_dump({"robustness": {"enabled": True}}))
     counts = job_counts([*TINY, "config/robust.yaml"], wd)
-    assert counts.get("report_comparison") == 1 and set(counts) <= {"report_comparison", "all", "total"}, counts
+    # the table is there: only the report (and the provenance record of the new config) reruns
+    assert counts.get("report_comparison") == 1, counts
+    assert set(counts) <= {"report_comparison", "provenance", "all", "total"}, counts
     run(["--cores", "2", *TINY, "config/robust.yaml"], cwd=wd)
     report = (out / "report" / "comparison.md").read_text()
     assert "robustness study (robustness.csv, paper preset, 4 populations per variant)" in report

@@ -21,10 +21,11 @@ rule robustness_study:
         results("benchmarks/robustness/study.tsv")
     threads: config["robustness"]["workers"]
     params:
-        # everything a population, its library and its resolution depend on
+        # everything a population, its library and its resolution depend on (not whether the
+        # report reads the table, nor the number of processes)
         config={
-            k: config[k]
-            for k in ("seed", "signal", "arrays", "population_models", "populations", "resolve", "robustness")
+            **{k: config[k] for k in ("seed", "signal", "arrays", "population_models", "populations", "resolve")},
+            "robustness": {k: v for k, v in config["robustness"].items() if k not in ("enabled", "workers")},
         },
     script:
         "../scripts/robustness_study.py"

@@ -13,7 +13,7 @@ sm = snakemake
 config = sm.params.config
 rob = config["robustness"]
 table, sources = robustness_study(
-    config, rob, pool=MSPPool.from_hdf5(sm.input.pool), workers=min(int(rob["workers"]), sm.threads), log=sys.stderr
+    config, rob, pool=MSPPool.from_hdf5(sm.input.pool), workers=sm.threads, log=sys.stderr
 )
 write_csv(sm.output.table, table)
 write_csv(sm.output.sources, sources)
