@@ -211,7 +211,7 @@ def _tracks(C, e0, study):
     return _TRACKS[key]
 
 
-def library_populations(settings, library_models, robustness, *, scales=(1.0,), pool=None, workers=1):
+def library_populations(settings, library_models, robustness, *, scales=(1.0,), pool=None, executor=None):
     """Draw and resolve the subsample of one library.
 
     Parameters
@@ -223,8 +223,8 @@ def library_populations(settings, library_models, robustness, *, scales=(1.0,), 
         The ``robustness`` section (models, e0_values, C_values, draws, presets).
     scales : sequence of float
         SKA red-noise scales to resolve with (0: white noise only).
-    workers : int
-        Processes (one model per task; the result does not depend on it).
+    executor : concurrent.futures.Executor, optional
+        Runs one model per task (the result does not depend on it); default: in this process.
 
     Returns
     -------
@@ -252,11 +252,7 @@ def library_populations(settings, library_models, robustness, *, scales=(1.0,), 
                 pool,
             )
         )
-    if workers > 1:
-        with ProcessPoolExecutor(max_workers=int(workers)) as ex:
-            results = list(ex.map(_model_task, tasks))
-    else:
-        results = [_model_task(t) for t in tasks]
+    results = list(executor.map(_model_task, tasks)) if executor is not None else [_model_task(t) for t in tasks]
     pops = pd.DataFrame([r for p, _ in results for r in p])
     tables = [t for _, ts in results for t in ts]
     sources = pd.concat(tables, ignore_index=True) if tables else pd.DataFrame()
@@ -345,6 +341,7 @@ def robustness_study(config, robustness, *, pool=None, workers=1, log=None):
         ``draws``, ``presets``, ``variants`` (null = all), ``red_noise_factor``.
     pool : path or MSPPool, optional
     workers : int
+        Processes, shared by every library (each keeps its tracks); 1: this process.
     log : file, optional
 
     Returns
@@ -368,24 +365,25 @@ def robustness_study(config, robustness, *, pool=None, workers=1, log=None):
     for name, sw in variants.items():
         libraries.setdefault(tuple(sw[k] for k in LIBRARY_SWITCHES), []).append(name)
     rows, all_sources = [], []
-    for lib_key, names in libraries.items():
-        section = {
-            **config.get("population_models", {}),
-            **dict(zip((k.split(".")[1] for k in LIBRARY_SWITCHES), lib_key)),
-        }
-        _, models, _ = build_library(population_models_settings(section))
-        scales = sorted({float(variants[n]["arrays.ska.red_noise_scale"]) for n in names})
-        pops, sources = library_populations(settings, models, robustness, scales=scales, pool=pool, workers=workers)
-        if log is not None:
-            print(
-                f"library {dict(zip(LIBRARY_SWITCHES, lib_key))}: {len(pops)} rows, {len(sources)} sources",
-                file=log,
-                flush=True,
+    executor = ProcessPoolExecutor(max_workers=int(workers)) if workers > 1 else None
+    try:
+        for lib_key, names in libraries.items():
+            switches = dict(zip(LIBRARY_SWITCHES, lib_key))
+            section = {**config.get("population_models", {}), **{k.split(".")[1]: v for k, v in switches.items()}}
+            _, models, _ = build_library(population_models_settings(section))
+            scales = sorted({float(variants[n]["arrays.ska.red_noise_scale"]) for n in names})
+            pops, sources = library_populations(
+                settings, models, robustness, scales=scales, pool=pool, executor=executor
             )
-        for n in names:
-            rows.extend(variant_rows(n, variants[n], base, models, pops, sources, robustness, spans))
-        if len(sources):
-            all_sources.append(sources.assign(library=json.dumps(dict(zip(LIBRARY_SWITCHES, lib_key)), sort_keys=True)))
+            if log is not None:
+                print(f"library {switches}: {len(pops)} rows, {len(sources)} sources", file=log, flush=True)
+            for n in names:
+                rows.extend(variant_rows(n, variants[n], base, models, pops, sources, robustness, spans))
+            if len(sources):
+                all_sources.append(sources.assign(library=json.dumps(switches, sort_keys=True)))
+    finally:
+        if executor is not None:
+            executor.shutdown()
     order = {n: i for i, n in enumerate(variants)}
     table = pd.DataFrame(rows).sort_values(
         ["variant", "preset"], key=lambda c: c.map(order) if c.name == "variant" else c
