@@ -38,6 +38,7 @@ def test_every_variant_differs_from_the_baseline_in_exactly_one_switch():
     # the library split by relation and by merger timescale
     assert {"calibration_by_mbh_mass", "calibration_none", "selection_band", "ska_white", "ska_red_x3"} <= set(variants)
     assert {"C_0.1", "C_1", "C_10", "mbh_relation_kormendy_ho_2013", "merger_timescale_lotz2010"} <= set(variants)
+    assert {"gsmf_borch2006", "gsmf_tomczak2014", "pair_fraction_bundy2009", "pair_fraction_xu2012"} <= set(variants)
     assert variants["ska_red_x3"]["arrays.ska.red_noise_scale"] == 3.0
     # a config whose baseline is the mass calibration gets the density one as its variant
     flipped = rb.study_variants({"population_models": {"calibration_by": "mbh_mass"}}, ROB)
@@ -71,7 +72,14 @@ def _synthetic():
     """A library of 4 models, their populations at two e0 and two C, and resolved sources."""
     rng = np.random.default_rng(5)
     lib = [
-        {"model_id": i, "A_yr": 1e-15 * (i + 1), "mbh_relation": r, "merger_timescale": t}
+        {
+            "model_id": i,
+            "A_yr": 1e-15 * (i + 1),
+            "mbh_relation": r,
+            "merger_timescale": t,
+            "gsmf": "g",
+            "pair_fraction": "p",
+        }
         for i, (r, t) in enumerate([("a", "x"), ("b", "x"), ("a", "y"), ("b", "y")])
     ]
     pops, srcs = [], []
@@ -113,6 +121,7 @@ def test_variant_rows_match_direct_statistics():
     for switches, models, cs, scale in (
         (base, {0, 1, 2, 3}, {0.1, 1.0}, 1.0),
         ({**base, "library.mbh_relation": "a"}, {0, 2}, {0.1, 1.0}, 1.0),
+        ({**base, "library.merger_timescale": "y"}, {2, 3}, {0.1, 1.0}, 1.0),
         ({**base, "C_values": (1.0,)}, {0, 1, 2, 3}, {1.0}, 1.0),
         ({**base, "arrays.ska.red_noise_scale": 0.0}, {0, 1, 2, 3}, {0.1, 1.0}, 0.0),
     ):

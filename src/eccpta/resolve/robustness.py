@@ -3,9 +3,9 @@
 Each *variant* is the study's baseline with exactly one *switch* changed (:data:`SWITCHES`): how
 the library reaches the measured amplitude (``population_models.calibration``,
 ``calibration_by``, ``selection``), the SKA red noise (off, or its amplitude scaled), the C grid
-(one C value alone) and the library split by one ingredient (MBH-bulge relation, merger
-timescale). Every variant resolves the same seeded subsample: model ids ``robustness.models``,
-e0 in ``robustness.e0_values``, C in ``robustness.C_values`` and draws ``robustness.draws``, each
+(one C value alone) and the library split by one ingredient (GSMF slot, pair-fraction slot,
+MBH-bulge relation, merger timescale). Every variant resolves the same seeded subsample: model
+ids ``robustness.models``, e0 in ``robustness.e0_values``, C in ``robustness.C_values`` and draws ``robustness.draws``, each
 population with the study's seed ``SeedSequence([seed, model, e0 index, C index, draw])``
 (:func:`eccpta.population.distribution.population_seed`), so a variant that keeps the library
 draws exactly the baseline's binaries. Variants that share a library (the same
@@ -36,7 +36,7 @@ from ..population.distribution import (
     population_seed,
 )
 from ..population.draws import a_yr_from_background, storage_cut
-from ..population.galaxies import merger_timescale_library
+from ..population.galaxies import gsmf_library, merger_timescale_library, pair_fraction_library
 from ..population.mbh_relations import mbh_relation_library
 from ..population.model_library import build_library
 from ..settings import StudySettings, population_models_settings
@@ -61,8 +61,17 @@ SWITCHES = {
     "population_models.calibration_by": "how the calibration reaches it (density | mbh_mass)",
     "arrays.ska.red_noise_scale": "SKA red-noise amplitude factor (0: white noise only)",
     "C_values": "C values of the subsample",
+    "library.gsmf": "models of one GSMF slot only (all: every model)",
+    "library.pair_fraction": "models of one pair-fraction slot only (all: every model)",
     "library.mbh_relation": "models of one MBH-bulge relation only (all: every model)",
     "library.merger_timescale": "models of one merger-timescale prescription only (all: every model)",
+}
+#: the ingredient libraries of the split switches (``library.<column>``)
+SPLITS = {
+    "gsmf": gsmf_library,
+    "pair_fraction": pair_fraction_library,
+    "mbh_relation": mbh_relation_library,
+    "merger_timescale": merger_timescale_library,
 }
 #: the library-building switches (variants equal in these share a library and its draws)
 LIBRARY_SWITCHES = tuple(k for k in SWITCHES if k.startswith("population_models."))
@@ -78,8 +87,7 @@ def baseline_switches(config, robustness) -> dict:
         "population_models.calibration_by": pm.calibration_by,
         "arrays.ska.red_noise_scale": 1.0,
         "C_values": tuple(float(c) for c in robustness["C_values"]),
-        "library.mbh_relation": "all",
-        "library.merger_timescale": "all",
+        **{f"library.{col}": "all" for col in SPLITS},
     }
 
 
@@ -101,8 +109,7 @@ def _alternatives(base, robustness):
     ]
     if len(base["C_values"]) > 1:
         out += [(f"C_{c:g}", "C_values", (c,)) for c in base["C_values"]]
-    out += [(f"mbh_relation_{r}", "library.mbh_relation", r) for r in mbh_relation_library()]
-    out += [(f"merger_timescale_{t}", "library.merger_timescale", t) for t in merger_timescale_library()]
+    out += [(f"{col}_{k}", f"library.{col}", k) for col, lib in SPLITS.items() for k in lib()]
     return out
 
 
@@ -280,9 +287,9 @@ def variant_rows(name, switches, base, library_models, pops, sources, robustness
 
     keep = pd.Series(True, index=pd.RangeIndex(len(library_models)))
     lib = pd.DataFrame(library_models).set_index("model_id")
-    for key, col in (("library.mbh_relation", "mbh_relation"), ("library.merger_timescale", "merger_timescale")):
-        if switches[key] != "all":
-            keep &= (lib[col] == switches[key]).to_numpy()
+    for col in SPLITS:
+        if switches[f"library.{col}"] != "all":
+            keep &= (lib[col] == switches[f"library.{col}"]).to_numpy()
     models = set(lib.index[keep.to_numpy()])
     cs = {float(c) for c in switches["C_values"]}
     scale = float(switches["arrays.ska.red_noise_scale"])
