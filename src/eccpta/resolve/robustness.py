@@ -1,16 +1,16 @@
 """Which modelling choices carry the headline numbers: the robustness study.
 
 Each *variant* is the study's baseline with exactly one *switch* changed (:data:`SWITCHES`): how
-the library reaches the measured amplitude (``population_models.calibration``,
-``calibration_by``, ``selection``), the SKA red noise (off, or its amplitude scaled), the C grid
-(one C value alone) and the library split by one ingredient (GSMF slot, pair-fraction slot,
-MBH-bulge relation, merger timescale). Every variant resolves the same seeded subsample: model
-ids ``robustness.models``, e0 in ``robustness.e0_values``, C in ``robustness.C_values`` and
-draws ``robustness.draws``, each population with the study's seed ``SeedSequence([seed, model, e0 index, C index, draw])``
-(:func:`eccpta.population.distribution.population_seed`), so a variant that keeps the library
-draws exactly the baseline's binaries. Variants that share a library (the same
-``population_models`` switches) share its draws: each library is built and drawn once
-(:func:`library_populations`), and the variants are selections of its resolved sources.
+the library reaches the measured amplitude (``population_models.calibration``, ``calibration_by``,
+``selection``), the SKA red noise (off, or its amplitude scaled), the C grid (one C value alone)
+and the library split by one ingredient (GSMF slot, pair-fraction slot, MBH-bulge relation, merger
+timescale). Every variant resolves the same seeded subsample: model ids ``robustness.models``, e0
+in ``robustness.e0_values``, C in ``robustness.C_values`` and draws ``robustness.draws``, each
+population with the study's seed ``SeedSequence([seed, model, e0 index, C index, draw])``
+(:func:`eccpta.population.distribution.population_seed`), so a variant that keeps the library draws
+exactly the baseline's binaries. Variants that share a library (the same ``population_models``
+switches) share its draws: each library is built and drawn once (:func:`library_populations`), and
+the variants are selections of its resolved sources.
 
 A population is drawn as the workflow draws it (the binaries of its individual cells, with the
 study's storage cut :func:`eccpta.population.draws.storage_cut`, and the faint cells' expected
