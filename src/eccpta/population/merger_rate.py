@@ -347,7 +347,8 @@ class MergerRateDensity:
         g = self.grids
         out = np.zeros((z.size, g.y.size, g.y.size))
         for t in GALAXY_TYPES:
-            ga, gb = mass_kernels(self.model.mbh_relation, t, self.config, g.q_min, self.model.mbh_shift_dex)
+            shift = self.model.mbh_shift_dex  # a shifted (calibrated) model's kernels are not cached
+            ga, gb = mass_kernels(self.model.mbh_relation, t, self.config, g.q_min, shift, cache=not shift)
             rate = galaxy_merger_rate_grid(self.model, g, self.config, t, z)  # (Nz, Nx, Nq)
             h = np.einsum("zxq,xqb->zxb", rate * (g.dx[:, None] * g.dq[None, :]), gb)
             out += np.einsum("xa,zxb->zab", ga, h)
