@@ -216,7 +216,8 @@ def test_robustness_study_is_its_own_target_and_the_report_cites_it(tiny_run, tm
     assert set(counts) <= {"report_comparison", "provenance", "all", "total"}, counts
     run(["--cores", "2", *TINY, "config/robust.yaml"], cwd=wd)
     report = (out / "report" / "comparison.md").read_text()
-    assert "robustness study (robustness.csv, paper preset, 4 populations per variant)" in report
+    assert "robustness study (robustness.csv, paper preset, 4 populations in the baseline)" in report
+    assert "the variant that moves it most (of those with at least 25% of its populations) is calibration_by" in report
     assert "results/tiny/tables/robustness.csv" in report
 
 

@@ -10,7 +10,7 @@ from .style import SKA_COLOUR, pyplot, save
 __all__ = ["CLAIM_COLUMNS", "plot_robustness"]
 
 #: (robustness.csv column, label, the paper's value, kind) of each claim drawn; kind "upper": the
-#: paper states an upper bound
+#: paper states an upper bound (the redshifts by their median, as the comparison report cites them)
 CLAIM_COLUMNS = (
     ("nres_median_ska_e0_0", "SKA N_res, e0 = 0 (median)", paper.NRES[("ska", 0.0)][0], "value"),
     ("nres_median_ska_e0_0.9", "SKA N_res, e0 = 0.9 (median)", paper.NRES[("ska", 0.9)][0], "value"),
@@ -24,8 +24,8 @@ CLAIM_COLUMNS = (
     ("median_log10_f2_ska", "SKA median log10 f_2 [Hz]", np.log10(paper.SOURCE_MEDIANS["ska"]["f2"]), "value"),
     ("median_log10_f2_mpta", "MPTA median log10 f_2 [Hz]", np.log10(paper.SOURCE_MEDIANS["mpta"]["f2"]), "value"),
     ("median_log10_mc_ska", "SKA median log10 Mc [Msun]", np.log10(paper.SOURCE_MEDIANS["ska"]["mc"]), "value"),
-    ("peak_z_ska", "SKA redshift peak", paper.REDSHIFT_PEAK_BELOW, "upper"),
-    ("peak_z_mpta", "MPTA redshift peak", paper.REDSHIFT_PEAK_BELOW, "upper"),
+    ("median_z_ska", "SKA median z (paper: peak < 0.25)", paper.REDSHIFT_PEAK_BELOW, "upper"),
+    ("median_z_mpta", "MPTA median z (paper: peak < 0.25)", paper.REDSHIFT_PEAK_BELOW, "upper"),
     ("frac_D_f_above_1_ska", "SKA-resolved with D_f > 1", paper.FRAC_DRIFT_ABOVE_1[("ska_resolved", "D_f")], "value"),
 )
 

@@ -406,7 +406,9 @@ def _white_cause(claim, headline, preset):
     )
 
 
-#: the robustness.csv column (:mod:`eccpta.resolve.robustness`) of each claim it measures
+#: the robustness.csv column (:mod:`eccpta.resolve.robustness`) of each claim it measures (the
+#: redshift claims by the median z: the histogram peak of a near-flat distribution jumps between
+#: bins from one subsample to the next)
 ROBUSTNESS_COLUMNS = {
     "nres_mpta_0": "nres_median_mpta_e0_0",
     "nres_mpta_09": "e0_ratio_mpta",
@@ -416,15 +418,17 @@ ROBUSTNESS_COLUMNS = {
     "mc_mpta": "median_log10_mc_mpta",
     "f2_ska": "median_log10_f2_ska",
     "f2_mpta": "median_log10_f2_mpta",
-    "z_peak_ska": "peak_z_ska",
-    "z_peak_mpta": "peak_z_mpta",
+    "z_peak_ska": "median_z_ska",
+    "z_peak_mpta": "median_z_mpta",
     "D_f_ska_resolved": "frac_D_f_above_1_ska",
 }
 
 
-def robustness_cause(claim_key, robustness, preset):
+def robustness_cause(claim_key, robustness, preset, min_fraction=0.25):
     """The variant of the robustness study (robustness.csv) that moves a claim's value most from
-    the baseline, and by how much ('' where the table has no such column or value)."""
+    the baseline, and by how much ('' where the table has no such column or value). Variants with
+    fewer than ``min_fraction`` of the baseline's populations (a small split of the library) are
+    left out: their statistics are dominated by their few models."""
     col = ROBUSTNESS_COLUMNS.get(claim_key)
     t = robustness[robustness["preset"] == preset]
     if t.empty:
@@ -433,6 +437,7 @@ def robustness_cause(claim_key, robustness, preset):
         return ""
     t = t.set_index("variant")
     base = float(t.loc["baseline", col])
+    t = t[t["n_populations"] >= min_fraction * t.loc["baseline", "n_populations"]]
     change = (t[col].astype(float) - base).drop("baseline").dropna()
     if not np.isfinite(base) or change.empty:
         return ""
@@ -443,8 +448,9 @@ def robustness_cause(claim_key, robustness, preset):
         se = f" (± {float(t.loc['baseline', err]):.2g} → ± {float(t.loc[top, err]):.2g})"
     return (
         f"robustness study (robustness.csv, {t['preset'].iloc[0]} preset, {int(t.loc['baseline', 'n_populations'])} "
-        f"populations per variant): {col} {base:.3g} in the baseline; the variant that moves it most is {top} "
-        f"({t.loc[top, 'config_diff']}): {float(t.loc[top, col]):.3g} ({change[top]:+.3g}){se}"
+        f"populations in the baseline): {col} {base:.3g} in the baseline; the variant that moves it most (of those "
+        f"with at least {min_fraction:.0%} of its populations) is {top} ({t.loc[top, 'config_diff']}, "
+        f"{int(t.loc[top, 'n_populations'])} populations): {float(t.loc[top, col]):.3g} ({change[top]:+.3g}){se}"
     )
 
 
