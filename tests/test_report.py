@@ -245,3 +245,27 @@ def test_e0_cause_states_the_change_per_frequency_bin():
         assert _e0_cause(_decomposition(populations), "paper", "ska") == expected
     no_high_e0 = _decomposition("all")
     assert _e0_cause(no_high_e0[no_high_e0["e0"] == 0.0], "paper", "ska") == ""
+
+
+def test_robustness_cause_names_the_variant_that_moves_a_claim_most():
+    """The largest change from the baseline among the variants with at least a quarter of its
+    populations (a small library split is left out), with the e0 ratio's standard errors."""
+    from eccpta.report.comparison import robustness_cause
+
+    t = pd.DataFrame(
+        {
+            "variant": ["baseline", "a", "b", "small"],
+            "preset": "paper",
+            "config_diff": ["{}", '{"x": [0, 1]}', '{"y": [0, 1]}', '{"z": [0, 1]}'],
+            "n_populations": [100, 100, 40, 10],
+            "median_log10_f2_ska": [-8.0, -8.1, -7.7, -8.5],
+            "e0_ratio_ska": [1.0, 1.2, 0.9, 2.0],
+            "e0_ratio_se_ska": [0.05, 0.06, 0.1, 0.3],
+        }
+    )
+    text = robustness_cause("f2_ska", t, "paper")
+    assert "median_log10_f2_ska -8 in the baseline" in text and "is b (" in text and "-7.7 (+0.3)" in text
+    text = robustness_cause("nres_ska_09", t, "paper")
+    assert "is a (" in text and "1.2 (+0.2) (± 0.05 → ± 0.06)" in text
+    assert robustness_cause("snr15", t, "paper") == ""  # no robustness column for the claim
+    assert "is small (" in robustness_cause("f2_ska", t, "paper", min_fraction=0.05)
