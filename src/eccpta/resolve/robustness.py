@@ -266,19 +266,20 @@ def library_populations(settings, library_models, robustness, *, scales=(1.0,), 
     return pops, sources
 
 
-def _stats(v, q=50):
+def _median(v):
     v = np.asarray(v, dtype=float)
-    return float(np.percentile(v, q)) if v.size else np.nan
+    return float(np.median(v)) if v.size else np.nan
 
 
 def _ratio(hi, lo):
-    """mean(hi)/mean(lo) of independent samples and its delta-method standard error."""
+    """mean(hi)/mean(lo) of two independent samples and its delta-method standard error,
+    sqrt(var_hi/(n_hi m_lo^2) + m_hi^2 var_lo/(n_lo m_lo^4)) (NaN for fewer than 2 values or m_lo = 0)."""
     hi, lo = np.asarray(hi, float), np.asarray(lo, float)
     if hi.size < 2 or lo.size < 2 or lo.mean() == 0:
         return np.nan, np.nan
-    r = hi.mean() / lo.mean()
-    rel2 = hi.var(ddof=1) / hi.size / max(hi.mean(), 1e-300) ** 2 + lo.var(ddof=1) / lo.size / lo.mean() ** 2
-    return float(r), float(r * np.sqrt(rel2)) if hi.mean() > 0 else np.nan
+    m_hi, m_lo = hi.mean(), lo.mean()
+    se2 = hi.var(ddof=1) / (hi.size * m_lo**2) + m_hi**2 * lo.var(ddof=1) / (lo.size * m_lo**4)
+    return float(m_hi / m_lo), float(np.sqrt(se2))
 
 
 def variant_rows(name, switches, base, library_models, pops, sources, robustness, spans):
@@ -308,8 +309,8 @@ def variant_rows(name, switches, base, library_models, pops, sources, robustness
             "config_diff": json.dumps(config_diff(base, switches), sort_keys=True),
             "n_models": len(models & {int(m) for m in a_yr["model"]}),
             "n_populations": int(len(a_yr)),
-            "A_yr_library_median": _stats(lib.loc[sorted(models & set(a_yr["model"])), "A_yr"].astype(float)),
-            "A_yr_populations_median": _stats(a_yr["A_yr"]),
+            "A_yr_library_median": _median(lib.loc[sorted(models & set(a_yr["model"])), "A_yr"].astype(float)),
+            "A_yr_populations_median": _median(a_yr["A_yr"]),
         }
         for array in ("mpta", "ska"):
             sc = 1.0 if array == "mpta" else scale
@@ -318,16 +319,16 @@ def variant_rows(name, switches, base, library_models, pops, sources, robustness
                 row["candidates_mean"] = float(p["n_candidates"].mean()) if len(p) else np.nan
             for e0 in e0s:
                 n = p[np.isclose(p["e0"], e0)]["n_res"]
-                row[f"nres_median_{array}_e0_{e0:g}"] = _stats(n)
+                row[f"nres_median_{array}_e0_{e0:g}"] = _median(n)
                 row[f"nres_mean_{array}_e0_{e0:g}"] = float(n.mean()) if len(n) else np.nan
             lo, hi = (p[np.isclose(p["e0"], e)]["n_res"] for e in (e0s[0], e0s[-1]))
             row[f"e0_ratio_{array}"], row[f"e0_ratio_se_{array}"] = _ratio(hi, lo)
             s = s_all[(s_all["preset"] == preset) & (s_all["array"] == array) & (s_all["red_noise_scale"] == sc)]
             row[f"n_sources_{array}"] = int(len(s))
-            row[f"median_log10_mc_{array}"] = _stats(np.log10(s["mc"])) if len(s) else np.nan
-            row[f"median_z_{array}"] = _stats(s["z"]) if len(s) else np.nan
+            row[f"median_log10_mc_{array}"] = _median(np.log10(s["mc"])) if len(s) else np.nan
+            row[f"median_z_{array}"] = _median(s["z"]) if len(s) else np.nan
             row[f"peak_z_{array}"] = redshift_peak(s["z"].to_numpy(float)) if len(s) else np.nan
-            row[f"median_log10_f2_{array}"] = _stats(np.log10(s["f2"])) if len(s) else np.nan
+            row[f"median_log10_f2_{array}"] = _median(np.log10(s["f2"])) if len(s) else np.nan
             row[f"frac_e_below_0.6_{array}"] = float((s["e"] < 0.6).mean()) if len(s) else np.nan
             if array == "ska":
                 d_f = frequency_drift(s["mc"], s["z"], s["fk"], s["e"], spans["ska"]) if len(s) else np.zeros(0)
