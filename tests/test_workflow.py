@@ -91,6 +91,9 @@ def test_paper_dag_is_small(tmp_path):
         ({"populations": {"models": [0, 1], "n_model_chunks": 5}}, "populations.n_model_chunks"),
         ({"arrays": {"curves": {"n_psr": 200000}}}, "arrays.curves.n_psr"),
         ({"results_dir": ""}, "results_dir"),
+        ({"robustness": {"e0_values": [0.0, 0.33]}}, "robustness.e0_values"),
+        ({"robustness": {"variants": ["ska_pink"]}}, "robustness.variants"),
+        ({"robustness": {"presets": ["literal"]}}, "presets"),
     ],
 )
 def test_bad_config_stops_before_any_job(tmp_path, overrides, key):
