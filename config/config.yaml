@@ -115,6 +115,10 @@ population_models:
   # (i + 1/2)/n_models of measured_a_yr in rank order (our as-built candidates stay below the
   # measured amplitude: docs/population_models.md); none = the as-built densities.
   calibration: measured
+  # How the calibration reaches each target: density = the merger-rate density scaled (the
+  # binaries' number); mbh_mass = the MBH-bulge normalisation shifted per model, root-found (the
+  # binaries' masses; the density unchanged).
+  calibration_by: density
   # The measured GWB amplitude at 1/yr for gamma = 13/3: NANOGrav 15 yr (Agazie et al. 2023),
   # median and 90% credible interval.
   measured_a_yr: {median: 2.4e-15, low: 1.8e-15, high: 3.1e-15, credible: 0.9}
@@ -195,3 +199,25 @@ resolve:
     conventions: [timing]
   # Draws the headline preset resolves: null = every population (the study), or a list of draws.
   draws: null
+
+# The robustness study (rule robustness_study, its own target: `snakemake --cores 2 robustness_study`;
+# docs/resolve.md "Which claims are robust"): a seeded subsample drawn and resolved under the
+# baseline (this config) and each variant one switch away from it, in results_dir/tables/robustness.csv.
+robustness:
+  # The comparison report cites the variant that moves each differing claim most (then rule all
+  # runs the study too).
+  enabled: false
+  # The subsample: model ids (null = all population_models.n_models), e0 (the e0 ratio is the
+  # largest over the smallest), C (each one alone is a variant) and draws, with the study's seeds.
+  models: null
+  e0_values: [0.0, 0.5, 0.9]
+  C_values: [0.1, 1.0, 10.0]
+  draws: [0]
+  # Convention presets every population is resolved with (add timing: about 3x the time).
+  presets: [paper]
+  # Variants besides the baseline (eccpta.resolve.robustness.study_variants); null = all.
+  variants: null
+  # Factor on the SKA red-noise amplitudes of the scaled-red-noise variant.
+  red_noise_factor: 3.0
+  # Processes of the study job.
+  workers: 2
