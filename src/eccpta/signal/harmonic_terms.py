@@ -208,19 +208,28 @@ class HarmonicTerms:
         lam = (b0 + b2) / 2 + np.sqrt(((b0 - b2) / 2) ** 2 + b1**2 / 4)
         if transmission is not None:
             lam = lam * transmission
-        cos = unit_vector(self.sources["ra"], self.sources["dec"]) @ pta.unit_vectors.T  # (m, n_psr)
-        response = 0.25 * (1 + cos) ** 2
         white = pta.white_psd
+        classes = white_classes(white, n_classes)
+        response = self._class_response(pta, classes)  # (n_classes, m)
         if not coherent_bins:
             weights = np.zeros(self.n.size)
-            for members in white_classes(white, n_classes):
-                weights += response[:, members].sum(axis=1)[self.source] / (white[members].min() + sh)
+            for members, r in zip(classes, response):
+                weights += r[self.source] / (white[members].min() + sh)
             return np.bincount(self.source, weights=2 * lam * weights, minlength=self.size) * (1 + 1e-9)
         # the pairs sort by source and then harmonic, so each (source, bin) is one run of pairs
         first = np.flatnonzero(np.r_[True, (np.diff(self.source) != 0) | (np.diff(self.bins) != 0)])
         total = np.zeros(self.size)
-        for members in white_classes(white, n_classes):
+        for members, r in zip(classes, response):
             amplitude = np.add.reduceat(np.sqrt(2 * lam / (white[members].min() + sh)), first) if first.size else first
-            power = np.bincount(self.source[first], weights=amplitude**2, minlength=self.size)
-            total += response[:, members].sum(axis=1) * power
+            total += r * np.bincount(self.source[first], weights=amplitude**2, minlength=self.size)
         return total * (1 + 1e-9)
+
+    def _class_response(self, pta, classes):
+        """Sum over the pulsars of each class of |F|^2 = (1 + n.p)^2 / 4 for every source, shape
+        (n_classes, m), from the class's moments sum p and sum p p^T (no sum over source-pulsar pairs)."""
+        n = unit_vector(self.sources["ra"], self.sources["dec"]).reshape(-1, 3)  # (m, 3)
+        out = []
+        for members in classes:
+            p = pta.unit_vectors[members]  # (k, 3)
+            out.append(0.25 * (members.size + 2 * n @ p.sum(axis=0) + np.einsum("si,ij,sj->s", n, p.T @ p, n)))
+        return np.clip(np.array(out).reshape(len(classes), -1), 0.0, None)
