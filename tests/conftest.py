@@ -1,7 +1,11 @@
-"""Shared fixtures: seeded generators and small reference arrays."""
+"""Shared fixtures: seeded generators, small reference arrays and the study config."""
+
+from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
+from snakemake.utils import validate
 
 from eccpta.arrays.pta import PTA
 from eccpta.constants import DAY, YR
@@ -25,3 +29,13 @@ def white_pta(rng):
     ra = rng.uniform(0, 2 * np.pi, n)
     dec = np.arcsin(rng.uniform(-1, 1, n))
     return PTA(ra, dec, 10 * YR, 14 * DAY, 1e-7)
+
+
+@pytest.fixture(scope="module")
+def study_config():
+    """config/config.yaml with every section's defaults filled in, as the workflow loads it."""
+    root = Path(__file__).resolve().parents[1]
+    config = yaml.safe_load((root / "config" / "config.yaml").read_text())
+    for section in ("signal", "arrays", "population_models", "populations", "resolve"):
+        validate(config[section], str(root / "workflow" / "schemas" / f"{section}.schema.yaml"))
+    return config

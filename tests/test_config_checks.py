@@ -6,7 +6,6 @@ from pathlib import Path
 
 import pytest
 import yaml
-from snakemake.utils import validate
 
 from eccpta.config_checks import cross_key_errors, unknown_keys
 
@@ -17,15 +16,6 @@ SECTIONS = ("signal", "arrays", "population_models", "populations", "resolve")
 
 def schema(section):
     return yaml.safe_load((SCHEMAS / f"{section}.schema.yaml").read_text())
-
-
-@pytest.fixture(scope="module")
-def study_config():
-    """config/config.yaml with every section's defaults filled in, as the workflow loads it."""
-    config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
-    for section in SECTIONS:
-        validate(config[section], str(SCHEMAS / f"{section}.schema.yaml"))
-    return config
 
 
 def test_the_study_config_passes(study_config):

@@ -11,7 +11,6 @@ import pandas as pd
 import pytest
 import yaml
 from helpers import SMALL, approx, mpta_table, small_study, synthetic_density
-from snakemake.utils import validate
 
 from eccpta.config_checks import cross_key_errors, unknown_keys
 from eccpta.fisher.study import fisher_chunk
@@ -25,18 +24,8 @@ from eccpta.settings import StudySettings, draw_settings
 
 ROOT = Path(__file__).resolve().parents[1]
 SCHEMAS = ROOT / "workflow" / "schemas"
-SECTIONS = ("signal", "arrays", "population_models", "populations", "resolve")
 #: the MPTA's span, cadence and threshold (the schema's defaults)
 AS_MPTA = {"span_yr": 10.0, "cadence_days": 14.0, "snr_threshold": 3.0}
-
-
-@pytest.fixture(scope="module")
-def study_config():
-    """config/config.yaml with every section's defaults filled in, as the workflow loads it."""
-    config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
-    for section in SECTIONS:
-        validate(config[section], str(SCHEMAS / f"{section}.schema.yaml"))
-    return config
 
 
 @pytest.fixture(scope="module")
