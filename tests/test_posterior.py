@@ -1,0 +1,107 @@
+"""The posterior check of the Fisher errors: the likelihood against the dense time-domain GLS and
+the timing-preset Fisher matrix, the sampler on a known Gaussian, and posteriors against Fisher."""
+
+import numpy as np
+import pytest
+from helpers import approx
+from test_timing import dense_projectors, powerlaw_background, small_pta, source
+
+from eccpta.fisher import PARAMETERS, fisher_errors, fisher_matrix
+from eccpta.fisher.likelihood import TimingLikelihood
+from eccpta.fisher.posterior import CREDIBLE, SourcePrior, run_sampler, summarise
+from eccpta.signal.timing_snr import signal_harmonics
+from eccpta.signal.waveform import residuals
+
+pytest.importorskip("dynesty", reason="the posterior check needs the 'posterior' extra (dynesty)")
+
+TIMING = "astrometric"
+
+
+def theta_of(src):
+    """Fisher-order parameter vector of a source mapping."""
+    return np.array([src[k] for k in PARAMETERS[:7]] + [src["ra"], np.pi / 2 - src["dec"]])
+
+
+def loud(pta, bg, snr, fk_t=6.3, e=0.3, **over):
+    """The test source of ``test_timing`` scaled to the given timing-preset SNR."""
+    src = source(fk_t, e, **over)
+    return dict(src, zeta=src["zeta"] * snr / fisher_errors(src, pta, bg, timing_model=TIMING)["snr"])
+
+
+@pytest.mark.parametrize("e", [0.05, 0.6])
+def test_likelihood_equals_the_dense_time_domain_gls(e):
+    pta = small_pta()
+    bg = powerlaw_background(pta)
+    truth = loud(pta, bg, 10.0, e=e)
+    trial = dict(truth, zeta=1.1 * truth["zeta"], fk=truth["fk"] * 1.002, e=e + 0.03, psi=0.5, dec=-0.4, gamma=1.0)
+    t, proj = dense_projectors(pta, bg, TIMING)
+
+    def res(s):
+        return residuals(t, s, pta.psr_ra, pta.psr_dec, nmax=signal_harmonics(s["fk"], s["e"], pta.span, pta.cadence))
+
+    d = res(trial) - res(truth)
+    dense = float(np.einsum("kt,kts,ks->", d, proj, d))
+    assert TimingLikelihood(truth, pta, bg, timing_model=TIMING).chi2(trial) == approx(dense, rel=1e-9)
+
+
+@pytest.mark.parametrize("e", [0.1, 0.5])
+def test_hessian_at_the_truth_is_the_timing_fisher_matrix(e):
+    pta = small_pta(n=8)
+    bg = powerlaw_background(pta)
+    truth = loud(pta, bg, 20.0, e=e)
+    like = TimingLikelihood(truth, pta, bg, timing_model=TIMING)
+    gamma = fisher_matrix(truth, pta, bg, timing_model=TIMING)[0]
+    th0 = theta_of(truth)
+    assert like(th0) == approx(0.0, abs=1e-9)
+    h = 0.01 / np.sqrt(np.diag(gamma))
+    hess = np.zeros((9, 9))
+    for i in range(9):
+        for j in range(i, 9):
+            vals = []
+            for a, b in ((1, 1), (1, -1), (-1, 1), (-1, -1)):
+                th = th0.copy()
+                th[i] += a * h[i]
+                th[j] += b * h[j]
+                vals.append(like(th))
+            hess[i, j] = hess[j, i] = (vals[0] - vals[1] - vals[2] + vals[3]) / (4 * h[i] * h[j])
+    scale = np.sqrt(np.outer(np.diag(gamma), np.diag(gamma)))
+    assert np.max(np.abs(-hess - gamma) / scale) < 0.01
+
+
+def test_sampler_recovers_a_known_gaussian():
+    """A correlated Gaussian in the sampled coordinates (flat priors there): widths within 5 %,
+    the credible sky area within 10 % of the Gaussian's."""
+    truth = dict(zeta=1e-10, fk=5.5 / (10 * 3.15576e7), e=0.4, inc=1.0, psi=1.2, l0=3.0, gamma=1.5, ra=2.0, dec=0.3)
+    prior = SourcePrior(truth, 10 * 3.15576e7)
+    x0 = prior.coordinates(theta_of(truth))
+    rng = np.random.default_rng(np.random.SeedSequence([21, 1]))
+    sigma = 0.01 * (prior.upper - prior.lower) * rng.uniform(0.5, 2.0, 9)
+    a = rng.normal(size=(9, 9))
+    s = a @ a.T + 9 * np.eye(9)
+    corr = s / np.sqrt(np.outer(np.diag(s), np.diag(s)))
+    cov = corr * np.outer(sigma, sigma)
+    inv = np.linalg.inv(cov)
+    per = prior.periodic
+
+    def loglike(theta):
+        d = prior.coordinates(theta) - x0
+        d[per] = np.mod(d[per] + prior.upper[per] / 2, prior.upper[per]) - prior.upper[per] / 2
+        return -0.5 * d @ inv @ d
+
+    run = run_sampler(loglike, prior, seed=3, nlive=1000)
+    out = summarise(run, truth, prior)
+    expected = {
+        "d_zeta_rel": sigma[0],
+        "d_fk_rel": sigma[1],
+        "d_e": sigma[2],
+        "d_inc": sigma[3] / np.sin(truth["inc"]),
+        "d_psi": sigma[4],
+        "d_l0": sigma[5],
+        "d_gamma": sigma[6],
+    }
+    for key, value in expected.items():
+        assert out[key] == approx(value, rel=0.05), key
+    area = -2 * np.log(1 - CREDIBLE) * np.pi * np.sqrt(np.linalg.det(cov[7:, 7:])) * (180 / np.pi) ** 2
+    assert out["sky_area_deg2"] == approx(area, rel=0.10)
+    assert out["n_modes"] == 1 and out["prior_bounded"] == ()
+    assert run["converged"] and run["ess"] >= 5000
