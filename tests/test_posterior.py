@@ -6,7 +6,7 @@ import pytest
 from helpers import approx
 from test_timing import dense_projectors, powerlaw_background, small_pta, source
 
-from eccpta.fisher import PARAMETERS, fisher_errors, fisher_matrix
+from eccpta.fisher import PARAMETERS, fisher_errors, fisher_matrix, posterior_errors
 from eccpta.fisher.likelihood import TimingLikelihood
 from eccpta.fisher.posterior import CREDIBLE, SourcePrior, run_sampler, summarise
 from eccpta.signal.timing_snr import signal_harmonics
@@ -105,3 +105,32 @@ def test_sampler_recovers_a_known_gaussian():
     assert out["sky_area_deg2"] == approx(area, rel=0.10)
     assert out["n_modes"] == 1 and out["prior_bounded"] == ()
     assert run["converged"] and run["ess"] >= 5000
+
+
+def test_high_snr_posterior_widths_equal_the_fisher_errors():
+    """SNR 60, mid-band (f_k T = 6.3, e = 0.3): every width within 10 % of the Fisher error and
+    the credible sky area within 10 % of the Fisher ellipse's 68.27 % area."""
+    pta = small_pta(n=20)
+    bg = powerlaw_background(pta)
+    truth = loud(pta, bg, 60.0)
+    fisher = fisher_errors(truth, pta, bg, timing_model=TIMING)
+    post = posterior_errors(truth, pta, bg, timing_model=TIMING, seed=1, nlive=400, fisher_box=10.0)
+    for key in ("d_zeta_rel", "d_fk_rel", "d_e", "d_inc", "d_psi", "d_l0", "d_gamma"):
+        assert post[key] == approx(fisher[key], rel=0.10), key
+    assert post["sky_area_deg2"] == approx(-np.log(1 - CREDIBLE) * fisher["sky_area_deg2"], rel=0.10)
+    assert post["n_modes"] == 1 and post["prior_bounded"] == () and post["converged"]
+
+
+def test_nearly_circular_source_gives_flagged_wide_l0_and_gamma():
+    """e = 0.01: only l0 + gamma is measured; l0 and gamma fill their periods and are flagged, the
+    sum stays narrow, e reaches its prior edge at 0. Same seed, same numbers."""
+    pta = small_pta(n=8)
+    bg = powerlaw_background(pta)
+    truth = loud(pta, bg, 15.0, e=0.01)
+    post = posterior_errors(truth, pta, bg, timing_model=TIMING, seed=2, nlive=200, fisher_box=6.0)
+    assert post["converged"]
+    assert {"l0", "gamma", "e"} <= set(post["prior_bounded"])
+    assert post["d_l0"] > 0.9 * CREDIBLE * np.pi and post["d_gamma"] > 0.9 * CREDIBLE * np.pi / 2
+    assert post["d_l0_plus_gamma"] < 0.5
+    again = posterior_errors(truth, pta, bg, timing_model=TIMING, seed=2, nlive=200, fisher_box=6.0)
+    assert again["d_l0"] == post["d_l0"] and again["n_likelihood_calls"] == post["n_likelihood_calls"]

@@ -37,6 +37,7 @@ __all__ = [
     "run_sampler",
     "summarise",
     "sky_area_credible",
+    "fisher_sigmas",
     "posterior_errors",
 ]
 
@@ -53,10 +54,15 @@ LIKELIHOOD_OPTIONS = ("background_psd", "nmax_factor", "harmonics_above_nyquist"
 _DEG2 = (180 / np.pi) ** 2
 _FULL_SKY = 4 * np.pi * _DEG2
 _PERIOD = {"psi": np.pi, "l0": 2 * np.pi, "gamma": np.pi, "phi": 2 * np.pi}
+#: the periodic coordinates of :class:`SourcePrior` (psi, l0, gamma, phi) and their periods
+PERIODIC = {4: np.pi, 5: 2 * np.pi, 6: np.pi, 7: 2 * np.pi}
 
 
 class SourcePrior:
     """The flat priors of the module docstring around a source (``source``: the truth).
+
+    ``box`` (shape (9,), optional) cuts every range to the truth +- box in the sampled coordinates
+    (NaN: the full range): a local prior for a posterior far narrower than the physical ranges.
 
     Attributes
     ----------
@@ -67,9 +73,8 @@ class SourcePrior:
     """
 
     names = ("ln_zeta", "ln_fk", "e", "cos_inc", "psi", "l0", "gamma", "phi", "cos_theta")
-    periodic = [4, 5, 6, 7]
 
-    def __init__(self, source, span, *, zeta_decades=1.5, e_max=0.99):
+    def __init__(self, source, span, *, zeta_decades=1.5, e_max=0.99, box=None):
         src = check_source(source)
         if not 0 < e_max < 1:
             raise ValueError(f"e_max must lie in (0, 1), got {e_max}")
@@ -82,6 +87,23 @@ class SourcePrior:
         dz = zeta_decades * np.log(10.0)
         self.lower = np.array([lz - dz, np.log(b / span), 0.0, -1.0, 0.0, 0.0, 0.0, 0.0, -1.0])
         self.upper = np.array([lz + dz, np.log((b + 1) / span), e_max, 1.0, np.pi, 2 * np.pi, np.pi, 2 * np.pi, 1.0])
+        self.periodic = list(PERIODIC)
+        if box is not None:
+            self._restrict(src, np.asarray(box, dtype=float))
+
+    def _restrict(self, src, half):
+        """Ranges cut to the truth +- ``half`` (shape (9,), in the sampled coordinates; NaN: the full
+        range); a periodic coordinate cut below its period becomes a plain interval."""
+        centre = self.coordinates(np.array([src[k] for k in PARAMETERS[:7]] + [src["ra"], np.pi / 2 - src["dec"]]))
+        for i in np.flatnonzero(np.isfinite(half)):
+            if i in self.periodic:
+                if 2 * half[i] >= self.upper[i] - self.lower[i]:
+                    continue
+                self.periodic.remove(i)
+                self.lower[i], self.upper[i] = centre[i] - half[i], centre[i] + half[i]
+            else:
+                self.lower[i] = max(self.lower[i], centre[i] - half[i])
+                self.upper[i] = min(self.upper[i], centre[i] + half[i])
 
     def coordinates(self, theta):
         """Sampled coordinates of Fisher-order parameter vectors ``theta`` (shape (..., 9))."""
@@ -89,8 +111,8 @@ class SourcePrior:
         out = th.copy()
         out[..., 0], out[..., 1] = np.log(th[..., 0]), np.log(th[..., 1])
         out[..., 3], out[..., 8] = np.cos(th[..., 3]), np.cos(th[..., 8])
-        for i in self.periodic:
-            out[..., i] = np.mod(th[..., i], self.upper[i])
+        for i, period in PERIODIC.items():  # into [lower, lower + period)
+            out[..., i] = self.lower[i] + np.mod(th[..., i] - self.lower[i], period)
         return out
 
     def parameters(self, x):
@@ -276,6 +298,20 @@ def summarise(run, source, prior, *, seed=0):
     return out
 
 
+def fisher_sigmas(source, pta, background, timing_model, like_opts):
+    """The Fisher 1-sigma errors in the sampled coordinates of :class:`SourcePrior`, shape (9,)
+    (NaN where the Fisher matrix leaves a parameter unmeasured)."""
+    from .errors import covariance
+    from .matrix import fisher_matrix
+
+    src = check_source(source)
+    gamma, _ = fisher_matrix(src, pta, background, timing_model=timing_model, **like_opts)
+    sig = np.sqrt(np.diag(covariance(gamma, src)[0]))
+    colat = np.pi / 2 - src["dec"]
+    jacobian = np.array([1 / src["zeta"], 1 / src["fk"], 1, np.sin(src["inc"]), 1, 1, 1, 1, np.sin(colat)])
+    return sig * jacobian
+
+
 def posterior_errors(source, pta, background=None, *, timing_model="astrometric", seed=0, **sampler_options):
     """Posterior credible widths of ``source`` beside :func:`eccpta.fisher.fisher_errors`.
 
@@ -291,7 +327,9 @@ def posterior_errors(source, pta, background=None, *, timing_model="astrometric"
     seed : int
         Seed of the sampler and of the sky-area estimate: same seed, same numbers.
     **sampler_options
-        :data:`SAMPLER_DEFAULTS` keys, the prior's ``zeta_decades`` and ``e_max``, and the SNR
+        :data:`SAMPLER_DEFAULTS` keys, the prior's ``zeta_decades`` and ``e_max``, ``fisher_box``
+        (None, the default: the physical ranges; k: a local prior, every range cut to the truth +- k
+        Fisher errors, :func:`fisher_sigmas`, for a posterior far narrower than them), and the SNR
         conventions :data:`LIKELIHOOD_OPTIONS` (``harmonics_below_band`` and ``timing_model`` of a
         settings' ``snr_options`` are accepted and ignored: every harmonic below the last bin counts).
 
@@ -307,8 +345,11 @@ def posterior_errors(source, pta, background=None, *, timing_model="astrometric"
     options.pop("timing_model", None)
     like_opts = {k: options.pop(k) for k in LIKELIHOOD_OPTIONS if k in options}
     prior_opts = {k: options.pop(k) for k in ("zeta_decades", "e_max") if k in options}
+    fisher_box = options.pop("fisher_box", None)
     t0 = time.perf_counter()
     like = TimingLikelihood(source, pta, background, timing_model=timing_model, **like_opts)
+    if fisher_box is not None:
+        prior_opts["box"] = fisher_box * fisher_sigmas(source, pta, background, timing_model, like_opts)
     prior = SourcePrior(source, pta.span, **prior_opts)
     run = run_sampler(like, prior, seed=seed, **options)
     out = summarise(run, source, prior, seed=seed)
