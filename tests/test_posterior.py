@@ -2,6 +2,7 @@
 the timing-preset Fisher matrix, the sampler on a known Gaussian, and posteriors against Fisher."""
 
 import numpy as np
+import pandas as pd
 import pytest
 from helpers import approx
 from test_timing import dense_projectors, powerlaw_background, small_pta, source
@@ -9,6 +10,7 @@ from test_timing import dense_projectors, powerlaw_background, small_pta, source
 from eccpta.fisher import PARAMETERS, fisher_errors, fisher_matrix, posterior_errors
 from eccpta.fisher.likelihood import TimingLikelihood
 from eccpta.fisher.posterior import CREDIBLE, SourcePrior, run_sampler, summarise
+from eccpta.fisher.selection import select_sources
 from eccpta.signal.timing_snr import signal_harmonics
 from eccpta.signal.waveform import residuals
 
@@ -134,3 +136,33 @@ def test_nearly_circular_source_gives_flagged_wide_l0_and_gamma():
     assert post["d_l0_plus_gamma"] < 0.5
     again = posterior_errors(truth, pta, bg, timing_model=TIMING, seed=2, nlive=200, fisher_box=6.0)
     assert again["d_l0"] == post["d_l0"] and again["n_likelihood_calls"] == post["n_likelihood_calls"]
+
+
+def test_selection_is_seeded_per_bin_and_class():
+    """At most per_bin sources per SNR bin and e class, each inside its bin and class; the same seed
+    gives the same rows whatever the table's row order, another seed other rows."""
+    rng = np.random.default_rng(np.random.SeedSequence([21, 2]))
+    n = 400
+    table = pd.DataFrame(
+        {
+            "model": rng.integers(0, 50, n),
+            "e0": rng.choice([0.0, 0.5, 0.9], n),
+            "C": 1.0,
+            "draw": 0,
+            "array": rng.choice(["ska", "mpta"], n),
+            "fk": rng.uniform(1e-9, 1e-8, n),
+            "zeta": rng.uniform(1e-11, 1e-10, n),
+            "snr": rng.uniform(5, 40, n),
+            "e": rng.uniform(0, 0.95, n),
+        }
+    )
+    one = select_sources(table, "ska", [5, 10, 15], 8, seed=7)
+    again = select_sources(table.sample(frac=1.0, random_state=1), "ska", [5, 10, 15], 8, seed=7)
+    pd.testing.assert_frame_equal(one, again)
+    assert not one.equals(select_sources(table, "ska", [5, 10, 15], 8, seed=8))
+    assert (one["array"] == "ska").all() and one.groupby(["snr_bin", "e_class"]).size().max() <= 8
+    assert set(one["snr_bin"]) == {"5-10", "10-15", ">15"}
+    low = one[one["e_class"] == "low_e"]
+    assert (low["e"] < 0.2).all() and (one[one["e_class"] == "high_e"]["e"] >= 0.5).all()
+    top = one[one["snr_bin"] == ">15"]
+    assert (top["snr"] >= 15).all()
