@@ -22,6 +22,7 @@ include: "workflow/rules/resolve.smk"
 include: "workflow/rules/fisher.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/report.smk"
+include: "workflow/rules/posterior.smk"
 
 
 rule all:

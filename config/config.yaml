@@ -183,5 +183,22 @@ resolve:
   subsample:
     draws: [0]
     conventions: [timing]
+  # The posterior check of the Fisher errors (docs/fisher.md, "Posterior check"; run it with
+  # `snakemake --cores 2 posterior_validation`, outside `all`; needs the `posterior` extra).
+  posterior:
+    preset: timing           # preset whose Fisher tables the sample is drawn from (must be resolved)
+    snr_edges:               # SNR bin edges per array; the last bin is open (> 15)
+      ska: [5.0, 10.0, 15.0]
+      mpta: [3.0, 10.0, 15.0]
+    per_bin:                 # sources per SNR bin and e class (e < 0.2, e >= 0.5)
+      ska: 8
+      mpta: 4
+    max_sources: null        # at most this many sources in all; null = the whole sample
+    sources_per_job: 4       # sources per posterior job
+    nlive: 500               # dynesty live points
+    dlogz: 0.1               # stop when the remaining evidence is below this (in ln Z)
+    maxcall: 1000000         # likelihood budget per run (a run that reaches it is not converged)
+    zeta_decades: 1.5        # prior on ln zeta: the truth +- this many dex
+    e_max: 0.99              # prior on e: [0, e_max]
   # Draws the headline preset resolves: null = every population (the study), or a list of draws.
   draws: null

@@ -47,3 +47,6 @@ resolve:
     h_thresholds: [1.0e-17, 3.0e-17, 6.0e-17, 2.0e-16]
   convention_study:
     n_populations: 4
+  posterior:
+    max_sources: 3          # three sources of the posterior check, a few minutes each
+    nlive: 200

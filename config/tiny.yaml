@@ -24,3 +24,10 @@ populations:
   models: [0, 107]
   e0_values: [0.0, 0.9]
   deep_e0_values: [0.0, 0.9]
+
+# One source of the posterior check, on a short budget.
+resolve:
+  posterior:
+    max_sources: 1
+    nlive: 30
+    maxcall: 3000

@@ -80,6 +80,7 @@ def errors_with(config, **changes):
         ({"arrays.ska.red_log10_A_max": -20.0}, "arrays.ska.red_log10_A_min = "),
         ({"arrays.ska.span_yr": 0.1}, "arrays.ska.span_yr = 0.1 is shorter than four cadences"),
         ({"arrays.mpta.span_yr": 0.1}, "arrays.mpta.span_yr = 0.1 is shorter than four cadences"),
+        ({"resolve.posterior.preset": "corrected"}, "resolve.posterior.preset 'corrected' is not resolved"),
     ],
 )
 def test_each_cross_key_constraint_names_its_keys(study_config, changes, message):

@@ -190,6 +190,30 @@ def test_gallery_builds_from_a_finished_run(tiny_run, tmp_path):
     assert "| paper (all) | 0 |" in page and "- **published** (Truant et al.)" in page
 
 
+@pytest.mark.skipif(
+    __import__("importlib").util.find_spec("dynesty") is None, reason="the posterior check needs dynesty"
+)
+def test_posterior_validation_runs_one_source(tiny_run, tmp_path):
+    """`snakemake posterior_validation` (outside `all`) on a finished tiny run: the tiny config's one
+    source on a short budget, its row with both runs' widths beside the Fisher errors, the medians and
+    the figure."""
+    wd = tmp_path / "wd"
+    shutil.copytree(tiny_run, wd, symlinks=True)
+    run(["--cores", "2", "posterior_validation", *TINY], cwd=wd)
+    out = wd / "results" / "tiny"
+    selection = pd.read_csv(out / "posterior" / "selection.csv")
+    assert len(selection) <= 1
+    if len(selection):
+        table = pd.read_csv(out / "posterior" / "posterior_validation.csv")
+        assert list(table["source"]) == [0] and table["n_likelihood_calls"].iloc[0] > 0
+        assert table["ratio_d_zeta_rel"].iloc[0] == pytest.approx(
+            table["post_d_zeta_rel"].iloc[0] / table["fisher_d_zeta_rel"].iloc[0], rel=1e-6
+        )
+        medians = pd.read_csv(out / "posterior" / "posterior_medians.csv")
+        assert medians["n"].sum() == 1
+    assert (out / "figures" / "timing" / "posterior_validation.png").stat().st_size > 0
+
+
 def test_corrupted_or_truncated_draws_file_stops_the_job_naming_it(tiny_run, tmp_path):
     """Rows swapped in a draws file (same size, valid values) or a truncated file: the job that
     reads it fails, and the message names the file."""

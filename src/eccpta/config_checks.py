@@ -60,6 +60,12 @@ def cross_key_errors(config):
         bad = [d for d in draws if not 0 <= int(d) < n_draws]
         if bad:
             errors.append(f"{key} {bad} must lie in 0..populations.n_draws-1 = {n_draws - 1}")
+    resolved = [config["signal"]["conventions"], *res["subsample"]["conventions"]]
+    if res["posterior"]["preset"] not in resolved:
+        errors.append(
+            f"resolve.posterior.preset {res['posterior']['preset']!r} is not resolved: it must be "
+            f"signal.conventions or in resolve.subsample.conventions {resolved}"
+        )
     h_th = res["threshold_study"]["h_thresholds"]
     if min(h_th) < float(pop["deep_h_min"]) * (1 - 1e-12):
         errors.append(

@@ -12,7 +12,7 @@ _RESOLVE_SECTIONS = {
     "arrays": config["arrays"],
     "resolve": {k: config["resolve"][k] for k in ("h_threshold", "snr_threshold", "subsample")},
 }
-_STUDY_SECTIONS = {**_RESOLVE_SECTIONS, "resolve": config["resolve"]}
+_STUDY_SECTIONS = {**_RESOLVE_SECTIONS, "resolve": {k: v for k, v in config["resolve"].items() if k != "posterior"}}
 
 # The presets (common.smk PRESETS) write side by side in results/resolve/<preset>/.
 

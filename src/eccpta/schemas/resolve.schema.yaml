@@ -66,6 +66,48 @@ properties:
         default: [corrected]
         description: Presets resolved on the subsample in addition to signal.conventions.
     default: {draws: [0], conventions: [corrected]}
+  posterior:
+    type: object
+    additionalProperties: false
+    description: >
+      The posterior check of the Fisher errors (docs/fisher.md; snakemake posterior_validation, outside
+      rule all): a seeded sample of the subsample's resolved sources of one preset, sampled with dynesty.
+    properties:
+      preset: {enum: [paper, corrected, timing], default: timing, description: Preset whose Fisher tables the sample comes from (it must be resolved).}
+      snr_edges:
+        type: object
+        additionalProperties: false
+        description: SNR bin edges per array; the last bin is open.
+        properties:
+          ska: {type: array, minItems: 1, items: {type: number, minimum: 0}, default: [5.0, 10.0, 15.0], description: SKA bins.}
+          mpta: {type: array, minItems: 1, items: {type: number, minimum: 0}, default: [3.0, 10.0, 15.0], description: MPTA bins.}
+        default: {ska: [5.0, 10.0, 15.0], mpta: [3.0, 10.0, 15.0]}
+      per_bin:
+        type: object
+        additionalProperties: false
+        description: Sources per SNR bin and eccentricity class (e < 0.2, e >= 0.5), per array.
+        properties:
+          ska: {type: integer, minimum: 0, default: 8, description: SKA sources per bin and class.}
+          mpta: {type: integer, minimum: 0, default: 4, description: MPTA sources per bin and class.}
+        default: {ska: 8, mpta: 4}
+      max_sources: {type: [integer, "null"], minimum: 1, default: null, description: At most this many sources in all (null = the whole sample).}
+      sources_per_job: {type: integer, minimum: 1, default: 4, description: Sources per posterior job.}
+      nlive: {type: integer, minimum: 20, default: 500, description: dynesty live points.}
+      dlogz: {type: number, exclusiveMinimum: 0, default: 0.1, description: Stop when the remaining evidence is below this (ln Z).}
+      maxcall: {type: integer, minimum: 100, default: 1000000, description: Likelihood budget per run (then converged is false).}
+      zeta_decades: {type: number, exclusiveMinimum: 0, default: 1.5, description: Prior on ln zeta within +- this many dex of the truth.}
+      e_max: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.99, description: "Prior on e: [0, e_max]."}
+    default:
+      preset: timing
+      snr_edges: {ska: [5.0, 10.0, 15.0], mpta: [3.0, 10.0, 15.0]}
+      per_bin: {ska: 8, mpta: 4}
+      max_sources: null
+      sources_per_job: 4
+      nlive: 500
+      dlogz: 0.1
+      maxcall: 1000000
+      zeta_decades: 1.5
+      e_max: 0.99
   draws:
     type: [array, "null"]
     items: {type: integer, minimum: 0}

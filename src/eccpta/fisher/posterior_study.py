@@ -1,0 +1,128 @@
+"""The posterior check of the validation sample (docs/fisher.md, "Posterior check"): each selected
+source's population resolved again exactly as in the Fisher step (the same array draw and final
+background), two seeded posterior runs, and their widths beside the source's Fisher errors.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from ..population.distribution import population_seed
+from ..population.store import DrawsFile
+from ..resolve.study import ARRAY_BACKGROUND, resolve_in_array
+from .posterior import CREDIBLE, posterior_errors
+
+__all__ = ["WIDTHS", "POSTERIOR_SEED_KEY", "locate_source", "posterior_row", "median_table"]
+
+#: the compared widths: posterior key -> Fisher column (e-degenerate Fisher rows: d_l0 is l0 + gamma)
+WIDTHS = ("d_zeta_rel", "d_fk_rel", "d_e", "d_inc", "d_psi", "d_l0", "d_gamma", "sky_area_deg2")
+#: key of the posterior runs' seeds in SeedSequence([seed, key, source, run])
+POSTERIOR_SEED_KEY = 2122
+#: the Fisher sky area 2 pi sin(theta) sqrt(det) holds 1 - e^-1; this factor makes it the CREDIBLE area
+SKY_TO_CREDIBLE = -np.log(1 - CREDIBLE)
+
+
+def locate_source(row, draws_paths, settings, pool=None):
+    """The source of a Fisher-table row, its array and its population's final background.
+
+    Parameters
+    ----------
+    row : mapping
+        A row of :func:`eccpta.fisher.study.fisher_chunk` (model, e0, C, draw, array, fk, zeta, ...).
+    draws_paths : sequence of path
+        Draws chunk files; the one with the row's (e0, C) and model is used.
+    settings : eccpta.settings.StudySettings
+        The settings of the row's preset.
+    pool : MSPPool, optional
+
+    Returns
+    -------
+    source : dict
+    pta : eccpta.arrays.pta.PTA
+    background : eccpta.signal.background.Background
+    """
+    model, draw, array = int(row["model"]), int(row["draw"]), str(row["array"])
+    for path in draws_paths:
+        chunk = DrawsFile(path)
+        if not (np.isclose(chunk.e0, row["e0"]) and np.isclose(chunk.C, row["C"])):
+            continue
+        for k, rec in enumerate(chunk.records):
+            if int(rec["model"]) != model or int(rec["draw"]) != draw:
+                continue
+            pop = chunk.binaries(k)
+            seed = population_seed(settings.draws, model, chunk.e0, chunk.C, draw).entropy
+            pta = settings.arrays.array(array, seed=seed, pool=pool)
+            res = resolve_in_array(pop, chunk.background(ARRAY_BACKGROUND[array], k), array, pta, settings)
+            for j in res.index:
+                src = pop.iloc[j].to_dict()
+                if np.isclose(src["fk"], row["fk"], rtol=1e-5) and np.isclose(src["zeta"], row["zeta"], rtol=1e-5):
+                    return src, pta, res.background
+    raise LookupError(
+        f"no resolved source with f_k = {row['fk']} Hz, zeta = {row['zeta']} in model {model}, draw {draw}, "
+        f"e0 = {row['e0']}, C = {row['C']}, array {array}"
+    )
+
+
+def posterior_row(row, source_id, draws_paths, settings, sampler, pool=None):
+    """Two seeded posterior runs of a Fisher-table row and their comparison with its Fisher errors.
+
+    Parameters
+    ----------
+    row : mapping
+        A row of the selection (:func:`eccpta.fisher.selection.select_sources`).
+    source_id : int
+        The source's number in the selection (keys its seeds).
+    draws_paths, settings, pool
+        As for :func:`locate_source`.
+    sampler : mapping
+        Keywords of :func:`eccpta.fisher.posterior_errors` (sampler and prior options).
+
+    Returns
+    -------
+    dict
+        The row's identity columns, ``post_<w>``, ``fisher_<w>`` (the sky area as the CREDIBLE
+        area) and ``ratio_<w>`` = posterior / Fisher for every width of :data:`WIDTHS`, ``n_modes``,
+        ``prior_bounded`` (";"-joined), ``converged`` (both runs), ``run_agreement`` (the largest
+        relative difference of a width between the two runs), ``ess``, ``n_likelihood_calls`` and
+        ``seconds`` (both runs).
+    """
+    src, pta, background = locate_source(row, draws_paths, settings, pool)
+    options = settings.signal.snr_options
+    timing_model = options.pop("timing_model") or "astrometric"
+    runs = []
+    for run in (0, 1):
+        key = [settings.seed, POSTERIOR_SEED_KEY, int(source_id), run]
+        seed = int(np.random.SeedSequence(key).generate_state(1)[0])
+        runs.append(posterior_errors(src, pta, background, timing_model=timing_model, seed=seed, **options, **sampler))
+    a, b = runs
+    degenerate = "e_degenerate" in str(row.get("flags", ""))
+    out = {k: row[k] for k in ("model", "e0", "C", "draw", "array", "snr_bin", "e_class", "snr", "e")}
+    out["source"] = int(source_id)
+    for w in WIDTHS:
+        post = a["d_l0_plus_gamma"] if (w == "d_l0" and degenerate) else a[w]
+        fisher = float(row[w]) * (SKY_TO_CREDIBLE if w == "sky_area_deg2" else 1.0)
+        out[f"post_{w}"], out[f"fisher_{w}"] = post, fisher
+        out[f"ratio_{w}"] = post / fisher if fisher > 0 else np.nan
+    diffs = [abs(a[w] / b[w] - 1) for w in WIDTHS if b[w] > 0]
+    out.update(
+        n_modes=a["n_modes"],
+        prior_bounded=";".join(a["prior_bounded"]),
+        converged=bool(a["converged"] and b["converged"]),
+        run_agreement=max(diffs) if diffs else np.nan,
+        ess=a["ess"],
+        n_likelihood_calls=a["n_likelihood_calls"] + b["n_likelihood_calls"],
+        seconds=a["seconds"] + b["seconds"],
+    )
+    return out
+
+
+def median_table(table):
+    """Median ratio of every width per array and SNR bin, with the number of sources (``n``)."""
+    ratios = [f"ratio_{w}" for w in WIDTHS]
+    if table.empty:
+        return pd.DataFrame(columns=["array", "snr_bin", "n", *ratios])
+    groups = table.groupby(["array", "snr_bin"], sort=False)
+    med = groups[ratios].median().reset_index()
+    med.insert(2, "n", groups.size().to_numpy())
+    return med
