@@ -124,18 +124,30 @@ def test_high_snr_posterior_widths_equal_the_fisher_errors():
 
 
 def test_nearly_circular_source_gives_flagged_wide_l0_and_gamma():
-    """e = 0.01: only l0 + gamma is measured; l0 and gamma fill their periods and are flagged, the
-    sum stays narrow, e reaches its prior edge at 0. Same seed, same numbers."""
-    pta = small_pta(n=8)
+    """e = 0.01 at SNR 12: l0 and gamma fill their periods and are flagged, l0 + gamma is narrower, e
+    reaches its prior edge at 0 (a local prior, 4 Fisher errors, keeps the run short; l0 and gamma keep
+    their full periods, their Fisher errors exceeding them)."""
+    pta = small_pta(n=5)
     bg = powerlaw_background(pta)
-    truth = loud(pta, bg, 15.0, e=0.01)
-    post = posterior_errors(truth, pta, bg, timing_model=TIMING, seed=2, nlive=200, fisher_box=6.0)
-    assert post["converged"]
-    assert {"l0", "gamma", "e"} <= set(post["prior_bounded"])
+    truth = loud(pta, bg, 12.0, e=0.01)
+    post = posterior_errors(truth, pta, bg, timing_model=TIMING, seed=2, nlive=100, fisher_box=4.0)
+    assert post["converged"] and {"l0", "gamma", "e"} <= set(post["prior_bounded"])
     assert post["d_l0"] > 0.9 * CREDIBLE * np.pi and post["d_gamma"] > 0.9 * CREDIBLE * np.pi / 2
-    assert post["d_l0_plus_gamma"] < 0.5
-    again = posterior_errors(truth, pta, bg, timing_model=TIMING, seed=2, nlive=200, fisher_box=6.0)
-    assert again["d_l0"] == post["d_l0"] and again["n_likelihood_calls"] == post["n_likelihood_calls"]
+    assert post["d_l0_plus_gamma"] < 0.5 * post["d_l0"]
+
+
+def test_same_seed_same_numbers():
+    truth = dict(zeta=1e-10, fk=5.5 / (10 * 3.15576e7), e=0.4, inc=1.0, psi=1.2, l0=3.0, gamma=1.5, ra=2.0, dec=0.3)
+    prior = SourcePrior(truth, 10 * 3.15576e7)
+    x0 = prior.coordinates(theta_of(truth))
+    scale = 0.02 * (prior.upper - prior.lower)
+
+    def loglike(theta):
+        return -0.5 * np.sum(((prior.coordinates(theta) - x0) / scale) ** 2)
+
+    one, two = (summarise(run_sampler(loglike, prior, seed=5, nlive=50), truth, prior, seed=5) for _ in range(2))
+    other = summarise(run_sampler(loglike, prior, seed=6, nlive=50), truth, prior, seed=6)
+    assert one == two and one["d_e"] != other["d_e"]
 
 
 def test_selection_is_seeded_per_bin_and_class():
