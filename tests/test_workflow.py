@@ -15,6 +15,7 @@ import h5py
 import pandas as pd
 import pytest
 import yaml
+from helpers import approx
 
 from eccpta.checksums import verify_file
 
@@ -206,9 +207,8 @@ def test_posterior_validation_runs_one_source(tiny_run, tmp_path):
     if len(selection):
         table = pd.read_csv(out / "posterior" / "posterior_validation.csv")
         assert list(table["source"]) == [0] and table["n_likelihood_calls"].iloc[0] > 0
-        assert table["ratio_d_zeta_rel"].iloc[0] == pytest.approx(
-            table["post_d_zeta_rel"].iloc[0] / table["fisher_d_zeta_rel"].iloc[0], rel=1e-6
-        )
+        ratio = table["post_d_zeta_rel"].iloc[0] / table["fisher_d_zeta_rel"].iloc[0]
+        assert table["ratio_d_zeta_rel"].iloc[0] == approx(ratio, rel=1e-6)
         medians = pd.read_csv(out / "posterior" / "posterior_medians.csv")
         assert medians["n"].sum() == 1
     assert (out / "figures" / "timing" / "posterior_validation.png").stat().st_size > 0
