@@ -23,6 +23,7 @@ include: "workflow/rules/fisher.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/robustness.smk"
 include: "workflow/rules/report.smk"
+include: "workflow/rules/posterior.smk"
 
 
 rule all:
@@ -45,6 +46,9 @@ localrules:
     resolve_presets,
     resolve_e0_decomposition,
     fisher_figures,
+    posterior_selection,
+    posterior_summary,
+    posterior_validation,
     figures_snr_distribution,
     figures_source_properties,
     figures_strain_examples,

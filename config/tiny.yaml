@@ -28,3 +28,9 @@ populations:
 # Robustness study: the tiny models and e0 (its baseline and mass calibration).
 robustness:
   models: [0, 107]
+# One source of the posterior check, on a short budget.
+resolve:
+  posterior:
+    max_sources: 1
+    nlive: 30
+    maxcall: 3000

@@ -16,7 +16,7 @@ import h5py
 import pandas as pd
 import pytest
 import yaml
-from helpers import mpta_table
+from helpers import approx, mpta_table
 
 from eccpta.checksums import verify_file
 from eccpta.population.store import DrawsFile
@@ -236,6 +236,29 @@ def test_robustness_study_is_its_own_target_and_the_report_cites_it(tiny_run, tm
     assert "robustness study (robustness.csv, paper preset, 4 populations in the baseline)" in report
     assert "the variant that moves it most (of those with at least 25% of its populations) is calibration_by" in report
     assert "results/tiny/tables/robustness.csv" in report
+
+
+@pytest.mark.skipif(
+    __import__("importlib").util.find_spec("dynesty") is None, reason="the posterior check needs dynesty"
+)
+def test_posterior_validation_runs_one_source(tiny_run, tmp_path):
+    """`snakemake posterior_validation` (outside `all`) on a finished tiny run: the tiny config's one
+    source on a short budget, its row with both runs' widths beside the Fisher errors, the medians and
+    the figure."""
+    wd = tmp_path / "wd"
+    shutil.copytree(tiny_run, wd, symlinks=True)
+    run(["--cores", "2", "posterior_validation", *TINY], cwd=wd)
+    out = wd / "results" / "tiny"
+    selection = pd.read_csv(out / "posterior" / "selection.csv")
+    assert len(selection) <= 1
+    if len(selection):
+        table = pd.read_csv(out / "posterior" / "posterior_validation.csv")
+        assert list(table["source"]) == [0] and table["n_likelihood_calls"].iloc[0] > 0
+        ratio = table["post_d_zeta_rel"].iloc[0] / table["fisher_d_zeta_rel"].iloc[0]
+        assert table["ratio_d_zeta_rel"].iloc[0] == approx(ratio, rel=1e-6)
+        medians = pd.read_csv(out / "posterior" / "posterior_medians.csv")
+        assert medians["n"].sum() == 1
+    assert (out / "figures" / "timing" / "posterior_validation.png").stat().st_size > 0
 
 
 def test_corrupted_or_truncated_draws_file_stops_the_job_naming_it(tiny_run, tmp_path):

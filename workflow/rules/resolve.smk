@@ -18,7 +18,7 @@ _RESOLVE_SECTIONS = {
 _STUDY_SECTIONS = {
     **_RESOLVE_SECTIONS,
     "arrays": {k: v for k, v in config["arrays"].items() if k != "custom"},
-    "resolve": config["resolve"],
+    "resolve": {k: v for k, v in config["resolve"].items() if k != "posterior"},
 }
 
 # The presets (common.smk PRESETS) write side by side in results/resolve/<preset>/.
