@@ -397,3 +397,13 @@ def test_harmonic_bound_adds_the_harmonics_of_one_bin_coherently():
     powers = terms.snr2_bound(pta, np.zeros(terms.n.size), transmission=transmission)
     assert np.all(exact <= coherent)
     assert np.max(exact / powers) > 3
+
+
+def test_timing_resolve_of_a_population_without_candidates():
+    """No binary above h_th: nothing to resolve, in either bound (no error on the empty pair set)."""
+    pta = small_pta()
+    population = pd.DataFrame([source(2.0, 0.3)]).assign(h=1e-20)
+    res = resolve_sources(
+        population, powerlaw_background(pta), pta, snr_threshold=3.0, h_threshold=1e-17, timing_model="astrometric"
+    )
+    assert res.index.size == 0 and res.n_candidates == 0

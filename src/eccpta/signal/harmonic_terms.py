@@ -216,11 +216,13 @@ class HarmonicTerms:
             for members, r in zip(classes, response):
                 weights += r[self.source] / (white[members].min() + sh)
             return np.bincount(self.source, weights=2 * lam * weights, minlength=self.size) * (1 + 1e-9)
+        total = np.zeros(self.size)
+        if self.n.size == 0:
+            return total
         # the pairs sort by source and then harmonic, so each (source, bin) is one run of pairs
         first = np.flatnonzero(np.r_[True, (np.diff(self.source) != 0) | (np.diff(self.bins) != 0)])
-        total = np.zeros(self.size)
         for members, r in zip(classes, response):
-            amplitude = np.add.reduceat(np.sqrt(2 * lam / (white[members].min() + sh)), first) if first.size else first
+            amplitude = np.add.reduceat(np.sqrt(2 * lam / (white[members].min() + sh)), first)
             total += r * np.bincount(self.source[first], weights=amplitude**2, minlength=self.size)
         return total * (1 + 1e-9)
 
