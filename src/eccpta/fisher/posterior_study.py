@@ -10,7 +10,7 @@ import pandas as pd
 
 from ..population.distribution import population_seed
 from ..population.store import DrawsFile
-from ..resolve.study import ARRAY_BACKGROUND, resolve_in_array
+from ..resolve.study import resolve_in_array
 from .posterior import CREDIBLE, posterior_errors
 
 __all__ = ["WIDTHS", "POSTERIOR_SEED_KEY", "locate_source", "posterior_row", "median_table"]
@@ -53,7 +53,7 @@ def locate_source(row, draws_paths, settings, pool=None):
             pop = chunk.binaries(k)
             seed = population_seed(settings.draws, model, chunk.e0, chunk.C, draw).entropy
             pta = settings.arrays.array(array, seed=seed, pool=pool)
-            res = resolve_in_array(pop, chunk.background(ARRAY_BACKGROUND[array], k), array, pta, settings)
+            res = resolve_in_array(pop, chunk.background(settings.arrays.background(array), k), array, pta, settings)
             for j in res.index:
                 src = pop.iloc[j].to_dict()
                 if np.isclose(src["fk"], row["fk"], rtol=1e-5) and np.isclose(src["zeta"], row["zeta"], rtol=1e-5):
