@@ -58,13 +58,11 @@ def literal_fisher(src, pta, background, samples_per_cycle=20):
     return gamma
 
 
-def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--repeat", type=int, default=20)
-    parser.add_argument("--pool", default="results/arrays/ska_pool.h5", help="SKA pool (default pool if absent)")
-    args = parser.parse_args(argv)
-    pool = MSPPool.from_hdf5(args.pool) if os.path.exists(args.pool) else None
-    pta = ska([20240917, 3], pool=pool)  # 200 pulsars, 30% with red noise
+def ska_with_background(pool_path):
+    """The benchmarks' SKA draw (200 pulsars, 30% with red noise; the pool at ``pool_path``, or the
+    default pool if absent) and a background of 3000 seeded random binaries on its bins."""
+    pool = MSPPool.from_hdf5(pool_path) if os.path.exists(pool_path) else None
+    pta = ska([20240917, 3], pool=pool)
     rng = np.random.default_rng(5)
     bg = Background.from_binaries(
         10 ** rng.uniform(-12, -10.5, 3000),
@@ -74,6 +72,15 @@ def main(argv=None):
         pta.span,
         pta.cadence,
     )
+    return pta, bg
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--repeat", type=int, default=20)
+    parser.add_argument("--pool", default="results/arrays/ska_pool.h5", help="SKA pool (default pool if absent)")
+    args = parser.parse_args(argv)
+    pta, bg = ska_with_background(args.pool)
     print(f"{pta}; background of 3000 binaries")
     for e in (0.05, 0.3, 0.6, 0.8):
         src = dict(zeta=5e-11, fk=5e-9, e=e, inc=1.1, psi=0.4, l0=2.3, gamma=0.8, ra=4.0, dec=-0.5)

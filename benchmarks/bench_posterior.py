@@ -20,13 +20,11 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 import numpy as np  # noqa: E402 (after the thread settings)
-from bench_signal import median_time  # noqa: E402 (benchmarks/ is on sys.path)
+from bench_fisher import ska_with_background  # noqa: E402 (benchmarks/ is on sys.path)
+from bench_signal import median_time  # noqa: E402
 
-from eccpta.arrays.msp_population import MSPPool  # noqa: E402
-from eccpta.arrays.pta import ska  # noqa: E402
 from eccpta.fisher import fisher_errors, posterior_errors  # noqa: E402
 from eccpta.fisher.likelihood import TimingLikelihood  # noqa: E402
-from eccpta.signal.background import Background  # noqa: E402
 from eccpta.signal.timing import design_matrix  # noqa: E402
 from eccpta.signal.timing_snr import signal_harmonics  # noqa: E402
 from eccpta.signal.waveform import residuals  # noqa: E402
@@ -67,17 +65,7 @@ def main(argv=None):
     parser.add_argument("--posterior", action="store_true", help="also time one source's posterior")
     parser.add_argument("--pool", default="results/arrays/ska_pool.h5", help="SKA pool (default pool if absent)")
     args = parser.parse_args(argv)
-    pool = MSPPool.from_hdf5(args.pool) if os.path.exists(args.pool) else None
-    pta = ska([20240917, 3], pool=pool)  # 200 pulsars, 30% with red noise
-    rng = np.random.default_rng(5)
-    bg = Background.from_binaries(
-        10 ** rng.uniform(-12, -10.5, 3000),
-        10 ** rng.uniform(-9.3, -7.5, 3000),
-        rng.uniform(0, 0.8, 3000),
-        np.arccos(rng.uniform(-1, 1, 3000)),
-        pta.span,
-        pta.cadence,
-    )
+    pta, bg = ska_with_background(args.pool)
     print(f"{pta}; background of 3000 binaries; timing model {TIMING}")
     _, group = pta.noise_groups()
     for e in (0.05, 0.3, 0.6, 0.8):
