@@ -60,12 +60,12 @@ def test_scaled_red_noise_multiplies_the_red_psd_by_the_factor_squared():
         red_gamma=[3.5, np.nan, 4.0],
     )
     f = np.geomspace(1e-9, 1e-7, 7)
-    x3 = rb.scaled_red_noise(pta, 3.0)
+    x3 = pta.red_noise_scaled(3.0)
     np.testing.assert_allclose(x3.red_psd(f), 9 * pta.red_psd(f), rtol=1e-12, atol=0)
     np.testing.assert_array_equal(x3.white_psd, pta.white_psd)
-    np.testing.assert_allclose(rb.scaled_red_noise(pta, 1.0).noise_psd(f), pta.noise_psd(f), rtol=1e-15, atol=0)
+    np.testing.assert_allclose(pta.red_noise_scaled(1.0).noise_psd(f), pta.noise_psd(f), rtol=1e-15, atol=0)
     with pytest.raises(ValueError, match="factor"):
-        rb.scaled_red_noise(pta, 0.0)
+        pta.red_noise_scaled(0.0)
 
 
 def _synthetic():

@@ -407,3 +407,21 @@ def test_timing_resolve_of_a_population_without_candidates():
         population, powerlaw_background(pta), pta, snr_threshold=3.0, h_threshold=1e-17, timing_model="astrometric"
     )
     assert res.index.size == 0 and res.n_candidates == 0
+
+
+def test_class_response_from_moments_equals_the_sum_over_pulsars():
+    """HarmonicTerms._class_response: sum over a class's pulsars of (1 + n.p)^2 / 4, from the class's
+    moments sum p and sum p p^T, equals the sum written out over every source-pulsar pair."""
+    from eccpta.signal.geometry import unit_vector
+    from eccpta.signal.harmonic_terms import HarmonicTerms, white_classes
+
+    pta = small_pta(n=30)
+    rng = np.random.default_rng(11)
+    sources = pd.DataFrame(
+        [source(2.0, 0.3, ra=rng.uniform(0, 2 * np.pi), dec=np.arcsin(rng.uniform(-1, 1))) for _ in range(15)]
+    )
+    terms = HarmonicTerms(sources, SPAN, CAD)
+    classes = white_classes(pta.white_psd, 4)
+    cos = unit_vector(sources["ra"], sources["dec"]) @ pta.unit_vectors.T
+    direct = np.array([(0.25 * (1 + cos[:, members]) ** 2).sum(axis=1) for members in classes])
+    assert terms._class_response(pta, classes) == approx(direct, 1e-12)

@@ -245,6 +245,25 @@ class PTA:
         """The same pulsars with red and DM noise removed."""
         return PTA(self.psr_ra, self.psr_dec, self.span, self.cadence, self.sigma_w, names=self.names, toas=self.toas)
 
+    def red_noise_scaled(self, factor):
+        """The same pulsars with every red-noise amplitude x ``factor`` (> 0; the red PSD x factor^2,
+        spectral indices and DM noise unchanged)."""
+        if not factor > 0:
+            raise ValueError(f"factor must be > 0, got {factor!r}")
+        return PTA(
+            self.psr_ra,
+            self.psr_dec,
+            self.span,
+            self.cadence,
+            self.sigma_w,
+            red_log10_A=self.red_log10_A + np.log10(factor),
+            red_gamma=self.red_gamma,
+            dm_log10_A=self.dm_log10_A,
+            dm_gamma=self.dm_gamma,
+            names=self.names,
+            toas=self.toas,
+        )
+
     def __repr__(self):
         return (
             f"PTA(n_psr={self.n_psr}, span={self.span / YR:.3g} yr, cadence={self.cadence / 86400:.3g} d, "

@@ -26,7 +26,6 @@ from concurrent.futures import ProcessPoolExecutor
 import numpy as np
 import pandas as pd
 
-from ..arrays.pta import PTA
 from ..population.diagnostics import frequency_drift
 from ..population.distribution import (
     Distribution,
@@ -48,7 +47,6 @@ __all__ = [
     "baseline_switches",
     "study_variants",
     "config_diff",
-    "scaled_red_noise",
     "library_populations",
     "variant_rows",
     "robustness_study",
@@ -138,26 +136,6 @@ def _plain(v):
     return list(v) if isinstance(v, tuple) else v
 
 
-def scaled_red_noise(pta: PTA, factor: float) -> PTA:
-    """The same pulsars with every red-noise amplitude x ``factor`` (> 0; spectral indices kept;
-    DM noise unchanged)."""
-    if not factor > 0:
-        raise ValueError(f"factor must be > 0, got {factor!r}")
-    return PTA(
-        pta.psr_ra,
-        pta.psr_dec,
-        pta.span,
-        pta.cadence,
-        pta.sigma_w,
-        red_log10_A=pta.red_log10_A + np.log10(factor),
-        red_gamma=pta.red_gamma,
-        dm_log10_A=pta.dm_log10_A,
-        dm_gamma=pta.dm_gamma,
-        names=pta.names,
-        toas=pta.toas,
-    )
-
-
 def _ska_arrays(settings, seed, scales, pool):
     """``{scale: (threshold array name, PTA)}`` of the SKA draw of a population's ``seed``."""
     out = {}
@@ -168,7 +146,7 @@ def _ska_arrays(settings, seed, scales, pool):
         elif s == 1:
             out[s] = ("ska", red)
         else:
-            out[s] = ("ska", scaled_red_noise(red, s))
+            out[s] = ("ska", red.red_noise_scaled(s))
     return out
 
 
