@@ -281,16 +281,11 @@ _cached_mass_kernels = functools.lru_cache(maxsize=64)(_mass_kernels)
 
 
 def mass_kernels(
-    relation_key: str,
-    galaxy_type: str,
-    cfg: PopulationModelsSettings,
-    q_min: float,
-    shift_dex: float = 0.0,
-    *,
-    cache: bool = True,
+    relation_key: str, galaxy_type: str, cfg: PopulationModelsSettings, q_min: float, shift_dex: float = 0.0
 ):
     """MBH mass kernels (see :func:`eccpta.population.mbh_relations.mbh_mass_kernel`) of a relation
-    whose normalisation is shifted by ``shift_dex`` [dex]; cached unless ``cache`` is false.
+    whose normalisation is shifted by ``shift_dex`` [dex]; the published relations' (shift 0) are
+    cached, a calibrated model's shift is its own and is not.
 
     Returns
     -------
@@ -301,9 +296,8 @@ def mass_kernels(
     """
     if galaxy_type not in GALAXY_TYPES:
         raise ValueError(f"galaxy_type must be 'early' or 'late', got {galaxy_type!r}")
-    return (_cached_mass_kernels if cache else _mass_kernels)(
-        relation_key, galaxy_type, cfg, float(q_min), float(shift_dex)
-    )
+    kernels = _cached_mass_kernels if shift_dex == 0 else _mass_kernels
+    return kernels(relation_key, galaxy_type, cfg, float(q_min), float(shift_dex))
 
 
 class MergerRateDensity:
@@ -347,8 +341,7 @@ class MergerRateDensity:
         g = self.grids
         out = np.zeros((z.size, g.y.size, g.y.size))
         for t in GALAXY_TYPES:
-            shift = self.model.mbh_shift_dex  # a shifted (calibrated) model's kernels are not cached
-            ga, gb = mass_kernels(self.model.mbh_relation, t, self.config, g.q_min, shift, cache=not shift)
+            ga, gb = mass_kernels(self.model.mbh_relation, t, self.config, g.q_min, self.model.mbh_shift_dex)
             rate = galaxy_merger_rate_grid(self.model, g, self.config, t, z)  # (Nz, Nx, Nq)
             h = np.einsum("zxq,xqb->zxb", rate * (g.dx[:, None] * g.dq[None, :]), gb)
             out += np.einsum("xa,zxb->zab", ga, h)

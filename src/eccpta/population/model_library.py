@@ -124,11 +124,10 @@ def chirp_moment_kernel(
 
     The expectation is over both MBHs' bulge fractions and intrinsic scatter, with the same
     kernels as :class:`eccpta.population.merger_rate.MergerRateDensity` (so the A_yr of a model equals that of
-    its pair density integrated on the grid); ``shift_dex`` raises the relation's normalisation
-    (shifted kernels are not cached).
+    its pair density integrated on the grid); ``shift_dex`` raises the relation's normalisation [dex].
     """
     g = make_grids(cfg, q_min)
-    ga, gb = mass_kernels(relation_key, galaxy_type, cfg, q_min, shift_dex, cache=not shift_dex)
+    ga, gb = mass_kernels(relation_key, galaxy_type, cfg, q_min, shift_dex)
     mc53 = chirp_mass_53(g.y[:, None], g.y[None, :])
     t = (gb.reshape(-1, g.y.size) @ mc53.T).reshape(gb.shape)  # sum_b gb[x, q, b] mc53[a, b]
     return np.einsum("xa,xqa->xq", ga, t) * g.dy * g.dy
