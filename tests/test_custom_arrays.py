@@ -166,7 +166,7 @@ def test_a_new_span_and_cadence_adds_a_background_and_changes_nothing_else(draws
 
 def test_the_mpta_table_as_a_custom_array_resolves_as_the_mpta(draws, table):
     settings = _study(mine={"table": table, **AS_MPTA}).with_conventions("paper")
-    nres, sources, _ = resolve_chunk(draws["builtin"].path, settings)
+    nres, sources, _, _ = resolve_chunk(draws["builtin"].path, settings)
     assert set(nres["array"]) == {"mpta", "ska", "ska_white", "mine"}
     ids = ["model", "e0", "C", "draw"]
     cols = [c for c in nres.columns if c != "array"]
@@ -201,8 +201,8 @@ def test_a_custom_array_of_its_own_span_resolves_against_its_own_background(draw
     ).to_csv(path, index=False)
     long = {"table": str(path), "span_yr": 20.0, "cadence_days": 7.0, "snr_threshold": 3.0}
     settings = _study(long=long).with_conventions("paper")
-    nres, _, _ = resolve_chunk(draws["long"].path, settings)
-    ref, _, _ = resolve_chunk(draws["mpta_long"].path, mpta_long)
+    nres, _, _, _ = resolve_chunk(draws["long"].path, settings)
+    ref, _, _, _ = resolve_chunk(draws["mpta_long"].path, mpta_long)
     got, want = (t[t["array"] == a]["n_res"].to_numpy() for t, a in ((nres, "long"), (ref, "mpta")))
     assert want.sum() > 0
     np.testing.assert_array_equal(got, want)

@@ -38,7 +38,7 @@ def pool():
 def test_every_resolved_source_of_the_subsample_gets_errors(chunk, pool, conventions):
     settings = StudySettings.parse({"populations": dict(SMALL)}, conventions=conventions)
     table = fisher_chunk(chunk, settings, pool=pool)
-    nres, sources, _ = resolve_chunk(chunk, settings, draws=[0], pool=pool)
+    nres, sources, _, _ = resolve_chunk(chunk, settings, draws=[0], pool=pool)
     ref = sources[sources["array"].isin(["ska", "mpta"])]
     assert set(table["draw"]) == {0} and len(table) == len(ref) > 5
     assert set(table["e0"]) == {0.5} and set(table["C"]) == {1.0}  # the chunk's (draw_chunk above)

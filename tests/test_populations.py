@@ -28,11 +28,13 @@ from eccpta.population.distribution import (
 )
 from eccpta.population.draws import _cached_distribution, draw_chunk, draw_population
 from eccpta.population.evolution import chirp_mass, evolve
-from eccpta.population.store import COLUMNS, read_population
+from eccpta.checksums import CorruptFileError
+from eccpta.population.store import COLUMNS, DrawsFile, read_population, save_densities, save_tracks
 from eccpta.schema import schema_defaults
 from eccpta.settings import (
     SEED,
     StudySettings,
+    draw_settings,
     populations_settings,
 )
 from eccpta.signal.amplitude import hc2_harmonic
@@ -276,6 +278,35 @@ def test_rechunking_gives_bit_identical_populations(tmp_path, study, tracks05):
     assert (tmp_path / "b.h5").read_bytes() == (tmp_path / "b2.h5").read_bytes()
 
 
+def test_unstored_populations_are_drawn_again_bit_for_bit(tmp_path, study, tracks05):
+    """A draws file that stores only draw 0 (populations.stored_draws) gives every other population's
+    binaries drawn again from the density and tracks files, equal bit for bit to a file storing all;
+    a changed density file or a missing one stops the reader with an error naming it."""
+    d4, d9 = synthetic_density(study, 2e-5, seed=4), synthetic_density(study, 2e-5, seed=9)
+    save_densities(tmp_path / "density.h5", [4, 9], ["a", "b"], np.stack([d4, d9]))
+    save_tracks(tmp_path / "tracks.h5", tracks05)
+    sections = {"populations": dict(SMALL, stored_draws=[0])}
+    lean = draw_settings(sections)
+    sources = {"density": tmp_path / "density.h5", "tracks": tmp_path / "tracks.h5", "sections": sections}
+    args = ([4, 9], ["a", "b"], np.stack([d4, d9]), tracks05, 0.5, 1.0, lean, {})
+    draw_chunk(tmp_path / "all.h5", *args)
+    (tmp_path / "draws").mkdir()
+    draw_chunk(tmp_path / "draws" / "lean.h5", *args, sources=sources)
+    full, part = DrawsFile(tmp_path / "all.h5"), DrawsFile(tmp_path / "draws" / "lean.h5")
+    assert list(part.records["stored"]) == [1, 0, 1, 0] and list(full.records["stored"]) == [1] * 4
+    assert part._binaries.size == full.records["n_stored"][[0, 2]].sum() < full._binaries.size
+    for row in range(4):
+        assert len(full.binaries(row)) > 10 and part.binaries(row).equals(full.binaries(row))
+    np.testing.assert_array_equal(part.backgrounds("ska")[0], full.backgrounds("ska")[0])
+    save_densities(tmp_path / "density.h5", [4, 9], ["a", "b"], np.stack([d4, 1.1 * d9]))
+    with pytest.raises(CorruptFileError, match="model=9, draw=1"):
+        DrawsFile(tmp_path / "draws" / "lean.h5").binaries(3)
+    assert DrawsFile(tmp_path / "draws" / "lean.h5").binaries(2).equals(full.binaries(2))  # stored
+    (tmp_path / "tracks.h5").unlink()
+    with pytest.raises(CorruptFileError, match="tracks file .*tracks.h5, which is missing"):
+        DrawsFile(tmp_path / "draws" / "lean.h5").binaries(1)
+
+
 def test_draw_population_api(tmp_path, study, tracks05, monkeypatch):
     """draw_population(model, e0, C, draw) reads models.csv, seeds by the population's ids and
     returns the same binaries as the workflow path (Distribution.sample with that seed)."""
@@ -304,7 +335,7 @@ def test_resolving_is_identical_across_chunkings_and_equals_the_api(tmp_path, st
     draw_chunk(tmp_path / "ab.h5", [4, 9], ["a", "b"], np.stack([d4, d9]), tracks05, 0.5, 1.0, study, {})
     draw_chunk(tmp_path / "a.h5", [4], ["a"], d4[None], tracks05, 0.5, 1.0, study, {})
     draw_chunk(tmp_path / "b.h5", [9], ["b"], d9[None], tracks05, 0.5, 1.0, study, {})
-    nres, sources, harm = resolve_chunk(tmp_path / "ab.h5", config)
+    nres, sources, harm, _ = resolve_chunk(tmp_path / "ab.h5", config)
     parts = [resolve_chunk(tmp_path / f, config) for f in ("a.h5", "b.h5")]
     assert nres.equals(pd.concat([p[0] for p in parts], ignore_index=True))
     assert sources.equals(pd.concat([p[1] for p in parts], ignore_index=True))

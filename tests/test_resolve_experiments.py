@@ -110,11 +110,12 @@ def test_e0_decomposition_counts_candidates_and_resolved_per_bin(draws_files, po
     from eccpta.resolve.decomposition import E_EDGES, FK_EDGES, e0_decomposition
     from eccpta.resolve.study import resolve_chunk
 
-    resolved = {}
+    resolved, candidates = {}, None
     for preset, draws in (("paper", None), ("corrected", [0])):
-        parts = [resolve_chunk(p, CONFIG.with_conventions(preset), draws=draws, pool=pool)[1] for p in draws_files]
-        resolved[preset] = pd.concat(parts, ignore_index=True)
-    table = e0_decomposition(draws_files, resolved, h_threshold=6e-17, subsample_draws=[0])
+        parts = [resolve_chunk(p, CONFIG.with_conventions(preset), draws=draws, pool=pool) for p in draws_files]
+        resolved[preset] = pd.concat([p[1] for p in parts], ignore_index=True)
+        candidates = pd.concat([p[3] for p in parts], ignore_index=True) if draws is None else candidates
+    table = e0_decomposition(candidates, resolved, subsample_draws=[0])
     fk = table[table["binning"] == "fk"]
     # candidates: mean per population of h > h_th in each f_k bin, summing to the mean candidates
     for e0, path in ((0.0, draws_files[0]), (0.5, draws_files[1])):

@@ -12,7 +12,7 @@ from contextlib import contextmanager
 import h5py
 import numpy as np
 
-__all__ = ["CorruptFileError", "digest", "create_dataset", "open_hdf5", "read_dataset", "verify_file"]
+__all__ = ["CorruptFileError", "digest", "rebuild_hint", "create_dataset", "open_hdf5", "read_dataset", "verify_file"]
 
 #: attribute holding a dataset's checksum
 ATTR = "sha256"
@@ -22,7 +22,8 @@ class CorruptFileError(RuntimeError):
     """A stored file is unreadable or a dataset does not match its recorded checksum."""
 
 
-def _rebuild(path) -> str:
+def rebuild_hint(path) -> str:
+    """How to rebuild the result file ``path``."""
     return f"rebuild it with `snakemake --cores 2 --forcerun {path}` (or delete it and rerun)"
 
 
@@ -49,7 +50,7 @@ def open_hdf5(path):
         h5 = h5py.File(path, "r")
     except OSError as err:
         raise CorruptFileError(
-            f"cannot read {path} ({err}): the file is truncated or corrupt; {_rebuild(path)}"
+            f"cannot read {path} ({err}): the file is truncated or corrupt; {rebuild_hint(path)}"
         ) from None
     try:
         yield h5
@@ -66,18 +67,18 @@ def read_dataset(h5, name):
         values = dset[()]
     except (OSError, KeyError) as err:
         raise CorruptFileError(
-            f"cannot read dataset {_full_name(h5, name)} of {path} ({err}); {_rebuild(path)}"
+            f"cannot read dataset {_full_name(h5, name)} of {path} ({err}); {rebuild_hint(path)}"
         ) from None
     recorded = dset.attrs.get(ATTR)
     if recorded is None:
         raise CorruptFileError(
             f"dataset {dset.name} of {path} has no checksum (written by another tool or an "
-            f"older eccpta); {_rebuild(path)}"
+            f"older eccpta); {rebuild_hint(path)}"
         )
     if digest(values) != (recorded.decode() if isinstance(recorded, bytes) else recorded):
         raise CorruptFileError(
             f"dataset {dset.name} of {path} does not match the checksum recorded when it was "
-            f"written: the file was changed or damaged; {_rebuild(path)}"
+            f"written: the file was changed or damaged; {rebuild_hint(path)}"
         )
     return values
 

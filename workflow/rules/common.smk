@@ -108,6 +108,20 @@ def chunk_draws_files(wc):
     return [draws_file(wc.pchunk, wc.C, e) for e in E0]
 
 
+def draw_sources(pchunks=None, Cs=None):
+    """The density and tracks files the draws files of model chunks ``pchunks`` at C labels ``Cs``
+    (default all) were drawn from: the jobs reading the draws files draw the populations those do not
+    store (populations.stored_draws) again from them."""
+    return [results(f"populations/density/chunk~{k}.h5") for k in (CHUNKS if pchunks is None else pchunks)] + [
+        results(f"populations/tracks/C~{c}_e0~{e}.h5") for c in (CN if Cs is None else Cs) for e in E0
+    ]
+
+
+def chunk_draw_sources(wc):
+    """:func:`draw_sources` of the draws files of one resolve or Fisher job (wildcards pchunk, C)."""
+    return draw_sources([wc.pchunk], [wc.C])
+
+
 def resolved_files(preset):
     """The resolved-source catalogues of a convention preset, every model chunk and C."""
     return [f"{RESULTS}/resolve/{preset}/chunk~{k}_C~{c}.h5" for k in CHUNKS for c in CN]

@@ -68,6 +68,7 @@ rule figures_candidate_drift:
     """D_f and D_gamma counts of the binaries with h > h_th in the subsample (any preset's Figs 9, 10)."""
     input:
         draws=all_draws_files(),
+        sources=draw_sources(),
     output:
         counts=results("figures/drift_candidates.csv"),
     log:

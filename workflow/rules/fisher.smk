@@ -6,6 +6,7 @@
 rule fisher_chunk:
     input:
         draws=chunk_draws_files,
+        sources=chunk_draw_sources,
         pool=rules.arrays_ska_pool.output.pool,
         tables=CUSTOM_TABLES,
     output:

@@ -26,7 +26,8 @@ rule posterior_selection:
 rule posterior_chunk:
     input:
         selection=rules.posterior_selection.output.csv,
-        draws=[draws_file(k, c, e) for k in CHUNKS for c in CN for e in E0],
+        draws=all_draws_files(),
+        sources=draw_sources(),
         pool=rules.arrays_ska_pool.output.pool,
     output:
         csv=results("posterior/posterior_chunk~{job}.csv"),

@@ -31,11 +31,13 @@ wildcard_constraints:
 rule resolve_chunk:
     input:
         draws=chunk_draws_files,
+        sources=chunk_draw_sources,
         pool=rules.arrays_ska_pool.output.pool,
         tables=CUSTOM_TABLES,
     output:
         h5=results("resolve/{conventions}/chunk~{pchunk}_C~{C}.h5"),
         csv=results("resolve/{conventions}/nres_chunk~{pchunk}_C~{C}.csv"),
+        candidates=results("resolve/{conventions}/candidates_chunk~{pchunk}_C~{C}.csv"),
     log:
         results("logs/resolve/{conventions}/chunk~{pchunk}_C~{C}.log"),
     benchmark:
@@ -85,14 +87,13 @@ rule resolve_e0_decomposition:
     """Candidates and resolved sources per population in bins of f_k and Mc (the e0 trend)."""
     input:
         unpack(lambda wc: per_preset("resolved", resolved_files)),
-        draws=all_draws_files(),
+        candidates=[results(f"resolve/{HEADLINE}/candidates_chunk~{k}_C~{c}.csv") for k in CHUNKS for c in CN],
     output:
         table=results("resolve/e0_decomposition.csv"),
     log:
         results("logs/resolve/e0_decomposition.log"),
     params:
         presets=PRESETS,
-        h_threshold=config["resolve"]["h_threshold"],
         subsample_draws=config["resolve"]["subsample"]["draws"],
         arrays=ARRAYS,
     script:
@@ -119,6 +120,7 @@ _DEEP_DRAWS = [
 rule resolve_threshold_study:
     input:
         draws=_DEEP_DRAWS,
+        sources=draw_sources(),
         pool=rules.arrays_ska_pool.output.pool,
     output:
         table=results("resolve/threshold_study.csv"),
@@ -136,6 +138,7 @@ rule resolve_threshold_study:
 rule resolve_convention_study:
     input:
         draws=all_draws_files(),
+        sources=draw_sources(),
         pool=rules.arrays_ska_pool.output.pool,
     output:
         table=results("resolve/convention_study.csv"),

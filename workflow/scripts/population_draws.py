@@ -25,7 +25,17 @@ record = provenance(
 )
 t0 = time.perf_counter()
 dist_rows, pop_rows = draw_chunk(
-    sm.output.h5, ids, keys, dens, tracks, sm.params.e0, sm.params.C, study, record, log=sys.stderr
+    sm.output.h5,
+    ids,
+    keys,
+    dens,
+    tracks,
+    sm.params.e0,
+    sm.params.C,
+    study,
+    record,
+    log=sys.stderr,
+    sources={"density": sm.input.density, "tracks": sm.input.tracks, "sections": sm.params.sections},
 )
 table = pd.concat(
     [pd.DataFrame(pop_rows).assign(kind="population"), pd.DataFrame(dist_rows).assign(kind="distribution")],

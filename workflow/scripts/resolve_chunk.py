@@ -30,6 +30,7 @@ for path in sm.input.draws:
     )
 nres = pd.concat([p[0] for p in parts], ignore_index=True)
 write_csv(sm.output.csv, nres, float_format="%.10g")
+write_csv(sm.output.candidates, pd.concat([p[3] for p in parts], ignore_index=True))
 write_resolved(
     sm.output.h5,
     [p[1] for p in parts],

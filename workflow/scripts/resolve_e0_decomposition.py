@@ -16,10 +16,10 @@ resolved = {
     preset: pd.concat([read_resolved(path)[0] for path in sm.input[f"resolved_{preset}"]], ignore_index=True)
     for preset in sm.params.presets
 }
+candidates = pd.concat([pd.read_csv(path) for path in sm.input.candidates], ignore_index=True)
 table = e0_decomposition(
-    sm.input.draws,
+    candidates,
     resolved,
-    h_threshold=sm.params.h_threshold,
     subsample_draws=sm.params.subsample_draws,
     arrays=sm.params.arrays,
 )

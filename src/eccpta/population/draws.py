@@ -37,6 +37,9 @@ __all__ = [
     "population_record",
     "distribution_record",
     "a_yr_from_background",
+    "stored_rows",
+    "regenerate_binaries",
+    "is_stored",
     "draw_chunk",
 ]
 
@@ -172,7 +175,33 @@ def storage_cut(study, e0, C, draw) -> float:
     return float(min(p.deep_h_min, p.storage_h_min) if deep else p.storage_h_min)
 
 
-def draw_chunk(h5_path, model_ids, model_keys, densities, tracks, e0, C, study, provenance_record, log=None):
+def stored_rows(pop: pd.DataFrame, cut) -> np.ndarray:
+    """The :data:`~eccpta.population.store.BINARY_DTYPE` rows of the binaries of ``pop`` with h >= ``cut``."""
+    keep = pop["h"].to_numpy() >= cut
+    rows = np.empty(int(keep.sum()), dtype=BINARY_DTYPE)
+    for col in COLUMNS:
+        rows[col] = pop[col].to_numpy()[keep]
+    return rows
+
+
+def regenerate_binaries(dist: Distribution, seed_entropy, cut) -> np.ndarray:
+    """The stored rows (:func:`stored_rows`) of a population drawn again: its individual cells
+    sampled from ``dist`` with the seed of entropy ``seed_entropy`` (the record's ``|``-joined
+    string), bit for bit those of its draws job."""
+    seed = np.random.SeedSequence([int(x) for x in str(seed_entropy).split("|")])
+    return stored_rows(dist.sample(seed, part="individual"), cut)
+
+
+def is_stored(study, draw) -> bool:
+    """Whether the draws file stores the binaries of draw ``draw`` (``populations.stored_draws``;
+    null: every draw) instead of drawing them again when they are read."""
+    keep = study.populations.stored_draws
+    return keep is None or int(draw) in keep
+
+
+def draw_chunk(
+    h5_path, model_ids, model_keys, densities, tracks, e0, C, study, provenance_record, log=None, sources=None
+):
     """Draw and store every population of one (model chunk, e0, C) job.
 
     Parameters
@@ -180,7 +209,8 @@ def draw_chunk(h5_path, model_ids, model_keys, densities, tracks, e0, C, study, 
     h5_path : path
         Output draws chunk file (:func:`eccpta.population.store.write_draws`): per population its
         record (model, draw, seed entropy, h_cut, the counts of :func:`population_record`), the
-        binaries with h >= h_cut, the binned backgrounds of all its binaries (the drawn ones plus
+        binaries with h >= h_cut (of the draws in ``populations.stored_draws``; the checksum of the
+        others, which are drawn again when read), the binned backgrounds of all its binaries (the drawn ones plus
         the faint cells' expectation) and the histogram of all binaries' e (drawn counts plus the
         faint cells' expected counts, so float).
     model_ids : sequence of int
@@ -194,6 +224,11 @@ def draw_chunk(h5_path, model_ids, model_keys, densities, tracks, e0, C, study, 
     provenance_record : dict
     log : file, optional
         Progress and timings are written here.
+    sources : dict, optional
+        ``density`` and ``tracks`` (the files ``densities`` and ``tracks`` were read from) and
+        ``sections`` (the config sections of ``study``), recorded so that readers can draw the
+        populations that ``populations.stored_draws`` leaves out again. Without them every
+        population is stored.
 
     Returns
     -------
@@ -224,11 +259,9 @@ def draw_chunk(h5_path, model_ids, model_keys, densities, tracks, e0, C, study, 
             bgs = population_backgrounds(pop, study, faint=dist.faint_backgrounds)
             t3 = time.perf_counter()
             rec = population_record(pop, bgs, study, dist.faint_counts(seed), dist.faint_mean_e())
-            keep = pop["h"].to_numpy() >= cut
-            rec["n_stored"] = int(keep.sum())
-            rows = np.empty(int(keep.sum()), dtype=BINARY_DTYPE)
-            for col in COLUMNS:
-                rows[col] = pop[col].to_numpy()[keep]
+            rows = stored_rows(pop, cut)
+            rec["n_stored"] = int(rows.size)
+            keep = sources is None or is_stored(study, draw)
             stored.append(rows)
             for name, bg in bgs.items():
                 bg_rows[name][0].append(bg.hc2)
@@ -240,16 +273,17 @@ def draw_chunk(h5_path, model_ids, model_keys, densities, tracks, e0, C, study, 
                     "draw": draw,
                     **rec,
                     "h_cut": cut,
+                    "stored": int(keep),
                     "start": start,
-                    "stop": start + rows.size,
+                    "stop": start + (rows.size if keep else 0),
                     "seed_entropy": "|".join(map(str, seed.entropy)),
                 }
             )
-            start += rows.size
+            start += rows.size if keep else 0
             if log is not None:
                 print(
                     f"model {mid} e0 {e0:g} C {C:g} draw {draw}: {rec['n_binaries']} binaries, {len(pop)} drawn, "
-                    f"{rows.size} stored (h >= {cut:g}); distribution {t_dist:.2f} s, draw "
+                    f"{rows.size} with h >= {cut:g}{'' if keep else ' (not stored)'}; distribution {t_dist:.2f} s, draw "
                     f"{t2 - t1:.3f} s, backgrounds {t3 - t2:.3f} s",
                     file=log,
                     flush=True,
@@ -267,5 +301,6 @@ def draw_chunk(h5_path, model_ids, model_keys, densities, tracks, e0, C, study, 
         backgrounds=bg_rows,
         arrays=study.arrays,
         provenance_record=provenance_record,
+        sources=sources,
     )
     return dist_rows, pop_rows

@@ -140,6 +140,7 @@ class PopulationsSettings:
     deep_draws: tuple
     deep_e0_values: tuple
     deep_C_values: tuple
+    stored_draws: tuple | None
     n_e_hist: int
     g_table_e_max: float
     g_table_du: float

@@ -9,12 +9,16 @@ checksum, verified when it is read (:mod:`eccpta.checksums`).
   ``model_key``.
 * draws chunk (rule population_draws; :func:`write_draws`, read by :class:`DrawsFile`): root attrs
   ``e0``, ``C``, ``models``; ``populations`` (one record per population: model, draw, counts,
-  h_cut, start, stop, seed_entropy); ``binaries`` (:data:`BINARY_DTYPE` rows, population k holds
-  rows start[k]:stop[k]); ``e_hist`` (n_populations, n_e_hist) with ``e_hist_edges``;
+  h_cut, stored, start, stop, seed_entropy, binaries_sha256); ``binaries`` (:data:`BINARY_DTYPE`
+  rows, population k holds rows start[k]:stop[k] if stored[k]); ``e_hist`` (n_populations, n_e_hist) with ``e_hist_edges``;
   ``bg/<background>/{hc2, sh_vp}`` (n_populations, N + 1) and ``bg/<background>/f_centres`` [Hz],
   attrs ``span`` and ``cadence`` [s]: one background per distinct span and cadence of the study's
   arrays, ``mpta`` and ``ska`` and e.g. ``T20yr_dt7d`` for a custom array's
-  (:func:`eccpta.population.parameters.array_timing`).
+  (:func:`eccpta.population.parameters.array_timing`). A population whose binaries are not stored
+  (``populations.stored_draws``) is drawn again from its seed when it is read: root attrs
+  ``draw_sections`` (the draws job's config sections, JSON), ``density_file`` and ``tracks_file``
+  (paths relative to the draws file) name what the draws job drew it from, and the regenerated rows
+  must match the record's ``binaries_sha256``.
 * mean background (rule population_summary; :func:`write_mean_backgrounds`):
   ``<array>/f_centres`` and per group ``<array>/e0~<e0>[/C~<C>]`` the datasets ``mean_hc`` and
   ``rms_hc``, attr ``n_populations``.
@@ -23,12 +27,13 @@ checksum, verified when it is read (:mod:`eccpta.checksums`).
 from __future__ import annotations
 
 import json
+import os
 
 import h5py
 import numpy as np
 import pandas as pd
 
-from ..checksums import CorruptFileError, create_dataset, open_hdf5, read_dataset
+from ..checksums import CorruptFileError, create_dataset, digest, open_hdf5, read_dataset, rebuild_hint
 from ..provenance import atomic_output
 from ..signal.background import Background, n_bins
 from .evolution import Tracks
@@ -107,7 +112,19 @@ def read_densities(path):
 
 
 def write_draws(
-    path, *, e0, C, model_ids, table, binaries, e_hist, e_hist_edges, backgrounds, arrays, provenance_record
+    path,
+    *,
+    e0,
+    C,
+    model_ids,
+    table,
+    binaries,
+    e_hist,
+    e_hist_edges,
+    backgrounds,
+    arrays,
+    provenance_record,
+    sources=None,
 ):
     """Write a draws chunk file (layout: module docstring).
 
@@ -117,9 +134,12 @@ def write_draws(
     e0, C : float
     model_ids : sequence of int
     table : pandas.DataFrame
-        One row per population (integer, float and the ``seed_entropy`` string columns).
+        One row per population (integer, float and the ``seed_entropy`` string columns;
+        ``start``/``stop``: its rows in ``binaries``; ``stored``, 1 where the population's binaries
+        are stored, default all).
     binaries : list of ndarray
-        :data:`BINARY_DTYPE` rows of each population, in table order.
+        :data:`BINARY_DTYPE` rows of each population, in table order; only those of the stored
+        populations are written, the checksums of all are.
     e_hist : array_like, shape (n_populations, n_e_hist)
     e_hist_edges : ndarray, shape (n_e_hist + 1,)
     backgrounds : dict
@@ -127,22 +147,37 @@ def write_draws(
     arrays : dict
         ``{array: ArrayTiming}`` (span, cadence [s]).
     provenance_record : dict
+    sources : dict, optional
+        Where the populations that are not stored are drawn again from: ``density`` and ``tracks``
+        (the draws job's input files) and ``sections`` (its config sections); required when a
+        population is not stored.
     """
-    rec_dtype = [
-        (c, "S64" if c == "seed_entropy" else ("f8" if table[c].dtype.kind == "f" else "i8")) for c in table.columns
-    ]
+    if "stored" not in table:
+        table = table.assign(stored=1)
+    stored = table["stored"].to_numpy().astype(bool)
+    if not stored.all() and sources is None:
+        raise ValueError("write_draws needs sources (density, tracks, sections) when a population is not stored")
+    table = table.assign(binaries_sha256=[digest(rows) for rows in binaries])
+    text = ("seed_entropy", "binaries_sha256")
+    rec_dtype = [(c, "S64" if c in text else ("f8" if table[c].dtype.kind == "f" else "i8")) for c in table.columns]
     records = np.empty(len(table), dtype=rec_dtype)
     for c, _ in rec_dtype:
-        records[c] = table[c].to_numpy().astype("S64") if c == "seed_entropy" else table[c].to_numpy()
+        records[c] = table[c].to_numpy().astype("S64") if c in text else table[c].to_numpy()
     edges = e_hist_edges
+    kept = [rows for rows, keep in zip(binaries, stored) if keep]
     with atomic_output(path) as tmp:
         with h5py.File(tmp, "w") as h5:
             h5.attrs["provenance"] = _provenance_attr(provenance_record)
             h5.attrs["e0"] = float(e0)
             h5.attrs["C"] = float(C)
             h5.attrs["models"] = np.asarray(model_ids, dtype=np.int64)
+            if sources is not None:
+                here = os.path.dirname(os.path.abspath(path))
+                h5.attrs["draw_sections"] = _provenance_attr(sources["sections"])
+                for key in ("density", "tracks"):
+                    h5.attrs[f"{key}_file"] = os.path.relpath(os.path.abspath(sources[key]), here)
             create_dataset(h5, "populations", records)
-            create_dataset(h5, "binaries", np.concatenate(binaries) if binaries else np.empty(0, BINARY_DTYPE))
+            create_dataset(h5, "binaries", np.concatenate(kept) if kept else np.empty(0, BINARY_DTYPE))
             create_dataset(h5, "e_hist_edges", edges)
             create_dataset(h5, "e_hist", np.asarray(e_hist, dtype=float).reshape(-1, edges.size - 1))
             for name, a in arrays.items():
@@ -164,12 +199,18 @@ class DrawsFile:
     e0, C : float
     records : numpy structured array
         The ``populations`` table (one record per population, in file order).
+
+    The binaries of a population that is not stored are drawn again from its seed, its density and
+    tracks (:func:`eccpta.population.draws.regenerate_binaries`) when :meth:`binaries` is called, and
+    checked against the checksum recorded when it was first drawn.
     """
 
     def __init__(self, path):
         self.path = str(path)
+        self._sources, self._dist = None, None
         with open_hdf5(self.path) as h5:
             self.e0, self.C = float(h5.attrs["e0"]), float(h5.attrs["C"])
+            self._source_attrs = {k: h5.attrs[k] for k in ("draw_sections", "density_file", "tracks_file") if k in h5.attrs}
             self.records = read_dataset(h5, "populations")
             self._binaries = read_dataset(h5, "binaries")
             self._bg = {
@@ -217,10 +258,52 @@ class DrawsFile:
         return self._stored(array)[2]
 
     def binaries(self, row) -> pd.DataFrame:
-        """Stored binaries of population ``row`` (file order), columns :data:`COLUMNS`."""
+        """Binaries with h >= h_cut of population ``row`` (file order), columns :data:`COLUMNS`:
+        read, or drawn again if the file does not store them."""
         rec = self.records[row]
-        rows = self._binaries[int(rec["start"]) : int(rec["stop"])]
+        if rec["stored"]:
+            rows = self._binaries[int(rec["start"]) : int(rec["stop"])]
+        else:
+            rows = self._regenerated(rec)
         return pd.DataFrame({c: rows[c].astype(float) for c in COLUMNS})
+
+    def _regenerated(self, rec):
+        from .draws import regenerate_binaries  # draws.py writes these files (imports this module)
+
+        if self._sources is None:
+            self._sources = self._read_sources()
+        study, densities, tracks = self._sources
+        model, cut = int(rec["model"]), float(rec["h_cut"])
+        if self._dist is None or self._dist[0] != (model, cut):
+            from .distribution import Distribution
+
+            self._dist = ((model, cut), Distribution(densities[model], tracks, study, h_individual=cut))
+        rows = regenerate_binaries(self._dist[1], rec["seed_entropy"].decode(), cut)
+        if digest(rows) != rec["binaries_sha256"].decode():
+            raise CorruptFileError(
+                f"{self.path}: population (model={model}, draw={int(rec['draw'])}) drawn again from its seed "
+                "differs from the one drawn by the draws job (the code, the density or the tracks changed "
+                f"since); {rebuild_hint(self.path)}"
+            )
+        return rows
+
+    def _read_sources(self):
+        from ..settings import draw_settings  # the settings import the population layer
+
+        missing = [k for k in ("draw_sections", "density_file", "tracks_file") if k not in self._source_attrs]
+        if missing:
+            raise CorruptFileError(f"{self.path} stores neither a population's binaries nor {missing}")
+        here = os.path.dirname(os.path.abspath(self.path))
+        files = {k: os.path.join(here, str(self._source_attrs[f"{k}_file"])) for k in ("density", "tracks")}
+        for key, file in files.items():
+            if not os.path.exists(file):
+                raise CorruptFileError(
+                    f"{self.path} draws the binaries it does not store (populations.stored_draws) from the "
+                    f"{key} file {file}, which is missing; rebuild it with `snakemake --cores 2 {file}`"
+                )
+        ids, _, densities = read_densities(files["density"])
+        study = draw_settings(json.loads(self._source_attrs["draw_sections"]))
+        return study, dict(zip(ids, densities)), load_tracks(files["tracks"])
 
     def row(self, model, draw) -> int:
         """File row of population (model, draw); ValueError if it is not in the file."""

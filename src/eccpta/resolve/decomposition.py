@@ -4,8 +4,8 @@ and e0 (the eccentricity binning is the lower panel of Fig. 4).
 
 The paper's N_res (SKA) rises from e0 = 0 to 0.9 through eccentric binaries at f_k < 1e-9 Hz whose
 higher harmonics reach the band, against a loss of lighter binaries at mid-band frequencies. This
-table shows the size of each: the mean number per population of candidates (h > h_th, from the
-draws files) and of resolved sources (from the resolved catalogues) in each bin, and the median
+table shows the size of each: the mean number per population of candidates (h > h_th, counted by
+the resolve jobs, :func:`candidate_counts`) and of resolved sources (from the resolved catalogues) in each bin, and the median
 eccentricity of the resolved ones.
 """
 
@@ -15,9 +15,8 @@ import numpy as np
 import pandas as pd
 
 from ..arrays.pta import ARRAY_NAMES
-from ..population.store import DrawsFile
 
-__all__ = ["FK_EDGES", "MC_EDGES", "E_EDGES", "e0_decomposition"]
+__all__ = ["FK_EDGES", "MC_EDGES", "E_EDGES", "BINNINGS", "candidate_counts", "e0_decomposition"]
 
 #: f_k bin edges [Hz]: below 1e-9, 1e-9 to 10^-8.5, 10^-8.5 to 1e-8, above 1e-8
 FK_EDGES = (0.0, 1e-9, 10**-8.5, 1e-8, np.inf)
@@ -25,6 +24,8 @@ FK_EDGES = (0.0, 1e-9, 10**-8.5, 1e-8, np.inf)
 MC_EDGES = (0.0, 10**8.5, 1e9, 10**9.5, 1e10, np.inf)
 #: eccentricity bin edges: 20 bins of 0.05 on [0, 1)
 E_EDGES = tuple(np.round(np.linspace(0.0, 1.0, 21), 2))
+#: the binnings of the table: column of the binaries and bin edges
+BINNINGS = {"fk": FK_EDGES, "mc": MC_EDGES, "e": E_EDGES}
 
 
 def _labels(edges, unit):
@@ -48,19 +49,29 @@ def _binned(values, edges):
     return np.bincount(_bin_index(values, edges), minlength=len(edges) - 1)
 
 
-def e0_decomposition(draws_paths, resolved, *, h_threshold, subsample_draws, arrays=ARRAY_NAMES):
+def candidate_counts(binaries, h_threshold) -> dict:
+    """Counts of the candidates (h > ``h_threshold``) of one population per bin of each of
+    :data:`BINNINGS`: ``{"<binning>_<bin>": count}`` (e.g. ``fk_0`` .. ``fk_3``)."""
+    cand = binaries[binaries["h"].to_numpy(float) > h_threshold]
+    return {
+        f"{name}_{b}": int(n)
+        for name, edges in BINNINGS.items()
+        for b, n in enumerate(_binned(cand[name].to_numpy(), edges))
+    }
+
+
+def e0_decomposition(candidates, resolved, *, subsample_draws, arrays=ARRAY_NAMES):
     """Mean candidates and resolved sources per population, per bin of f_k and of Mc.
 
     Parameters
     ----------
-    draws_paths : sequence of path
-        Draws chunk files (:class:`eccpta.population.store.DrawsFile`).
+    candidates : pandas.DataFrame
+        One row per population: ``e0``, ``draw`` and the :func:`candidate_counts` columns (the
+        resolve jobs' candidates tables).
     resolved : dict
         ``{preset: DataFrame}``: the resolved sources of each preset (columns model, e0, C, draw,
         array, fk, mc, e; :func:`eccpta.resolve.catalogue.read_resolved`). A preset whose sources
         all come from subsample draws is taken to have resolved the subsample only.
-    h_threshold : float
-        Candidate threshold (``resolve.h_threshold``).
     subsample_draws : sequence of int
     arrays : sequence of str
         The arrays, each with its rows whether or not it resolved any source (default the built-in
@@ -78,20 +89,14 @@ def e0_decomposition(draws_paths, resolved, *, h_threshold, subsample_draws, arr
         "mc": (MC_EDGES, _labels(MC_EDGES, "Mc/Msun")),
         "e": (E_EDGES, _labels(E_EDGES, "e")),
     }
-    # candidates per population, binned, from the draws files
-    cand = []
-    for path in draws_paths:
-        f = DrawsFile(path)
-        for k, rec in enumerate(f.records):
-            pop = f.binaries(k)
-            c = pop[pop["h"] > h_threshold]
-            cand.append(
-                {
-                    "e0": f.e0,
-                    "draw": int(rec["draw"]),
-                    **{b: _binned(c[b].to_numpy(), edges) for b, (edges, _) in binnings.items()},
-                }
-            )
+    cand = [
+        {
+            "e0": float(row["e0"]),
+            "draw": int(row["draw"]),
+            **{b: np.array([row[f"{b}_{i}"] for i in range(len(edges) - 1)]) for b, edges in BINNINGS.items()},
+        }
+        for _, row in candidates.iterrows()
+    ]
     rows = []
     sets = {"all": cand, "subsample": [c for c in cand if c["draw"] in sub]}
     for name, group in sets.items():

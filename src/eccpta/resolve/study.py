@@ -18,6 +18,7 @@ from ..population.draws import population_distribution
 from ..population.store import DrawsFile
 from ..settings import StudySettings
 from ..signal.background import Background
+from .decomposition import candidate_counts
 from .iterate import resolve_sources, resolved_table
 
 __all__ = [
@@ -116,6 +117,9 @@ def resolve_chunk(draws_h5, settings, *, draws=None, pool=None):
     harmonics : dict of ndarray
         Per-harmonic SNR^2 split of the resolved sources: ``n``, ``snr2`` (flattened) and
         ``offset`` (source k holds entries offset[k]:offset[k+1]).
+    candidates : pandas.DataFrame
+        One row per population: model, e0, C, draw and its candidates per bin of f_k, Mc and e
+        (:func:`eccpta.resolve.decomposition.candidate_counts`).
     """
     h_threshold, study = settings.resolve.h_threshold, settings.draws
     if pool is not None and not isinstance(pool, MSPPool):
@@ -126,7 +130,7 @@ def resolve_chunk(draws_h5, settings, *, draws=None, pool=None):
     bg_of = {a: settings.arrays.background(a) for a in settings.array_names}
     backgrounds = {key: chunk.backgrounds(key) for key in set(bg_of.values())}
     keep = None if draws is None else {int(d) for d in draws}
-    nres_rows, tables, n_all, snr2_all = [], [], [], []
+    nres_rows, tables, n_all, snr2_all, cand_rows = [], [], [], [], []
     for k, rec in enumerate(records):
         model, draw = int(rec["model"]), int(rec["draw"])
         if keep is not None and draw not in keep:
@@ -138,6 +142,7 @@ def resolve_chunk(draws_h5, settings, *, draws=None, pool=None):
             )
         pop = chunk.binaries(k)
         seed = population_seed(study, model, e0, C, draw).entropy
+        cand_rows.append({"model": model, "e0": e0, "C": C, "draw": draw, **candidate_counts(pop, h_threshold)})
         for array in settings.array_names:
             hc2, sh, span, cadence = backgrounds[bg_of[array]]
             pta = fixed[array] if array in fixed else settings.arrays.array(array, seed=seed, pool=pool)
@@ -164,7 +169,7 @@ def resolve_chunk(draws_h5, settings, *, draws=None, pool=None):
         "snr2": np.concatenate(snr2_all) if snr2_all else np.zeros(0),
         "offset": np.concatenate([[0], np.cumsum(lengths)]),
     }
-    return pd.DataFrame(nres_rows), sources, harmonics
+    return pd.DataFrame(nres_rows), sources, harmonics, pd.DataFrame(cand_rows)
 
 
 def nres_summary(nres):

@@ -120,6 +120,14 @@ properties:
     items: {type: number, exclusiveMinimum: 0}
     default: [1.0]
     description: C values of the threshold-study subset.
+  stored_draws:
+    type: [array, "null"]
+    items: {type: integer, minimum: 0}
+    default: [0]
+    description: >-
+      Draws whose binaries the draws files store (null = every draw). The other populations are drawn
+      again from their seeds, bit for bit, by the jobs that read them (paper preset resolving only,
+      by default); storing every draw costs about 10 GB at the paper's scale.
   n_e_hist:
     type: integer
     minimum: 1
