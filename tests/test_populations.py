@@ -13,6 +13,7 @@ import yaml
 from helpers import SMALL, approx, small_study, synthetic_density
 from scipy import stats
 
+from eccpta.checksums import CorruptFileError
 from eccpta.constants import DAY, MPC, MSUN, YR, G
 from eccpta.constants import C as C_LIGHT
 from eccpta.cosmology import make_cosmology
@@ -28,7 +29,6 @@ from eccpta.population.distribution import (
 )
 from eccpta.population.draws import _cached_distribution, draw_chunk, draw_population
 from eccpta.population.evolution import chirp_mass, evolve
-from eccpta.checksums import CorruptFileError
 from eccpta.population.store import COLUMNS, DrawsFile, read_population, save_densities, save_tracks
 from eccpta.schema import schema_defaults
 from eccpta.settings import (

@@ -246,20 +246,9 @@ class Distribution:
         # inverse CDF per cell on 257 uniform nodes in u (linear between the CDF's sub-nodes)
         uu = np.linspace(0.0, 1.0, 257)
         self._z_icdf = np.stack([np.interp(uu, row, t) for row in self._z_cdf])
-        # residence time at f_r = f_k (1 + z) (cell centres), log-linear in ln f_r on the track grid
-        ln_fr = g.lnf[None, :] + np.log1p(g.z)[:, None]  # (n_z, n_f)
-        x = (ln_fr - tracks.ln_f[0]) / (tracks.ln_f[1] - tracks.ln_f[0])
-        i0 = np.clip(np.floor(x).astype(np.int64), 0, tracks.ln_f.size - 2)
-        w = x - i0
-        with np.errstate(invalid="ignore", divide="ignore"):
-            lres = np.log(tracks.residence)  # (n_tf, n_m, n_q), NaN below the start
-        r = np.exp((1 - w)[..., None, None] * lres[i0] + w[..., None, None] * lres[i0 + 1])  # (n_z, n_f, n_m, n_q)
-        r = np.where(np.isfinite(r), r, 0.0)
-        m = 10.0**g.lm
-        f_isco = C_LIGHT**3 / (6**1.5 * 2 * np.pi * G * m * MSUN)
-        r = np.where(np.exp(ln_fr)[:, :, None, None] < f_isco[None, None, :, None], r, 0.0)
+        r, self._e_tab = _track_tables(tracks, study)
         widths = np.diff(g.lm_edges)[:, None] * np.diff(g.q_edges)[None, :] * np.diff(g.lnf_edges)[0]
-        counts = (density * vol[:, None, None] * widths[None])[:, :, :, None] * np.moveaxis(r, 1, 3)
+        counts = (density * vol[:, None, None] * widths[None])[:, :, :, None] * r
         self.counts = counts
         self.total = float(counts.sum())
         # tiers: individual cells can hold a binary with h >= h_individual
@@ -272,12 +261,6 @@ class Distribution:
             idx = np.flatnonzero(sel & (flat > 0))
             self._cells[part] = (idx, np.cumsum(flat[idx]))
         self.total_faint = float(self._cells["faint"][1][-1]) if self._cells["faint"][0].size else 0.0
-        # eccentricity table on (m, q, track ln f) for trilinear interpolation; NaN (before the
-        # start) -> e0, where no binary is drawn anyway
-        e_tab = np.moveaxis(tracks.e, 0, -1)
-        ok = np.isfinite(e_tab)
-        first = np.take_along_axis(e_tab, np.argmax(ok, axis=-1)[..., None], axis=-1)
-        self._e_tab = np.where(ok, e_tab, np.where(np.isfinite(first), first, 0.0))
 
     @classmethod
     def build(cls, model_key, e0, C, study, h_individual=None, density_scale=1.0):
@@ -425,6 +408,40 @@ class Distribution:
         zeta = amplitude_parameter(mc[None], g.z[:, None, None], dl[:, None, None])
         h = threshold_amplitude(zeta[..., None], np.exp(g.lnf)[None, None, None, :], self.study.threshold_definition)
         return float(self.counts[h >= h_min].sum())
+
+
+_TRACK_MEMO = []
+
+
+def _track_tables(tracks: Tracks, study: DrawSettings):
+    """What a :class:`Distribution` needs of its tracks, the same for every model of one (C, e0):
+    the residence time of each cell, shape (n_z, n_m, n_q, n_f) [s], and the eccentricity table
+    on (m, q, track ln f) for trilinear interpolation. Memoised for the last tracks (the models of a
+    draws job or of a draws file share them)."""
+    if _TRACK_MEMO and _TRACK_MEMO[0] is tracks and _TRACK_MEMO[1] == study:
+        return _TRACK_MEMO[2]
+    g = cell_grid(study)
+    # residence time at f_r = f_k (1 + z) (cell centres), log-linear in ln f_r on the track grid
+    ln_fr = g.lnf[None, :] + np.log1p(g.z)[:, None]  # (n_z, n_f)
+    x = (ln_fr - tracks.ln_f[0]) / (tracks.ln_f[1] - tracks.ln_f[0])
+    i0 = np.clip(np.floor(x).astype(np.int64), 0, tracks.ln_f.size - 2)
+    w = x - i0
+    with np.errstate(invalid="ignore", divide="ignore"):
+        lres = np.log(tracks.residence)  # (n_tf, n_m, n_q), NaN below the start
+    r = np.exp((1 - w)[..., None, None] * lres[i0] + w[..., None, None] * lres[i0 + 1])  # (n_z, n_f, n_m, n_q)
+    r = np.where(np.isfinite(r), r, 0.0)
+    m = 10.0**g.lm
+    f_isco = C_LIGHT**3 / (6**1.5 * 2 * np.pi * G * m * MSUN)
+    r = np.where(np.exp(ln_fr)[:, :, None, None] < f_isco[None, None, :, None], r, 0.0)
+    r = np.moveaxis(r, 1, 3)
+    # eccentricity table on (m, q, track ln f) for trilinear interpolation; NaN (before the
+    # start) -> e0, where no binary is drawn anyway
+    e_tab = np.moveaxis(tracks.e, 0, -1)
+    ok = np.isfinite(e_tab)
+    first = np.take_along_axis(e_tab, np.argmax(ok, axis=-1)[..., None], axis=-1)
+    e_tab = np.where(ok, e_tab, np.where(np.isfinite(first), first, 0.0))
+    _TRACK_MEMO[:] = [tracks, study, (r, e_tab)]
+    return r, e_tab
 
 
 def population_seed(study, model, e0, C, draw) -> np.random.SeedSequence:

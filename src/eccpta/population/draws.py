@@ -283,8 +283,8 @@ def draw_chunk(
             if log is not None:
                 print(
                     f"model {mid} e0 {e0:g} C {C:g} draw {draw}: {rec['n_binaries']} binaries, {len(pop)} drawn, "
-                    f"{rows.size} with h >= {cut:g}{'' if keep else ' (not stored)'}; distribution {t_dist:.2f} s, draw "
-                    f"{t2 - t1:.3f} s, backgrounds {t3 - t2:.3f} s",
+                    f"{rows.size} with h >= {cut:g}{'' if keep else ' (not stored)'}; distribution "
+                    f"{t_dist:.2f} s, draw {t2 - t1:.3f} s, backgrounds {t3 - t2:.3f} s",
                     file=log,
                     flush=True,
                 )

@@ -10,7 +10,8 @@ checksum, verified when it is read (:mod:`eccpta.checksums`).
 * draws chunk (rule population_draws; :func:`write_draws`, read by :class:`DrawsFile`): root attrs
   ``e0``, ``C``, ``models``; ``populations`` (one record per population: model, draw, counts,
   h_cut, stored, start, stop, seed_entropy, binaries_sha256); ``binaries`` (:data:`BINARY_DTYPE`
-  rows, population k holds rows start[k]:stop[k] if stored[k]); ``e_hist`` (n_populations, n_e_hist) with ``e_hist_edges``;
+  rows, population k holds rows start[k]:stop[k] if stored[k]); ``e_hist`` (n_populations,
+  n_e_hist) with ``e_hist_edges``;
   ``bg/<background>/{hc2, sh_vp}`` (n_populations, N + 1) and ``bg/<background>/f_centres`` [Hz],
   attrs ``span`` and ``cadence`` [s]: one background per distinct span and cadence of the study's
   arrays, ``mpta`` and ``ska`` and e.g. ``T20yr_dt7d`` for a custom array's
@@ -56,6 +57,8 @@ __all__ = [
 
 #: columns of a population table
 COLUMNS = ("mc", "q", "z", "fk", "e", "zeta", "inc", "psi", "l0", "gamma", "ra", "dec", "h")
+#: root attributes of a draws file naming what its populations were drawn from
+_SOURCE_ATTRS = ("draw_sections", "density_file", "tracks_file")
 #: storage dtype of a binary: f_k in double precision, everything else single
 BINARY_DTYPE = np.dtype([(c, "f8" if c == "fk" else "f4") for c in COLUMNS])
 
@@ -210,7 +213,7 @@ class DrawsFile:
         self._sources, self._dist = None, None
         with open_hdf5(self.path) as h5:
             self.e0, self.C = float(h5.attrs["e0"]), float(h5.attrs["C"])
-            self._source_attrs = {k: h5.attrs[k] for k in ("draw_sections", "density_file", "tracks_file") if k in h5.attrs}
+            self._source_attrs = {k: h5.attrs[k] for k in _SOURCE_ATTRS if k in h5.attrs}
             self.records = read_dataset(h5, "populations")
             self._binaries = read_dataset(h5, "binaries")
             self._bg = {
@@ -290,7 +293,7 @@ class DrawsFile:
     def _read_sources(self):
         from ..settings import draw_settings  # the settings import the population layer
 
-        missing = [k for k in ("draw_sections", "density_file", "tracks_file") if k not in self._source_attrs]
+        missing = [k for k in _SOURCE_ATTRS if k not in self._source_attrs]
         if missing:
             raise CorruptFileError(f"{self.path} stores neither a population's binaries nor {missing}")
         here = os.path.dirname(os.path.abspath(self.path))

@@ -5,8 +5,8 @@ and e0 (the eccentricity binning is the lower panel of Fig. 4).
 The paper's N_res (SKA) rises from e0 = 0 to 0.9 through eccentric binaries at f_k < 1e-9 Hz whose
 higher harmonics reach the band, against a loss of lighter binaries at mid-band frequencies. This
 table shows the size of each: the mean number per population of candidates (h > h_th, counted by
-the resolve jobs, :func:`candidate_counts`) and of resolved sources (from the resolved catalogues) in each bin, and the median
-eccentricity of the resolved ones.
+the resolve jobs, :func:`candidate_counts`) and of resolved sources (from the resolved catalogues)
+in each bin, and the median eccentricity of the resolved ones.
 """
 
 from __future__ import annotations
