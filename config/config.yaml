@@ -119,6 +119,10 @@ population_models:
   # binaries' number); mbh_mass = the MBH-bulge normalisation shifted per model, root-found (the
   # binaries' masses; the density unchanged).
   calibration_by: density
+  # Which shipped values fill the pair-fraction values the paper's sources do not give (f0 of
+  # Lopez-Sanjuan 2012 and Xu 2012, the slope of Bundy 2009): mundy2017 = Mundy et al. 2017;
+  # man2012 = Man et al. 2012 (f0 = 0.07, gamma = 0.6), the robustness study's alternative.
+  pair_fraction_substitutes: mundy2017
   # The measured GWB amplitude at 1/yr for gamma = 13/3: NANOGrav 15 yr (Agazie et al. 2023),
   # median and 90% credible interval.
   measured_a_yr: {median: 2.4e-15, low: 1.8e-15, high: 3.1e-15, credible: 0.9}

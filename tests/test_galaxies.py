@@ -152,6 +152,32 @@ def test_pair_fraction_values_from_table(lit):
         assert any(s.startswith("pair_q_min") for s in p.substitutes)
 
 
+def test_man2012_fills_exactly_the_substituted_pair_fraction_values(lit):
+    """pair_fraction_substitutes = man2012: every substituted f0 and gamma becomes Man et al. 2012's
+    (f0 0.07, gamma 0.6), the values the sources give stay, and a model key with the slot
+    ``<slot>~man2012`` round-trips to the same ingredients."""
+    from eccpta.population.merger_rate import PopulationModel
+
+    man = lit["pair_fraction"]["substitutes"]["man2012_abstract"]
+    mundy, alt = gal.pair_fraction_library(), gal.pair_fraction_library("man2012")
+    assert set(alt) == {"bundy2009~man2012", "deravel2009", "lopezsanjuan2012~man2012", "xu2012~man2012"}
+    assert alt["bundy2009~man2012"].gamma == man["gamma"]["value"] == 0.6
+    assert alt["bundy2009~man2012"].f0 == mundy["bundy2009"].f0  # Bundy's f0 is its own
+    for slot in ("lopezsanjuan2012", "xu2012"):
+        assert alt[f"{slot}~man2012"].f0 == man["f0"]["value"] == 0.07
+        assert alt[f"{slot}~man2012"].gamma == mundy[slot].gamma  # the slope is the source's
+        assert "pair_f0:0.07(man2012)" in alt[f"{slot}~man2012"].substitutes
+    assert alt["deravel2009"] == mundy["deravel2009"]  # nothing substituted but q_min
+    key = "tomczak2014.best+xu2012~man2012+lotz2010+kormendy_ho_2013"
+    model = PopulationModel.from_key(key)
+    assert model.key == key and model.ingredients[1] == alt["xu2012~man2012"]
+    assert gal.find_pair_fraction("xu2012") == mundy["xu2012"]
+    with pytest.raises(ValueError, match="pair_fraction must be one of"):
+        gal.find_pair_fraction("xu2012~mundy2017")
+    with pytest.raises(ValueError, match="substitutes"):
+        gal.pair_fraction_library("chen2019")
+
+
 def test_pair_fraction_bad_input():
     with pytest.raises(ValueError, match="q_min"):
         gal.PairFraction("x", 0.02, 1.0, 1.5)

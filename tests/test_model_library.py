@@ -175,6 +175,26 @@ def test_calibrated_library_has_the_measured_median_and_the_as_built_one_is_kept
     assert [m["model_key"] for m in as_built] == [m["model_key"] for m in models]
 
 
+def test_man2012_library_swaps_the_substituted_pair_fractions_and_reaches_the_same_amplitudes():
+    """pair_fraction_substitutes = man2012 builds its candidates from the Man et al. 2012 slots
+    (keys <slot>~man2012 where a value was substituted), changes their A_yr and, calibrated, reaches
+    the same measured amplitudes."""
+    rows, models, _ = ml.build_library(settings.population_models_settings(QUICK))
+    alt_rows, alt, _ = ml.build_library(
+        settings.population_models_settings({**QUICK, "pair_fraction_substitutes": "man2012"})
+    )
+    pairs = {r["pair_fraction"] for r in alt_rows}
+    assert pairs == {"bundy2009~man2012", "deravel2009", "lopezsanjuan2012~man2012", "xu2012~man2012"}
+    a = {r["model_key"].replace("~man2012", ""): float(r["A_yr"]) for r in alt_rows}
+    base = {r["model_key"]: float(r["A_yr"]) for r in rows}
+    xu = [k for k in base if "+xu2012+" in k]
+    assert len(xu) == len(base) // 4
+    # Xu's f0 0.028 -> 0.07: the pair density, so A_yr^2, scales by 0.07 / 0.028
+    assert all(a[k] == approx(base[k] * np.sqrt(0.07 / 0.028), rel=1e-5) for k in xu)  # rows: 7 digits
+    assert all(a[k] == approx(base[k], rel=1e-12) for k in base if "+deravel2009+" in k)
+    np.testing.assert_allclose([float(m["A_yr"]) for m in alt], [float(m["A_yr"]) for m in models], rtol=1e-6)
+
+
 def test_shifted_relation_raises_every_mass_and_keeps_the_number_density():
     """A shift s of the MBH-bulge normalisation moves the pair density by s dex in both masses
     (exactly, on a grid multiple of the spacing) and keeps its integral; the key round-trips."""

@@ -40,6 +40,9 @@ def test_every_variant_differs_from_the_baseline_in_exactly_one_switch():
     assert {"C_0.1", "C_1", "C_10", "mbh_relation_kormendy_ho_2013", "merger_timescale_lotz2010"} <= set(variants)
     assert {"gsmf_borch2006", "gsmf_tomczak2014", "pair_fraction_bundy2009", "pair_fraction_xu2012"} <= set(variants)
     assert variants["ska_red_x3"]["arrays.ska.red_noise_scale"] == 3.0
+    # the pair-fraction substitutes swapped for the next-best shipped alternative (a library switch)
+    assert variants["pair_fraction_substitutes_man2012"]["population_models.pair_fraction_substitutes"] == "man2012"
+    assert "population_models.pair_fraction_substitutes" in rb.LIBRARY_SWITCHES
     # a config whose baseline is the mass calibration gets the density one as its variant
     flipped = rb.study_variants({"population_models": {"calibration_by": "mbh_mass"}}, ROB)
     assert "calibration_by_density" in flipped

@@ -241,6 +241,8 @@ pair_fraction:
     man2012_abstract:
       source: "Man et al. 2012 (arXiv:1109.2895) abstract: F(z) = (0.07+/-0.04)(1+z)^(0.6+/-0.5), 1:1-1:4 flux ratio, 30 kpc, massive galaxies"
       status: abstract
+      f0: {value: 0.07, err: 0.04, from: "the source's F(z) above"}
+      gamma: {value: 0.6, err: 0.5, from: "the source's F(z) above"}
     holodeck_GPF_Power_Law_defaults:
       source: "holodeck/sams/components.py GPF_Power_Law"
       frac_norm_allq: 0.025
@@ -479,6 +481,14 @@ eccpta_model_choices:
     xu2012:
       gamma: {value: 2.2, status: abstract, from: "pair_fraction.xu2012.m"}
       f0: {value: 0.028, status: substitute, from: "pair_fraction.substitutes.mundy2017_via_chen2019.logM_gt_10.f0 (f0 not_found)"}
+  # population_models.pair_fraction_substitutes: which shipped literature values fill the pair-fraction
+  # values that are substitutes above (status substitute). mundy2017 = the slots above; man2012 = Man et
+  # al. 2012's f0 and gamma in place of every substituted f0 and gamma (massive galaxies, 1:1-1:4 pairs
+  # as q_min; the next-best alternative shipped, for the robustness study).
+  pair_fraction_alternatives:
+    man2012:
+      f0: {value: 0.07, status: abstract, from: "pair_fraction.substitutes.man2012_abstract.f0"}
+      gamma: {value: 0.6, status: abstract, from: "pair_fraction.substitutes.man2012_abstract.gamma"}
   merger_timescale_slots:
     kitzbichler_white_2008:
       T0_Gyr: {value: 1.1, status: abstract, from: "merger_timescale.kitzbichler_white_2008.T0_Gyr_dv_lt_300kms"}

@@ -44,7 +44,9 @@ __all__ = [
     "gsmf_library",
     "early_type_fraction",
     "PairFraction",
+    "PAIR_FRACTION_SUBSTITUTES",
     "pair_fraction_library",
+    "find_pair_fraction",
     "MergerTimescale",
     "merger_timescale_library",
     "bulge_fraction_nodes",
@@ -555,34 +557,61 @@ class PairFraction:
         return np.where(inside, -self.fraction(z) / (q * np.log(self.q_min)), 0.0)
 
 
-@functools.lru_cache(maxsize=1)
-def pair_fraction_library() -> dict:
+#: which shipped literature values fill the substituted pair-fraction values
+#: (``population_models.pair_fraction_substitutes``): Mundy et al. 2017 (the slots as built) or
+#: Man et al. 2012's f0 and gamma
+PAIR_FRACTION_SUBSTITUTES = ("mundy2017", "man2012")
+
+
+@functools.cache
+def pair_fraction_library(substitutes="mundy2017") -> dict:
     """The paper's four pair fractions (Bundy 2009, de Ravel 2009, Lopez-Sanjuan 2012, Xu 2012).
 
     f0, gamma and q_min follow ``eccpta_model_choices.pair_fraction_slots``; de Ravel's f0 is the
     geometric mean of f_i / (1+z_i)^gamma over the two fractions quoted in its abstract.
+    ``substitutes`` (one of :data:`PAIR_FRACTION_SUBSTITUTES`) names the values that fill the
+    substituted f0 and gamma: ``mundy2017`` (Mundy et al. 2017, the slots as built) or ``man2012``
+    (Man et al. 2012's f0 = 0.07 and gamma = 0.6, ``pair_fraction_alternatives``); a slot with a value
+    so replaced is keyed ``<slot>~man2012``.
     """
+    if substitutes not in PAIR_FRACTION_SUBSTITUTES:
+        raise ValueError(f"pair-fraction substitutes must be one of {PAIR_FRACTION_SUBSTITUTES}, got {substitutes!r}")
     ch = _choices()["pair_fraction_slots"]
+    alt = _choices()["pair_fraction_alternatives"].get(substitutes, {})
     qmin = float(ch["q_min"]["value"])
     q_sub = f"pair_q_min:{qmin:g}(not_found)"
     out = {}
     for key in ("bundy2009", "deravel2009", "lopezsanjuan2012", "xu2012"):
         c = ch[key]
+        replaced = [k for k in ("f0", "gamma") if k in c and c[k]["status"] == "substitute" and k in alt]
+        c = {**c, **{k: {**alt[k], "status": "substitute"} for k in replaced}}
         gamma = float(c["gamma"]["value"])
         subs = [q_sub]
         if "f0" in c:
             f0 = float(c["f0"]["value"])
             if c["f0"]["status"] == "substitute":
-                subs.append(f"pair_f0:{f0:g}(mundy2017)")
+                subs.append(f"pair_f0:{f0:g}({substitutes})")
         else:
             pts = np.array(c["f0_fit_points"]["value"], dtype=float)
             f0 = float(np.exp(np.mean(np.log(pts[:, 1]) - gamma * np.log1p(pts[:, 0]))))
             subs.append(f"pair_f0:{f0:.4g}(fit_to_abstract_fractions)")
         if c["gamma"]["status"] == "substitute":
-            subs.append(f"pair_gamma:{gamma:g}(mundy2017)")
+            subs.append(f"pair_gamma:{gamma:g}({substitutes})")
         srcs = "; ".join(f"{k}: {c[k]['from']}" for k in ("f0", "gamma", "f0_fit_points") if k in c)
-        out[key] = PairFraction(key, f0, gamma, qmin, tuple(subs), srcs)
+        name = f"{key}~{substitutes}" if replaced else key
+        out[name] = PairFraction(name, f0, gamma, qmin, tuple(subs), srcs)
     return out
+
+
+def find_pair_fraction(key) -> PairFraction:
+    """The pair fraction of a library key, with any of :data:`PAIR_FRACTION_SUBSTITUTES`
+    (e.g. ``xu2012`` or ``xu2012~man2012``)."""
+    for substitutes in PAIR_FRACTION_SUBSTITUTES:
+        lib = pair_fraction_library(substitutes)
+        if key in lib:
+            return lib[key]
+    known = sorted({k for s in PAIR_FRACTION_SUBSTITUTES for k in pair_fraction_library(s)})
+    raise ValueError(f"pair_fraction must be one of {known}, got {key!r}")
 
 
 # ------------------------------------------------------------------------------------------------

@@ -36,9 +36,9 @@ from .galaxies import (
     GALAXY_TYPES,
     LN10,
     VARIANTS,
+    find_pair_fraction,
     gsmf_library,
     merger_timescale_library,
-    pair_fraction_library,
 )
 from .mbh_relations import mbh_mass_kernel, mbh_relation_library
 from .parameters import PopulationModelsSettings
@@ -119,7 +119,8 @@ class PopulationModel:
     gsmf_variant : str
         best, upper or lower.
     pair_fraction : str
-        bundy2009, deravel2009, lopezsanjuan2012 or xu2012.
+        bundy2009, deravel2009, lopezsanjuan2012 or xu2012 (with ``~man2012`` where Man et al.
+        2012's values fill its substituted ones: :func:`eccpta.population.galaxies.pair_fraction_library`).
     merger_timescale : str
         kitzbichler_white_2008 or lotz2010.
     mbh_relation : str
@@ -143,10 +144,10 @@ class PopulationModel:
         checks = (
             ("gsmf", gsmf_library()),
             ("gsmf_variant", VARIANTS),
-            ("pair_fraction", pair_fraction_library()),
             ("merger_timescale", merger_timescale_library()),
             ("mbh_relation", mbh_relation_library()),
         )
+        find_pair_fraction(self.pair_fraction)  # validates
         for name, allowed in checks:
             if getattr(self, name) not in allowed:
                 raise ValueError(f"{name} must be one of {list(allowed)}, got {getattr(self, name)!r}")
@@ -180,7 +181,7 @@ class PopulationModel:
         rel = mbh_relation_library()[self.mbh_relation]
         return (
             gsmf_library()[self.gsmf],
-            pair_fraction_library()[self.pair_fraction],
+            find_pair_fraction(self.pair_fraction),
             merger_timescale_library()[self.merger_timescale],
             rel.shifted(self.mbh_shift_dex) if self.mbh_shift_dex else rel,
         )

@@ -88,6 +88,7 @@ class PopulationModelsSettings:
     selection: str
     calibration: str
     calibration_by: str
+    pair_fraction_substitutes: str
     measured_a_yr: MeasuredAmplitude
 
     @classmethod

@@ -121,6 +121,14 @@ properties:
       density scaled by (A_target/A_yr)^2 (models.csv density_scale); mbh_mass = its MBH-bulge
       normalisation shifted (every M_BH x 10^shift, the shift root-found per model and carried in
       its model_key as +mbh_shift_dex=...) with the density unchanged.
+  pair_fraction_substitutes:
+    enum: [mundy2017, man2012]
+    default: mundy2017
+    description: >
+      Which shipped literature values fill the pair-fraction values the paper's sources do not give
+      (the f0 of Lopez-Sanjuan 2012 and Xu 2012, the slope of Bundy 2009): mundy2017 = Mundy et al.
+      2017 (log M* > 10 and > 11); man2012 = Man et al. 2012, f0 = 0.07 and gamma = 0.6 (its slots
+      keyed <slot>~man2012 in model_key). The robustness study's variant pair_fraction_substitutes_man2012.
   measured_a_yr:
     type: object
     additionalProperties: false
