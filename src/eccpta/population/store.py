@@ -264,7 +264,7 @@ class DrawsFile:
         """Binaries with h >= h_cut of population ``row`` (file order), columns :data:`COLUMNS`:
         read, or drawn again if the file does not store them."""
         rec = self.records[row]
-        if rec["stored"]:
+        if "stored" not in rec.dtype.names or rec["stored"]:  # files before populations.stored_draws store all
             rows = self._binaries[int(rec["start"]) : int(rec["stop"])]
         else:
             rows = self._regenerated(rec)

@@ -84,11 +84,8 @@ def e0_decomposition(candidates, resolved, *, subsample_draws, arrays=ARRAY_NAME
         binning ("fk"/"mc"/"e"), bin, mean_per_population, n_populations, median_e (resolved only).
     """
     sub = {int(d) for d in subsample_draws}
-    binnings = {
-        "fk": (FK_EDGES, _labels(FK_EDGES, "f_k/Hz")),
-        "mc": (MC_EDGES, _labels(MC_EDGES, "Mc/Msun")),
-        "e": (E_EDGES, _labels(E_EDGES, "e")),
-    }
+    units = {"fk": "f_k/Hz", "mc": "Mc/Msun", "e": "e"}
+    binnings = {b: (edges, _labels(edges, units[b])) for b, edges in BINNINGS.items()}
     cand = [
         {
             "e0": float(row["e0"]),
