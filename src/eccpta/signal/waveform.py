@@ -137,9 +137,10 @@ def harmonic_series(phase, sin_coeffs, cos_coeffs):
     ndarray, shape (n_series, n_t)
 
     Writing n = mB + k (block size B ~ sqrt(nmax)) and w_n = a_n + i b_n, the sum is
-    Im sum_m e^(i mB l) [sum_k w_(mB+k) e^(i k l)]: one small matrix product and
-    (B + nmax/B) n_t trigonometric evaluations instead of 2 nmax n_t. Every phase factor is
-    evaluated directly, so rounding does not accumulate.
+    Im sum_m e^(i mB l) [sum_k w_(mB+k) e^(i k l)]: one small matrix product, one complex
+    exponential per sample and B + nmax/B products of n_t phase factors (the powers e^(i k l) and
+    e^(i mB l) by repeated multiplication, each a relative rounding of a few (B + nmax/B) x 1e-16)
+    instead of 2 nmax n_t trigonometric evaluations.
     """
     phase = np.asarray(phase, dtype=float)
     w = np.atleast_2d(sin_coeffs) + 1j * np.atleast_2d(cos_coeffs)
@@ -148,12 +149,20 @@ def harmonic_series(phase, sin_coeffs, cos_coeffs):
     n_blocks = -(-(nmax + 1) // block)
     padded = np.zeros((n_series, n_blocks * block), dtype=complex)
     padded[:, 1 : nmax + 1] = w  # index = n; n = 0 carries no power
-    k_phase = np.outer(np.arange(block), phase)
-    m_phase = np.outer(np.arange(n_blocks) * block, phase)
-    e_k = np.cos(k_phase) + 1j * np.sin(k_phase)  # (B, n_t)
-    e_m = np.cos(m_phase) + 1j * np.sin(m_phase)  # (M, n_t)
+    z = np.exp(1j * phase)
+    e_k = _powers(z, block)  # (B, n_t): e^(i k l)
+    e_m = _powers(e_k[-1] * z, n_blocks)  # (M, n_t): e^(i mB l)
     inner = padded.reshape(n_series * n_blocks, block) @ e_k  # (n_series * M, n_t)
     return (inner.reshape(n_series, n_blocks, -1) * e_m[None]).sum(axis=1).imag
+
+
+def _powers(z, count):
+    """z^0 .. z^(count - 1) of the complex samples ``z`` (n_t,), shape (count, n_t)."""
+    out = np.empty((count, z.size), dtype=complex)
+    out[0] = 1.0
+    for k in range(1, count):
+        np.multiply(out[k - 1], z, out=out[k])
+    return out
 
 
 def residuals(t, source, psr_ra, psr_dec, *, subtract_t0=False, nmax=None):
