@@ -1,9 +1,11 @@
 """Where a finished run spent its time, memory and disk, and what another run will cost: per rule
 (stage) the jobs, their summed and longest run times, the time per population (every stage) and per
 unit (population drawn, (population, array) resolved, Fisher source), the peak memory where the rule
-records a Snakemake benchmark and the disk of its outputs; then the projected wall time of the same
-jobs on k cores and on a cluster that runs j jobs at once (`eccpta.run_cost.makespan`), also for a
-study ``--scale`` times as large in the stages that grow with the number of populations.
+records a Snakemake benchmark and the disk of its outputs; the resolve and Fisher cost per unit of
+each convention preset beside the paper preset's (the timing preset's target: at most 2x); then
+the projected wall time of the same jobs on k cores and on a cluster that runs j jobs at once
+(`eccpta.run_cost.makespan`), also for a study ``--scale`` times as large in the stages that grow
+with the number of populations.
 
     python benchmarks/bench_study.py [--workdir .] [--results-dir results] [--scale 10]
         [--cores 1 2 4 8 16] [--cluster-jobs 50 200] [--cluster-overhead 30]
@@ -57,6 +59,35 @@ def units(results):
     if sources:
         out["fisher_chunk"] = (sources, "source")
     return out
+
+
+def preset_costs(jobs, results):
+    """Per convention preset: the summed time of its resolve and Fisher jobs, its (population, array)
+    pairs and Fisher sources, and their cost per unit, with each preset's ratio to the paper preset's."""
+    rows = []
+    for preset_dir in sorted((results / "resolve").iterdir()):
+        if not (preset_dir / "nres.csv").exists():
+            continue
+        preset = preset_dir.name
+        row = {"preset": preset}
+        for rule, stage, unit_count in (
+            ("resolve_chunk", "resolve", len(pd.read_csv(preset_dir / "nres.csv"))),
+            (
+                "fisher_chunk",
+                "fisher",
+                sum(len(pd.read_csv(p)) for p in (results / "fisher" / preset).glob("fisher_chunk~*.csv")),
+            ),
+        ):
+            mine = jobs[(jobs["rule"] == rule) & jobs["outputs"].map(lambda o: f"/{stage}/{preset}/" in o[0])]
+            row[f"{stage}_s"] = mine["seconds"].sum()
+            row[f"{stage}_units"] = unit_count
+            row[f"{stage}_ms_per_unit"] = 1e3 * row[f"{stage}_s"] / unit_count if unit_count else float("nan")
+        rows.append(row)
+    table = pd.DataFrame(rows).set_index("preset")
+    if "paper" in table.index:
+        for stage in ("resolve", "fisher"):
+            table[f"{stage}_vs_paper"] = table[f"{stage}_ms_per_unit"] / table.loc["paper", f"{stage}_ms_per_unit"]
+    return table
 
 
 def disk(results):
@@ -138,6 +169,12 @@ def main(argv=None):
         + ", ".join(f"{k} {v:.2f}" for k, v in disk(results).items())
         + f"; total {sum(disk(results).values()):.2f}"
     )
+    if (results / "resolve").is_dir():
+        print(
+            "\nper preset (resolve: per (population, array) pair; Fisher: per source, including the "
+            "re-resolution of its population):"
+        )
+        print(preset_costs(jobs, results).to_string(float_format=lambda v: f"{v:.4g}"))
     model, summed = cost_model(jobs, args.scale, args.cores, args.cluster_jobs, args.cluster_overhead)
     print(
         f"\nprojected wall time of these jobs, the stages {', '.join(POPULATION_RULES)} x{args.scale:g} "
