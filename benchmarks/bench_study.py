@@ -83,7 +83,8 @@ def preset_costs(jobs, results):
             row[f"{stage}_units"] = unit_count
             row[f"{stage}_ms_per_unit"] = 1e3 * row[f"{stage}_s"] / unit_count if unit_count else float("nan")
         rows.append(row)
-    table = pd.DataFrame(rows).set_index("preset")
+    table = pd.DataFrame(rows, columns=["preset"] + [c for r in rows[:1] for c in r if c != "preset"])
+    table = table.set_index("preset")
     if "paper" in table.index:
         for stage in ("resolve", "fisher"):
             table[f"{stage}_vs_paper"] = table[f"{stage}_ms_per_unit"] / table.loc["paper", f"{stage}_ms_per_unit"]
