@@ -170,8 +170,8 @@ populations:
   deep_C_values: [1.0]
   # Draws whose binaries the draws files store (null = all). The others (the paper-preset resolving
   # reads them once) are drawn again from their seeds, bit for bit and checksum-verified, by the jobs
-  # that read them, from the density and tracks files they were drawn from: 1.4 GB of populations
-  # instead of 11.6 GB. Draw 0 is the subsample, read by every preset and the Fisher step.
+  # that read them, from the density and tracks files they were drawn from: about 2.4 GB of draws
+  # files instead of 11.4 GB. Draw 0 is the subsample, read by every preset and the Fisher step.
   stored_draws: [0]
   # Bins of the eccentricity histogram of all binaries on [0, 1].
   n_e_hist: 50
