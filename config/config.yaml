@@ -123,6 +123,10 @@ population_models:
   # Lopez-Sanjuan 2012 and Xu 2012, the slope of Bundy 2009): mundy2017 = Mundy et al. 2017;
   # man2012 = Man et al. 2012 (f0 = 0.07, gamma = 0.6), the robustness study's alternative.
   pair_fraction_substitutes: mundy2017
+  # Which shipped GSMF fills z < 0.2, below the first bin of Tomczak 2014, Muzzin 2013 and Ilbert
+  # 2013: bell2003 = Bell et al. 2003 (h = 0.7, Chabrier); chen2019 = Chen et al. 2019 at its
+  # median parameters, the robustness study's alternative.
+  local_gsmf: bell2003
   # The measured GWB amplitude at 1/yr for gamma = 13/3: NANOGrav 15 yr (Agazie et al. 2023),
   # median and 90% credible interval.
   measured_a_yr: {median: 2.4e-15, low: 1.8e-15, high: 3.1e-15, credible: 0.9}

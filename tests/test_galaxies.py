@@ -178,6 +178,51 @@ def test_man2012_fills_exactly_the_substituted_pair_fraction_values(lit):
         gal.pair_fraction_library("chen2019")
 
 
+def test_chen2019_local_gsmf_replaces_exactly_the_z_below_the_first_bin(lit):
+    """local_gsmf = chen2019: the binned surveys' z < 0.2 becomes Chen et al. 2019 at its median
+    parameters (every variant: only the systematic moves it, as for Bell 2003); z >= 0.2 and the
+    two slots with no local piece are unchanged; the keys round-trip."""
+    from eccpta.population.merger_rate import PopulationModel
+
+    base, alt = gal.gsmf_library(), gal.gsmf_library("chen2019")
+    assert list(alt) == ["borch2006", "drory2009"] + [
+        f"{k}~local_chen2019" for k in ("ilbert2010", "muzzin2013", "tomczak2014")
+    ]
+    c = lit["gsmf"]["substitutes"]["chen2019_redshift_schechter"]
+    log_m = np.array([9.5, 10.5, 11.0, 11.6])
+    for slot in ("ilbert2010", "muzzin2013", "tomczak2014"):
+        g, g0 = alt[f"{slot}~local_chen2019"], base[slot]
+        for z in (0.0, 0.1, 0.19):
+            log_phi = c["Phi0"]["median"] + c["PhiI"]["median"] * z
+            alpha = c["alpha0"]["median"] + c["alphaI"]["median"] * z
+            x = 10.0 ** (log_m - c["log10M0"]["median"])
+            direct = np.log(10.0) * 10.0**log_phi * x ** (1.0 + alpha) * np.exp(-x)
+            assert g.phi(log_m, z) == approx(direct, rel=1e-12)
+            for v in ("upper", "lower"):  # the 0.1 dex systematic only
+                shifted = [
+                    gal.double_schechter(log_m - s, c["log10M0"]["median"], log_phi, alpha) for s in (-0.1, 0, 0.1)
+                ]
+                want = np.max(shifted, axis=0) if v == "upper" else np.min(shifted, axis=0)
+                assert g.phi(log_m, z, variant=v) == approx(want, rel=1e-12)
+        for z in (0.2, 0.5, 1.0):
+            for v in gal.VARIANTS:
+                np.testing.assert_array_equal(g.phi(log_m, z, "early", v), g0.phi(log_m, z, "early", v))
+        assert "local_gsmf(z<0.2):chen2019_median" in g.substitutes
+        assert not any("bell2003" in s for s in g.substitutes)
+    for slot in ("borch2006", "drory2009"):
+        assert (alt[slot].used, alt[slot].substitutes) == (base[slot].used, base[slot].substitutes)
+        for v in gal.VARIANTS:
+            np.testing.assert_array_equal(alt[slot].phi(log_m, 0.1, "late", v), base[slot].phi(log_m, 0.1, "late", v))
+    key = "muzzin2013~local_chen2019.upper+xu2012+lotz2010+kormendy_ho_2013"
+    model = PopulationModel.from_key(key)
+    assert model.key == key and model.ingredients[0] is alt["muzzin2013~local_chen2019"]
+    assert gal.find_gsmf("muzzin2013") is base["muzzin2013"]
+    with pytest.raises(ValueError, match="gsmf must be one of"):
+        gal.find_gsmf("borch2006~local_chen2019")
+    with pytest.raises(ValueError, match="local GSMF"):
+        gal.gsmf_library("bell2003_local")
+
+
 def test_pair_fraction_bad_input():
     with pytest.raises(ValueError, match="q_min"):
         gal.PairFraction("x", 0.02, 1.0, 1.5)

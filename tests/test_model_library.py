@@ -195,6 +195,30 @@ def test_man2012_library_swaps_the_substituted_pair_fractions_and_reaches_the_sa
     np.testing.assert_allclose([float(m["A_yr"]) for m in alt], [float(m["A_yr"]) for m in models], rtol=1e-6)
 
 
+def test_chen2019_local_library_changes_only_the_binned_surveys_and_reaches_the_same_amplitudes():
+    """local_gsmf = chen2019 rekeys and changes the A_yr of exactly the models of the binned surveys
+    (more massive local galaxies: A_yr rises), leaves Chen's and Leja's slots alone and, calibrated,
+    reaches the same measured amplitudes."""
+    rows, models, _ = ml.build_library(settings.population_models_settings(QUICK))
+    alt_rows, alt, _ = ml.build_library(settings.population_models_settings({**QUICK, "local_gsmf": "chen2019"}))
+    assert {r["gsmf"] for r in alt_rows} == {
+        "borch2006",
+        "drory2009",
+        "ilbert2010~local_chen2019",
+        "muzzin2013~local_chen2019",
+        "tomczak2014~local_chen2019",
+    }
+    a = {r["model_key"].replace("~local_chen2019", ""): float(r["A_yr"]) for r in alt_rows}
+    base = {r["model_key"]: float(r["A_yr"]) for r in rows}
+    assert a.keys() == base.keys()
+    for k, v in base.items():
+        if k.startswith(("borch2006.", "drory2009.")):
+            assert a[k] == v
+        else:
+            assert a[k] > v
+    np.testing.assert_allclose([float(m["A_yr"]) for m in alt], [float(m["A_yr"]) for m in models], rtol=1e-6)
+
+
 def test_shifted_relation_raises_every_mass_and_keeps_the_number_density():
     """A shift s of the MBH-bulge normalisation moves the pair density by s dex in both masses
     (exactly, on a grid multiple of the spacing) and keeps its integral; the key round-trips."""

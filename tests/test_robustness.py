@@ -43,6 +43,8 @@ def test_every_variant_differs_from_the_baseline_in_exactly_one_switch():
     # the pair-fraction substitutes swapped for the next-best shipped alternative (a library switch)
     assert variants["pair_fraction_substitutes_man2012"]["population_models.pair_fraction_substitutes"] == "man2012"
     assert "population_models.pair_fraction_substitutes" in rb.LIBRARY_SWITCHES
+    assert variants["local_gsmf_chen2019"]["population_models.local_gsmf"] == "chen2019"
+    assert "population_models.local_gsmf" in rb.LIBRARY_SWITCHES
     # a config whose baseline is the mass calibration gets the density one as its variant
     flipped = rb.study_variants({"population_models": {"calibration_by": "mbh_mass"}}, ROB)
     assert "calibration_by_density" in flipped

@@ -27,7 +27,7 @@ from __future__ import annotations
 import abc
 import functools
 import itertools
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from importlib import resources
 
 import numpy as np
@@ -41,7 +41,9 @@ __all__ = [
     "load_literature",
     "double_schechter",
     "GSMF",
+    "LOCAL_GSMFS",
     "gsmf_library",
+    "find_gsmf",
     "early_type_fraction",
     "PairFraction",
     "PAIR_FRACTION_SUBSTITUTES",
@@ -157,11 +159,11 @@ class _ChenSchechter(_Component):
 
     n_params = 5
 
-    def __init__(self, entry):
+    def __init__(self, entry, errors=True):
         names = ("Phi0", "PhiI", "log10M0", "alpha0", "alphaI")
         self.p = np.array([entry[k]["median"] for k in names], dtype=float)
-        self.ep = np.array([entry[k]["hi90"] for k in names], dtype=float)
-        self.em = np.array([-entry[k]["lo90"] for k in names], dtype=float)
+        self.ep = np.array([entry[k]["hi90"] if errors else 0.0 for k in names], dtype=float)
+        self.em = np.array([-entry[k]["lo90"] if errors else 0.0 for k in names], dtype=float)
 
     def params(self, z):
         n = np.size(z)
@@ -425,21 +427,44 @@ class GSMF:
         return out.reshape(shape)
 
 
-@functools.lru_cache(maxsize=1)
-def gsmf_library() -> dict:
+#: which shipped GSMF fills the local universe below the binned surveys' first bin (z < 0.2;
+#: ``population_models.local_gsmf``): Bell et al. 2003 (as built) or Chen et al. 2019's redshift
+#: Schechter at its median parameters
+LOCAL_GSMFS = ("bell2003", "chen2019")
+
+
+def gsmf_library(local="bell2003") -> dict:
     """The five GSMFs of the paper, keyed by the paper's source (insertion order is fixed).
+
+    Parameters
+    ----------
+    local : str
+        One of :data:`LOCAL_GSMFS`: the GSMF that matches the binned surveys (Tomczak 2014,
+        Muzzin 2013, Ilbert 2013) below their first bin, z < 0.2. ``bell2003``: Bell et al. 2003,
+        converted to h = 0.7 and a Chabrier IMF; ``chen2019``: Chen et al. 2019 at its median
+        parameters, with no parameter errors, like Bell's (only the systematic enters the
+        upper/lower variants). A slot so changed is keyed ``<slot>~local_chen2019``.
 
     Returns
     -------
     dict of str -> GSMF
-        borch2006, drory2009, ilbert2010, muzzin2013, tomczak2014.  Binned surveys are matched
-        below their first bin (z < 0.2) with the Bell et al. 2003 local GSMF.
+        borch2006, drory2009, ilbert2010, muzzin2013, tomczak2014 (keys as above).
     """
+    if local not in LOCAL_GSMFS:
+        raise ValueError(f"local GSMF must be one of {LOCAL_GSMFS}, got {local!r}")
+    return _gsmf_library(local)
+
+
+@functools.cache
+def _gsmf_library(local):
     lit = load_literature()["gsmf"]
     slots = _choices()["gsmf_slots"]
     split = "early_late_split{}:tomczak2014_quiescent_fraction"
-    bell_sub = "local_gsmf(z<0.2):bell2003_h0.7_chabrier(-0.1dex)"
-    bell = _bell2003_component()
+    if local == "bell2003":
+        low, low_sub = _bell2003_component(), "local_gsmf(z<0.2):bell2003_h0.7_chabrier(-0.1dex)"
+    else:
+        low = _ChenSchechter(lit["substitutes"]["chen2019_redshift_schechter"], errors=False)
+        low_sub = "local_gsmf(z<0.2):chen2019_median"
     lib = {}
 
     q, sf = _tomczak_component("quiescent"), _tomczak_component("starforming")
@@ -448,8 +473,8 @@ def gsmf_library() -> dict:
         "tomczak2014",
         "gsmf.tomczak2014 (Table 2 double Schechter, SF/Q)",
         slots["tomczak2014"]["status"],
-        (_Piece(0.0, z0, total=bell), _Piece(z0, float(q.zhi[-1]), early=q, late=sf)),
-        substitutes=(bell_sub, split.format(f"(z<{z0:g})")),
+        (_Piece(0.0, z0, total=low), _Piece(z0, float(q.zhi[-1]), early=q, late=sf)),
+        substitutes=(low_sub, split.format(f"(z<{z0:g})")),
         errors="all fit parameters (z>=0.2)",
     )
 
@@ -460,11 +485,11 @@ def gsmf_library() -> dict:
         "gsmf.muzzin2013 (SF/Q; total alpha-free above z=1)",
         slots["muzzin2013"]["status"],
         (
-            _Piece(0.0, z0, total=bell),
+            _Piece(0.0, z0, total=low),
             _Piece(z0, z1, early=early, late=late),
             _Piece(z1, float(tot_hi.zhi[-1]), total=tot_hi),
         ),
-        substitutes=(bell_sub, split.format(f"(z<{z0:g},z>={z1:g})")),
+        substitutes=(low_sub, split.format(f"(z<{z0:g},z>={z1:g})")),
         errors=f"star-forming fit only ({z0:g}<=z<{z1:g})",
     )
 
@@ -473,8 +498,8 @@ def gsmf_library() -> dict:
         "ilbert2010",
         "gsmf.ilbert2010.closest_available (Ilbert et al. 2013)",
         slots["ilbert2010"]["status"],
-        (_Piece(0.0, float(il.zlo[0]), total=bell), _Piece(float(il.zlo[0]), float(il.zhi[-1]), total=il)),
-        substitutes=("gsmf:ilbert2013_for_ilbert2010", bell_sub, split.format("")),
+        (_Piece(0.0, float(il.zlo[0]), total=low), _Piece(float(il.zlo[0]), float(il.zhi[-1]), total=il)),
+        substitutes=("gsmf:ilbert2013_for_ilbert2010", low_sub, split.format("")),
     )
 
     chen = _ChenSchechter(lit["substitutes"]["chen2019_redshift_schechter"])
@@ -495,7 +520,23 @@ def gsmf_library() -> dict:
         (_Piece(0.0, np.inf, total=leja),),
         substitutes=("gsmf:leja2020_for_drory2009", split.format("")),
     )
-    return {k: lib[k] for k in ("borch2006", "drory2009", "ilbert2010", "muzzin2013", "tomczak2014")}
+    tag = "" if local == "bell2003" else f"~local_{local}"
+    out = {}
+    for k in ("borch2006", "drory2009", "ilbert2010", "muzzin2013", "tomczak2014"):
+        name = k + tag if low_sub in lib[k].substitutes else k
+        out[name] = replace(lib[k], key=name)
+    return out
+
+
+def find_gsmf(key) -> GSMF:
+    """The GSMF of a library key, with any of :data:`LOCAL_GSMFS` (e.g. ``tomczak2014`` or
+    ``tomczak2014~local_chen2019``)."""
+    for local in LOCAL_GSMFS:
+        lib = gsmf_library(local)
+        if key in lib:
+            return lib[key]
+    known = sorted({k for local in LOCAL_GSMFS for k in gsmf_library(local)})
+    raise ValueError(f"gsmf must be one of {known}, got {key!r}")
 
 
 # ------------------------------------------------------------------------------------------------

@@ -36,8 +36,8 @@ from .galaxies import (
     GALAXY_TYPES,
     LN10,
     VARIANTS,
+    find_gsmf,
     find_pair_fraction,
-    gsmf_library,
     merger_timescale_library,
 )
 from .mbh_relations import mbh_mass_kernel, mbh_relation_library
@@ -115,7 +115,8 @@ class PopulationModel:
     Attributes
     ----------
     gsmf : str
-        borch2006, drory2009, ilbert2010, muzzin2013 or tomczak2014 (the paper's slots).
+        borch2006, drory2009, ilbert2010, muzzin2013 or tomczak2014 (the paper's slots; with
+        ``~local_chen2019`` where Chen et al. 2019 fills z < 0.2: :func:`eccpta.population.galaxies.gsmf_library`).
     gsmf_variant : str
         best, upper or lower.
     pair_fraction : str
@@ -142,12 +143,12 @@ class PopulationModel:
         if not np.isfinite(self.mbh_shift_dex):
             raise ValueError(f"mbh_shift_dex must be finite, got {self.mbh_shift_dex!r}")
         checks = (
-            ("gsmf", gsmf_library()),
             ("gsmf_variant", VARIANTS),
             ("merger_timescale", merger_timescale_library()),
             ("mbh_relation", mbh_relation_library()),
         )
-        find_pair_fraction(self.pair_fraction)  # validates
+        find_gsmf(self.gsmf)  # validates
+        find_pair_fraction(self.pair_fraction)
         for name, allowed in checks:
             if getattr(self, name) not in allowed:
                 raise ValueError(f"{name} must be one of {list(allowed)}, got {getattr(self, name)!r}")
@@ -180,7 +181,7 @@ class PopulationModel:
         """(GSMF, PairFraction, MergerTimescale, MBHBulgeRelation) objects."""
         rel = mbh_relation_library()[self.mbh_relation]
         return (
-            gsmf_library()[self.gsmf],
+            find_gsmf(self.gsmf),
             find_pair_fraction(self.pair_fraction),
             merger_timescale_library()[self.merger_timescale],
             rel.shifted(self.mbh_shift_dex) if self.mbh_shift_dex else rel,

@@ -133,14 +133,16 @@ def chirp_moment_kernel(
     return np.einsum("xa,xqa->xq", ga, t) * g.dy * g.dy
 
 
-def enumerate_candidates(pair_fraction_substitutes="mundy2017") -> list:
+def enumerate_candidates(pair_fraction_substitutes="mundy2017", local_gsmf="bell2003") -> list:
     """All candidate models in a fixed order (GSMF, variant, pair, timescale, relation), the pair
     fractions' substituted values filled by ``pair_fraction_substitutes``
-    (:func:`eccpta.population.galaxies.pair_fraction_library`)."""
+    (:func:`eccpta.population.galaxies.pair_fraction_library`) and the GSMFs' z < 0.2 by
+    ``local_gsmf`` (:func:`eccpta.population.galaxies.gsmf_library`)."""
     pairs = pair_fraction_library(pair_fraction_substitutes)
+    gsmfs = gsmf_library(local_gsmf)
     return [
         PopulationModel(*c)
-        for c in itertools.product(gsmf_library(), VARIANTS, pairs, merger_timescale_library(), mbh_relation_library())
+        for c in itertools.product(gsmfs, VARIANTS, pairs, merger_timescale_library(), mbh_relation_library())
     ]
 
 
@@ -389,7 +391,7 @@ def build_library(config=None):
         Counts and A_yr percentiles of candidates and selected models.
     """
     cfg = config or PopulationModelsSettings.parse()
-    cands = enumerate_candidates(cfg.pair_fraction_substitutes)
+    cands = enumerate_candidates(cfg.pair_fraction_substitutes, cfg.local_gsmf)
     a = candidate_a_yr(cands, cfg)
     la = np.log10(a)
     lo, hi = cfg.log10_a_yr_range

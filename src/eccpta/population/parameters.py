@@ -89,6 +89,7 @@ class PopulationModelsSettings:
     calibration: str
     calibration_by: str
     pair_fraction_substitutes: str
+    local_gsmf: str
     measured_a_yr: MeasuredAmplitude
 
     @classmethod

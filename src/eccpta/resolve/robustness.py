@@ -58,6 +58,7 @@ SWITCHES = {
     "population_models.calibration": "calibration to the measured amplitude (measured | none)",
     "population_models.calibration_by": "how the calibration reaches it (density | mbh_mass)",
     "population_models.pair_fraction_substitutes": "values for the substituted pair fractions (mundy2017 | man2012)",
+    "population_models.local_gsmf": "GSMF below z = 0.2 of the binned surveys (bell2003 | chen2019)",
     "arrays.ska.red_noise_scale": "SKA red-noise amplitude factor (0: white noise only)",
     "C_values": "C values of the subsample",
     "library.gsmf": "models of one GSMF slot only (all: every model)",
@@ -85,6 +86,7 @@ def baseline_switches(config, robustness) -> dict:
         "population_models.calibration": pm.calibration,
         "population_models.calibration_by": pm.calibration_by,
         "population_models.pair_fraction_substitutes": pm.pair_fraction_substitutes,
+        "population_models.local_gsmf": pm.local_gsmf,
         "arrays.ska.red_noise_scale": 1.0,
         "C_values": tuple(float(c) for c in robustness["C_values"]),
         **{f"library.{col}": "all" for col in SPLITS},
@@ -98,6 +100,7 @@ def _alternatives(base, robustness):
         "calibration": {"measured": "none", "none": "measured"},
         "calibration_by": {"density": "mbh_mass", "mbh_mass": "density"},
         "pair_fraction_substitutes": {"mundy2017": "man2012", "man2012": "mundy2017"},
+        "local_gsmf": {"bell2003": "chen2019", "chen2019": "bell2003"},
     }
     out = []
     for name, values in other.items():

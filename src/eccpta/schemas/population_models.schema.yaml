@@ -129,6 +129,14 @@ properties:
       (the f0 of Lopez-Sanjuan 2012 and Xu 2012, the slope of Bundy 2009): mundy2017 = Mundy et al.
       2017 (log M* > 10 and > 11); man2012 = Man et al. 2012, f0 = 0.07 and gamma = 0.6 (its slots
       keyed <slot>~man2012 in model_key). The robustness study's variant pair_fraction_substitutes_man2012.
+  local_gsmf:
+    enum: [bell2003, chen2019]
+    default: bell2003
+    description: >
+      Which shipped GSMF fills z < 0.2, below the first bin of the binned surveys (Tomczak 2014,
+      Muzzin 2013, Ilbert 2013): bell2003 = Bell et al. 2003 (h = 0.7, Chabrier IMF, -0.1 dex);
+      chen2019 = Chen et al. 2019's redshift Schechter at its median parameters (those slots keyed
+      <slot>~local_chen2019 in model_key). The robustness study's variant local_gsmf_chen2019.
   measured_a_yr:
     type: object
     additionalProperties: false
