@@ -44,9 +44,9 @@ set-resources:
   population_density:            # peak 524 MB (sampled, 9 jobs); longest 44 s
     mem_mb: "2000 * attempt"
     runtime: "5 * attempt"
-  population_draws:              # peak 1279 MB (sampled, 270 jobs; time -v of the largest draws file: 975 MB); longest 67 s
+  population_draws:              # one job per (chunk, C), its 10 e0 in turn; per e0 (measured as one job each): peak 1279 MB (sampled, 270 jobs; time -v of the largest draws file: 975 MB), longest 67 s
     mem_mb: "3500 * attempt"
-    runtime: "5 * attempt"
+    runtime: "34 * attempt"
   resolve_chunk:                 # peak 789 MB (sampled, 51 of the 54 jobs); longest 603 s
     mem_mb: "2500 * attempt"
     runtime: "31 * attempt"

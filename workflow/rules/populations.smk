@@ -1,6 +1,6 @@
 # Orbital evolution and the Monte-Carlo MBHB populations (paper Sect. 4.1; docs/populations.md):
-# tracks per (C, e0), merger-rate densities per model chunk, one job per (model chunk, e0, C)
-# drawing all its populations, and the study summaries.
+# tracks per (C, e0), merger-rate densities per model chunk, one job per (model chunk, C) drawing
+# all its populations at every e0 (one draws file per e0), and the study summaries.
 
 # Each rule gets exactly the settings its script reads (Snakemake reruns a job whose params
 # change): the draws read only the span and cadence of the arrays and two signal keys, so a new
@@ -62,17 +62,17 @@ rule population_density:
 rule population_draws:
     input:
         density=results("populations/density/chunk~{pchunk}.h5"),
-        tracks=results("populations/tracks/C~{C}_e0~{e0}.h5"),
+        tracks=lambda wc: [results(f"populations/tracks/C~{wc.C}_e0~{e}.h5") for e in E0],
     output:
-        h5=draws_file("{pchunk}", "{C}", "{e0}"),
-        csv=draws_file("{pchunk}", "{C}", "{e0}", ext="csv"),
+        h5=[draws_file("{pchunk}", "{C}", e) for e in E0],
+        csv=[draws_file("{pchunk}", "{C}", e, ext="csv") for e in E0],
     log:
-        results("logs/populations/draws_chunk~{pchunk}_C~{C}_e0~{e0}.log"),
+        results("logs/populations/draws_chunk~{pchunk}_C~{C}.log"),
     benchmark:
-        results("benchmarks/population_draws/chunk~{pchunk}_C~{C}_e0~{e0}.tsv")
+        results("benchmarks/population_draws/chunk~{pchunk}_C~{C}.tsv")
     params:
         C=lambda wc: CN[wc.C],
-        e0=lambda wc: E0[wc.e0],
+        e0=[E0[e] for e in E0],
         sections=_DRAW_SECTIONS,
     script:
         "../scripts/population_draws.py"
