@@ -455,6 +455,9 @@ eccpta_model_choices:
     use: tomczak2014.double_quiescent / (double_quiescent + double_starforming), best fit
     status: substitute
     why: "early/late split not available for bell2003_local, ilbert2013, chen2019, leja2020, muzzin2013 1.0<z<1.5 (gsmf.*.missing / early_late_split: not_found); early = quiescent, late = star-forming (gsmf.early_late_split_note)"
+  # population_models.local_gsmf: which shipped GSMF matches the binned surveys below their first bin
+  # (z < 0.2). bell2003 = gsmf.bell2003_local converted as below (the default); chen2019 =
+  # gsmf.substitutes.chen2019_redshift_schechter at its medians, without its parameter errors.
   bell2003_conversion:
     from: "gsmf.bell2003_local (units h=1, diet Salpeter) and gsmf.tomczak2014.cosmology (h=0.7 of the high-z GSMFs)"
     h_target: 0.7
