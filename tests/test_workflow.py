@@ -65,6 +65,16 @@ def test_paper_dag_is_small(tmp_path):
     assert counts.get("total", 0) <= 500
 
 
+@pytest.mark.parametrize("overlay", ["robustness_reduced.yaml", "robustness_timing.yaml"])
+def test_robustness_overlays_run_as_documented(tmp_path, overlay):
+    """The robustness study's shipped overlays, layered on the paper config as docs/resolve.md says,
+    are valid and make the study one job (after the SKA pool)."""
+    wd = workdir(tmp_path)
+    shutil.copy(ROOT / "config" / overlay, wd / "config" / overlay)
+    counts = job_counts(["--configfile", f"config/{overlay}", "--", "robustness_study"], wd)
+    assert counts.get("robustness_study") == 1 and counts.get("total") == 2, counts
+
+
 @pytest.mark.parametrize(
     "overrides, key",
     [
