@@ -531,12 +531,17 @@ def _gsmf_library(local):
 def find_gsmf(key) -> GSMF:
     """The GSMF of a library key, with any of :data:`LOCAL_GSMFS` (e.g. ``tomczak2014`` or
     ``tomczak2014~local_chen2019``)."""
-    for local in LOCAL_GSMFS:
-        lib = gsmf_library(local)
+    return _find(key, "gsmf", gsmf_library, LOCAL_GSMFS)
+
+
+def _find(key, what, library, options):
+    """The entry ``key`` of ``library(option)`` for the first of ``options`` that holds it."""
+    for option in options:
+        lib = library(option)
         if key in lib:
             return lib[key]
-    known = sorted({k for local in LOCAL_GSMFS for k in gsmf_library(local)})
-    raise ValueError(f"gsmf must be one of {known}, got {key!r}")
+    known = sorted({k for option in options for k in library(option)})
+    raise ValueError(f"{what} must be one of {known}, got {key!r}")
 
 
 # ------------------------------------------------------------------------------------------------
@@ -647,12 +652,7 @@ def pair_fraction_library(substitutes="mundy2017") -> dict:
 def find_pair_fraction(key) -> PairFraction:
     """The pair fraction of a library key, with any of :data:`PAIR_FRACTION_SUBSTITUTES`
     (e.g. ``xu2012`` or ``xu2012~man2012``)."""
-    for substitutes in PAIR_FRACTION_SUBSTITUTES:
-        lib = pair_fraction_library(substitutes)
-        if key in lib:
-            return lib[key]
-    known = sorted({k for s in PAIR_FRACTION_SUBSTITUTES for k in pair_fraction_library(s)})
-    raise ValueError(f"pair_fraction must be one of {known}, got {key!r}")
+    return _find(key, "pair_fraction", pair_fraction_library, PAIR_FRACTION_SUBSTITUTES)
 
 
 # ------------------------------------------------------------------------------------------------
