@@ -62,9 +62,9 @@ set-resources:
   resolve_convention_study:      # peak 495 MB (time -v); longest 60 s
     mem_mb: "2000 * attempt"
     runtime: "5 * attempt"
-  robustness_study:              # not measured at scale: projected ~25 min on 2 cores (docs/resolve.md)
+  robustness_study:              # peak 2010 MB (benchmark, 2 workers); 68 min on 2 cores shared with a test run (paper preset, six libraries)
     mem_mb: "6000 * attempt"
-    runtime: "60 * attempt"
+    runtime: "204 * attempt"
   figures_candidate_drift:       # peak <= 1775 MB (time -v of the run that made it and the other figures); longest 35 s
     mem_mb: "4500 * attempt"
     runtime: "5 * attempt"
