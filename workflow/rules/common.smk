@@ -108,12 +108,17 @@ def chunk_draws_files(wc):
     return [draws_file(wc.pchunk, wc.C, e) for e in E0]
 
 
+def tracks_files(C):
+    """The tracks files of C label ``C``, one per e0 (in the order of E0)."""
+    return [results(f"populations/tracks/C~{C}_e0~{e}.h5") for e in E0]
+
+
 def draw_sources(pchunks=None, Cs=None):
     """The density and tracks files the draws files of model chunks ``pchunks`` at C labels ``Cs``
     (default all) were drawn from: the jobs reading the draws files draw the populations those do not
     store (populations.stored_draws) again from them."""
     return [results(f"populations/density/chunk~{k}.h5") for k in (CHUNKS if pchunks is None else pchunks)] + [
-        results(f"populations/tracks/C~{c}_e0~{e}.h5") for c in (CN if Cs is None else Cs) for e in E0
+        f for c in (CN if Cs is None else Cs) for f in tracks_files(c)
     ]
 
 

@@ -62,7 +62,7 @@ rule population_density:
 rule population_draws:
     input:
         density=results("populations/density/chunk~{pchunk}.h5"),
-        tracks=lambda wc: [results(f"populations/tracks/C~{wc.C}_e0~{e}.h5") for e in E0],
+        tracks=lambda wc: tracks_files(wc.C),
     output:
         h5=[draws_file("{pchunk}", "{C}", e) for e in E0],
         csv=[draws_file("{pchunk}", "{C}", e, ext="csv") for e in E0],
