@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from eccpta.config_checks import cross_key_errors, unknown_keys
+from eccpta.config_checks import check_config, cross_key_errors, unknown_keys
 
 ROOT = Path(__file__).resolve().parents[1]
 SCHEMAS = ROOT / "workflow" / "schemas"
@@ -21,6 +21,20 @@ def schema(section):
 def test_the_study_config_passes(study_config):
     assert cross_key_errors(study_config) == []
     assert [m for s in SECTIONS for m in unknown_keys(study_config[s], schema(s), s)] == []
+
+
+def test_the_workflow_check_passes_the_paper_config_and_fills_its_defaults():
+    """:func:`check_config` (what the workflow runs on loading) accepts config/config.yaml as it is and
+    adds the defaults of the keys left out (here resolve.h_threshold and the whole robustness section)."""
+    config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    config["resolve"].pop("h_threshold")
+    config.pop("robustness")
+    check_config(config)
+    assert config["resolve"]["h_threshold"] == schema("resolve")["properties"]["h_threshold"]["default"]
+    assert (
+        config["robustness"]["variants"]
+        == yaml.safe_load((SCHEMAS / "robustness.schema.yaml").read_text())["properties"]["variants"]["default"]
+    )
 
 
 def test_unknown_keys_name_the_nearest_valid_key():

@@ -19,6 +19,7 @@ import yaml
 from helpers import approx, mpta_table
 
 from eccpta.checksums import verify_file
+from eccpta.config_checks import ConfigError, check_config
 from eccpta.population.store import DrawsFile
 from eccpta.resolve.catalogue import read_resolved
 
@@ -75,53 +76,66 @@ def test_robustness_overlays_run_as_documented(tmp_path, overlay):
     assert counts.get("robustness_study") == 1 and counts.get("total") == 2, counts
 
 
-@pytest.mark.parametrize(
-    "overrides, key",
-    [
-        # single keys (schemas)
-        ({"signal": {"nmax_factor": -1}}, "nmax_factor"),
-        ({"signal": {"threshold_definition": "literal"}}, "threshold_definition"),
-        ({"signal": {"conventions": "literal"}}, "conventions"),
-        ({"populations": {"n_draws": 0}}, "n_draws"),
-        ({"populations": {"fk_min": 1e-5}}, "fk_min"),
-        ({"arrays": {"mpta": {"white_noise": "tnequad"}}}, "white_noise"),
-        ({"population_models": {"log10_a_yr_range": [-14.5, -15.0]}}, "log10_a_yr_range"),
-        # unknown keys, with the nearest valid one suggested
-        ({"signal": {"unknown_switch": True}}, "unknown_switch"),
-        ({"bogus_section": 1}, "bogus_section"),
-        ({"populations": {"fk_mn": 1e-10}}, "did you mean 'fk_min'"),
-        ({"resolve": {"snr_threshold": {"skaa": 5.0}}}, "resolve.snr_threshold.skaa"),
-        # constraints across keys
-        ({"resolve": {"threshold_study": {"h_thresholds": [5e-18, 6e-17]}}}, "populations.deep_h_min"),
-        ({"populations": {"deep_e0_values": [0.0, 0.55]}}, "populations.deep_e0_values"),
-        ({"populations": {"deep_C_values": [3.0]}}, "populations.deep_C_values"),
-        ({"populations": {"deep_draws": [12]}}, "populations.deep_draws"),
-        ({"resolve": {"subsample": {"draws": [10]}}}, "resolve.subsample.draws"),
-        ({"resolve": {"h_threshold": 1e-17}}, "populations.storage_h_min"),
-        ({"populations": {"models": [0, 200]}}, "populations.models"),
-        ({"arrays": {"ska": {"n_psr": 200000}}}, "arrays.ska_pool.size"),
-        ({"arrays": {"ska": {"red_log10_A_min": -13.0, "red_log10_A_max": -14.0}}}, "arrays.ska.red_log10_A_min"),
-        ({"arrays": {"mpta": {"span_yr": 0.05}}}, "arrays.mpta.span_yr"),
-        ({"populations": {"models": [0, 1], "n_model_chunks": 5}}, "populations.n_model_chunks"),
-        ({"arrays": {"curves": {"n_psr": 200000}}}, "arrays.curves.n_psr"),
-        ({"results_dir": ""}, "results_dir"),
-        # your own arrays: the table is read before any job
-        (
-            {
-                "arrays": {
-                    "custom": {"mine": {"table": "no.csv", "span_yr": 10, "cadence_days": 14, "snr_threshold": 3}}
-                }
-            },
-            "arrays.custom.mine.table: 'no.csv' is not a file",
-        ),
-        ({"arrays": {"custom": {"mine": {"tabel": "no.csv"}}}}, "did you mean 'table'"),
-        ({"robustness": {"e0_values": [0.0, 0.33]}}, "robustness.e0_values"),
-        ({"robustness": {"variants": ["ska_pink"]}}, "robustness.variants"),
-        ({"robustness": {"presets": ["literal"]}}, "presets"),
-    ],
-)
+#: bad configurations and the key each message must name
+BAD_CONFIGS = [
+    # single keys (schemas)
+    ({"signal": {"nmax_factor": -1}}, "nmax_factor"),
+    ({"signal": {"threshold_definition": "literal"}}, "threshold_definition"),
+    ({"signal": {"conventions": "literal"}}, "conventions"),
+    ({"populations": {"n_draws": 0}}, "n_draws"),
+    ({"populations": {"fk_min": 1e-5}}, "fk_min"),
+    ({"arrays": {"mpta": {"white_noise": "tnequad"}}}, "white_noise"),
+    ({"population_models": {"log10_a_yr_range": [-14.5, -15.0]}}, "log10_a_yr_range"),
+    # unknown keys, with the nearest valid one suggested
+    ({"signal": {"unknown_switch": True}}, "unknown_switch"),
+    ({"bogus_section": 1}, "bogus_section"),
+    ({"populations": {"fk_mn": 1e-10}}, "did you mean 'fk_min'"),
+    ({"resolve": {"snr_threshold": {"skaa": 5.0}}}, "resolve.snr_threshold.skaa"),
+    # constraints across keys
+    ({"resolve": {"threshold_study": {"h_thresholds": [5e-18, 6e-17]}}}, "populations.deep_h_min"),
+    ({"populations": {"deep_e0_values": [0.0, 0.55]}}, "populations.deep_e0_values"),
+    ({"populations": {"deep_C_values": [3.0]}}, "populations.deep_C_values"),
+    ({"populations": {"deep_draws": [12]}}, "populations.deep_draws"),
+    ({"resolve": {"subsample": {"draws": [10]}}}, "resolve.subsample.draws"),
+    ({"resolve": {"h_threshold": 1e-17}}, "populations.storage_h_min"),
+    ({"populations": {"models": [0, 200]}}, "populations.models"),
+    ({"arrays": {"ska": {"n_psr": 200000}}}, "arrays.ska_pool.size"),
+    ({"arrays": {"ska": {"red_log10_A_min": -13.0, "red_log10_A_max": -14.0}}}, "arrays.ska.red_log10_A_min"),
+    ({"arrays": {"mpta": {"span_yr": 0.05}}}, "arrays.mpta.span_yr"),
+    ({"populations": {"models": [0, 1], "n_model_chunks": 5}}, "populations.n_model_chunks"),
+    ({"arrays": {"curves": {"n_psr": 200000}}}, "arrays.curves.n_psr"),
+    ({"results_dir": ""}, "results_dir"),
+    # your own arrays: the table is read before any job
+    (
+        {"arrays": {"custom": {"mine": {"table": "no.csv", "span_yr": 10, "cadence_days": 14, "snr_threshold": 3}}}},
+        "arrays.custom.mine.table: 'no.csv' is not a file",
+    ),
+    ({"arrays": {"custom": {"mine": {"tabel": "no.csv"}}}}, "did you mean 'table'"),
+    ({"robustness": {"e0_values": [0.0, 0.33]}}, "robustness.e0_values"),
+    ({"robustness": {"variants": ["ska_pink"]}}, "robustness.variants"),
+    ({"robustness": {"presets": ["literal"]}}, "presets"),
+]
+
+
+@pytest.mark.parametrize("overrides, key", BAD_CONFIGS)
+def test_bad_config_is_refused_naming_the_key(tmp_path, monkeypatch, overrides, key):
+    """Each bad configuration fails the workflow's config check (the one common.smk runs when the
+    workflow loads, relative to the working directory), naming the key."""
+    wd = workdir(tmp_path, overrides)
+    monkeypatch.chdir(wd)
+    with pytest.raises(ConfigError) as err:
+        check_config(yaml.safe_load((wd / "config" / "config.yaml").read_text()))
+    assert key in str(err.value)
+
+
+#: one case of each stage of the check (a schema, an unknown key, a custom array's table), also run by Snakemake
+THROUGH_SNAKEMAKE = ("nmax_factor", "did you mean 'fk_min'", "arrays.custom.mine.table: 'no.csv' is not a file")
+
+
+@pytest.mark.parametrize("overrides, key", [case for case in BAD_CONFIGS if case[1] in THROUGH_SNAKEMAKE])
 def test_bad_config_stops_before_any_job(tmp_path, overrides, key):
-    """Each bad configuration stops the workflow before any job, naming the key."""
+    """A bad configuration (a schema, an unknown key, a custom array's table) stops the workflow
+    before any job, naming the key."""
     proc = run(["-n", "--cores", "1"], cwd=workdir(tmp_path, overrides), check=False)
     assert proc.returncode != 0
     assert key in proc.stdout + proc.stderr

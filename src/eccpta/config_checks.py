@@ -1,14 +1,66 @@
-"""Checks of a study config that its JSON schemas cannot express, run when the workflow loads the
-config (workflow/rules/common.smk), before any job: unknown keys with the nearest valid one, and
-the constraints that tie keys of different sections together, and the tables of the custom arrays.
-Each message names the key(s) and the value(s)."""
+"""The checks of a study config, run when the workflow loads it (workflow/rules/common.smk), before
+any job: unknown keys with the nearest valid one, the section schemas, and what the schemas cannot
+express (the constraints that tie keys of different sections together, the tables of the custom
+arrays). Each message names the key(s) and the value(s)."""
 
 from __future__ import annotations
 
 import difflib
 from pathlib import Path
 
-__all__ = ["unknown_keys", "cross_key_errors", "custom_array_errors"]
+__all__ = ["ConfigError", "check_config", "unknown_keys", "cross_key_errors", "custom_array_errors"]
+
+#: the config sections with a schema of their own (eccpta/schemas/<section>.schema.yaml)
+SECTIONS = ("signal", "arrays", "population_models", "populations", "resolve", "robustness")
+
+
+class ConfigError(ValueError):
+    """A study config that the workflow must not run; the message names the bad key(s)."""
+
+
+def check_config(config):
+    """Check a study config (dict, as Snakemake loads it) and fill in the schemas' defaults in place.
+
+    In order: unknown keys (with the nearest valid one), the top-level schema and each section's
+    (:func:`snakemake.utils.validate`, which fills the defaults), each section's own checks
+    (:mod:`eccpta.settings`), then the constraints across sections (:func:`cross_key_errors`).
+    Raises :class:`ConfigError` at the first stage that fails, with every message of that stage.
+    """
+    from snakemake.exceptions import WorkflowError
+    from snakemake.utils import validate
+
+    from . import settings
+    from .schema import load_schema, schema_path
+
+    config.setdefault("robustness", {})
+    top = {"properties": dict.fromkeys(load_schema("config")["properties"], {})}
+    unknown = unknown_keys(config, top, "")
+    for section in SECTIONS:
+        unknown += unknown_keys(config.get(section, {}), load_schema(section), section)
+    if unknown:
+        raise ConfigError("Invalid config:\n  " + "\n  ".join(unknown))
+    try:
+        validate(config, schema=schema_path("config"))
+    except WorkflowError as err:
+        raise ConfigError(f"Invalid config:\n{err}") from None
+    for section in SECTIONS:
+        try:
+            validate(config[section], schema=schema_path(section))
+        except WorkflowError as err:
+            raise ConfigError(f"Invalid config section '{section}':\n{err}") from None
+    for section, check in (
+        ("signal", lambda: settings.signal_settings(config)),
+        ("population_models", lambda: settings.population_models_settings(config["population_models"])),
+        ("populations", lambda: settings.populations_settings(config["populations"])),
+        ("resolve", lambda: settings.resolve_settings(config)),
+    ):
+        try:
+            check()
+        except ValueError as err:
+            raise ConfigError(f"Invalid config section '{section}': {err}") from None
+    cross = cross_key_errors(config)
+    if cross:
+        raise ConfigError("Invalid config (constraints across keys):\n  " + "\n  ".join(cross))
 
 
 def unknown_keys(section, schema, path):

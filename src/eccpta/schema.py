@@ -13,7 +13,7 @@ from importlib import resources
 
 import yaml
 
-__all__ = ["load_schema", "schema_defaults", "check_section"]
+__all__ = ["load_schema", "schema_defaults", "check_section", "schema_path"]
 
 
 @functools.cache
@@ -63,3 +63,8 @@ def check_section(section, name) -> None:
         err = errors[0]
         key = ".".join([name, *map(str, err.path)])
         raise ValueError(f"{key}: {err.message}")
+
+
+def schema_path(name) -> str:
+    """The file of schema ``name`` (for :func:`snakemake.utils.validate`, which also fills defaults)."""
+    return str(resources.files(__package__).joinpath(f"schemas/{name}.schema.yaml"))
