@@ -368,6 +368,42 @@ def test_snr2_bound_is_an_upper_bound_and_not_loose(rng, kwargs):
     assert np.all(wb.snr2_bound(white) >= wb.snr2())
 
 
+def _largest_eigenvalue(terms):
+    b0, b1, b2 = terms.basis
+    return (b0 + b2) / 2 + np.sqrt(((b0 - b2) / 2) ** 2 + b1**2 / 4)
+
+
+@pytest.mark.parametrize("subtract_t0", [False, True])
+def test_integral_bound_bounds_the_integrals_from_f_T_0_1_to_100(rng, subtract_t0):
+    """HarmonicTerms.integral_bound (no integrals) >= the largest eigenvalue of each pair's I_n, for
+    spans of 0.1 to 100 orbits and any phase; its median excess stays below a factor 4; and so the
+    SNR^2 bound without the integrals bounds the one with them."""
+    sources = _random_sources(rng, 300)
+    sources["fk"] = 10 ** rng.uniform(-1, 2, 300) / T30
+    terms = HarmonicTerms(sources, T30, DT, subtract_t0=subtract_t0, harmonics_below_band=True)
+    ratio = terms.integral_bound() / _largest_eigenvalue(terms)
+    assert ratio.min() >= 1 - 1e-12 and np.median(ratio) < 4
+    pta = PTA(
+        rng.uniform(0, 2 * np.pi, 20), np.arcsin(rng.uniform(-1, 1, 20)), T30, DT, 10 ** rng.uniform(-7.5, -6, 20)
+    )
+    sh = 10 ** rng.uniform(-13, -11, terms.n.size)
+    for coherent in (False, True):
+        exact = terms.snr2_bound(pta, sh, coherent_bins=coherent)
+        assert np.all(terms.snr2_bound(pta, sh, coherent_bins=coherent, integrals=False) >= exact)
+
+
+def test_integral_bound_of_a_face_on_circular_source():
+    """Face-on and circular over whole cycles, the two polarisations carry equal power, so the
+    coefficients' norm is twice the largest eigenvalue's (2 I_n / T), and tau = (T + 1/omega) / 2:
+    the bound is 2 (1 + 1 / (omega T)) times the eigenvalue."""
+    src = {k: [v] for k, v in dict(zeta=1e-12, fk=10 / T30, e=0.0, inc=0.0, psi=0.4, l0=1.0, gamma=0.3).items()}
+    terms = HarmonicTerms({**src, "ra": [1.0], "dec": [0.2]}, T30, DT)
+    n2 = terms.n == 2  # the only harmonic of a circular orbit
+    omega = 2 * np.pi * terms.f[n2]
+    ratio = terms.integral_bound()[n2] / _largest_eigenvalue(terms)[n2]
+    np.testing.assert_allclose(ratio, 2 * (1 + 1 / (omega * T30)), rtol=1e-9)
+
+
 def test_harmonic_terms_strain_and_from_terms(rng):
     """HarmonicTerms.hc2 equals hc2_harmonic per pair; a SourceBatch made from terms equals a direct one."""
     pta = PTA(rng.uniform(0, 2 * np.pi, 10), np.arcsin(rng.uniform(-1, 1, 10)), T30, DT, 1e-7)

@@ -79,6 +79,21 @@ def _own_contributions(table, background, nmax_factor):
     return own_hc2.reshape(-1, size), own_sh.reshape(-1, size)
 
 
+_RANK_MEMO = {}
+
+
+def _ranked(binaries, rows):
+    """The rows ``rows`` of ``binaries`` in descending :func:`rank_strain` (stable), memoised for the
+    last population: its arrays rank the same candidates."""
+    key = (rows.tobytes(), *(binaries[c].to_numpy(float)[rows].tobytes() for c in ("zeta", "fk", "e", "inc")))
+    if key not in _RANK_MEMO:
+        _RANK_MEMO.clear()
+        ranked = rows[np.argsort(-rank_strain(binaries.iloc[rows]), kind="stable")]
+        ranked.flags.writeable = False
+        _RANK_MEMO[key] = ranked
+    return _RANK_MEMO[key]
+
+
 _TERMS_MEMO = {}
 
 
@@ -207,14 +222,17 @@ TIMING_BOUND_MARGIN = 4.0
 _UNBOUNDED_MODELS = ("no_fit", "offset")
 
 
-def timing_bound(terms, pta, floor, background_psd, timing_model):
+def timing_bound(terms, pta, floor, background_psd, timing_model, *, integrals=True):
     """The harmonic bound on the exact SNR^2 with ``timing_model`` of every source of ``terms`` against
-    the background ``floor = (hc2, sh_vp)`` (module constants above, without the margin); shape (m,)."""
+    the background ``floor = (hc2, sh_vp)`` (module constants above, without the margin); shape (m,).
+    ``integrals=False``: the looser form without the integrals I_n (:meth:`HarmonicTerms.snr2_bound`)."""
     levels = _bin_levels(*floor, background_psd, terms.span)
     shifted = levels[np.minimum(np.maximum(terms.bins, 1) + TIMING_BOUND_SHIFT, levels.size) - 1]
     shifted = np.where(terms.bins <= levels.size, shifted, 0.0)
     grid = timing_grid(pta.span, pta.cadence, timing_model)
-    return terms.snr2_bound(pta, shifted, transmission=grid.transmission(terms.f), coherent_bins=True)
+    return terms.snr2_bound(
+        pta, shifted, transmission=grid.transmission(terms.f), coherent_bins=True, integrals=integrals
+    )
 
 
 def resolve_sources(
@@ -317,8 +335,7 @@ def resolve_sweep(
     if missing:
         raise ValueError(f"binaries lacks columns {missing}")
     h = binaries["h"].to_numpy(float)
-    order = np.flatnonzero(h > h_thresholds.min())
-    order = order[np.argsort(-rank_strain(binaries.iloc[order]), kind="stable")]
+    order = _ranked(binaries, np.flatnonzero(h > h_thresholds.min()))
     candidates = h[order]
     threshold2 = snr_threshold**2
     if timing_model is None:
@@ -328,16 +345,21 @@ def resolve_sweep(
     terms.check_background(background)
     floor = _floor_background(terms, background)
     if timing_model is None:
-        possible = terms.snr2_bound(pta, _pair_levels(terms, *floor, background_psd)) > threshold2
+        levels = _pair_levels(terms, *floor, background_psd)
+        # the bound without the integrals first, then with them for the candidates left
+        possible = terms.snr2_bound(pta, levels, integrals=False) > threshold2
+        order, (terms, pairs) = order[possible], terms.subset_with_pairs(possible)
+        possible = terms.snr2_bound(pta, levels[pairs]) > threshold2
         order, snrs = order[possible], _HarmonicSNR(SourceBatch.from_terms(terms.subset(possible), pta), background_psd)
         viable = snrs.batch.snr2() > threshold2
     else:
-        possible = np.ones(order.size, dtype=bool)
         if timing_model not in _UNBOUNDED_MODELS and np.isfinite(bound_margin):
-            possible = bound_margin * timing_bound(terms, pta, floor, background_psd, timing_model) > threshold2
-        order = order[possible]
+            for integrals in (False, True):
+                bound = timing_bound(terms, pta, floor, background_psd, timing_model, integrals=integrals)
+                possible = bound_margin * bound > threshold2
+                order, terms = order[possible], terms.subset(possible)
         batch = TimingBatch.from_terms(
-            terms.subset(possible), pta, timing_model=timing_model, subtract_t0=conventions.get("subtract_t0", False)
+            terms, pta, timing_model=timing_model, subtract_t0=conventions.get("subtract_t0", False)
         )
         # exact against the floor background: with white classes and no red noise (a bound), then exactly
         possible = batch.snr2_bound(_bin_levels(*floor, background_psd, terms.span)) > threshold2

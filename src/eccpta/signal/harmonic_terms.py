@@ -6,6 +6,8 @@ resolve step.
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from ..validation import check_sources
@@ -114,8 +116,11 @@ class HarmonicTerms:
     source, n, f, bins, hc2 : ndarray, shape (n_pairs,)
         Source index, harmonic number, frequency n f_k [Hz], background bin floor(n f_k T) and
         characteristic strain squared h_c,n^2 of every pair that counts.
-    basis : ndarray, shape (3, n_pairs)
-        I_n = F+^2 basis[0] + F+ Fx basis[1] + Fx^2 basis[2] of a pulsar with patterns F+, Fx [s^3].
+    bessel : ndarray, shape (3, n_pairs)
+        A_n, B_n, J_n(n e) of every pair.
+    coefficients, basis : ndarray, shape (4, n_pairs) and (3, n_pairs)
+        The polarisation coefficients and the integrals I_n, computed on first use (the resolve step
+        needs them only for the candidates that pass :meth:`snr2_bound` without them).
     sources : dict of ndarray, shape (m,) each
     """
 
@@ -145,40 +150,68 @@ class HarmonicTerms:
             A, B, J = (v[self.n - 1] for v in bessel_table(src["e"][0], int(self.n.max())))
         else:
             A, B, J = (v[keep] for v in _all_bessel_terms(src["e"], n, source))
+        self._subtract_t0 = subtract_t0
+        #: A_n, B_n, J_n(n e) of every pair (:func:`eccpta.signal.harmonics.bessel_terms`), shape (3, n_pairs)
+        self.bessel = np.stack([A, B, J])
         pick = {k: v[self.source] for k, v in src.items()}
         #: h_c,n^2 of every pair (dimensionless; docs/equations.md §5a)
         self.hc2 = hc2_from_power(
             pick["zeta"], pick["fk"], pick["inc"], self.n, power_from_terms(self.n, pick["e"], A, B, J), span
         )
-        pp, px, qp, qx = polarisation_coefficients(
-            pick["zeta"], pick["fk"], pick["e"], pick["inc"], pick["gamma"], self.n, A, B, J
-        )
+
+    @functools.cached_property
+    def coefficients(self):
+        """p_plus, p_cross, q_plus, q_cross of every pair, shape (4, n_pairs) [s] (computed on first use)."""
+        pick = {k: self.sources[k][self.source] for k in ("zeta", "fk", "e", "inc", "gamma")}
+        return np.stack(polarisation_coefficients(*pick.values(), self.n, *self.bessel))
+
+    @functools.cached_property
+    def basis(self):
+        """I_n = F+^2 basis[0] + F+ Fx basis[1] + Fx^2 basis[2] of a pulsar with patterns F+, Fx, shape
+        (3, n_pairs) [s^3] (computed on first use)."""
+        pp, px, qp, qx = self.coefficients
         i_plus, i_cross, i_both = harmonic_integrals(
             np.stack([pp, px, pp + px]),
             np.stack([qp, qx, qp + qx]),
-            self.n * pick["l0"],
+            self.n * self.sources["l0"][self.source],
             2 * np.pi * self.f,
-            span,
-            subtract_t0=subtract_t0,
+            self.span,
+            subtract_t0=self._subtract_t0,
         )
-        self.basis = np.stack([i_plus, i_both - i_plus - i_cross, i_cross])
-        #: p_plus, p_cross, q_plus, q_cross of every pair, shape (4, n_pairs) [s]
-        self.coefficients = np.stack([pp, px, qp, qx])
+        return np.stack([i_plus, i_both - i_plus - i_cross, i_cross])
+
+    def integral_bound(self):
+        """Upper bound on the larger eigenvalue of every pair's quadratic form :attr:`basis` (the most
+        I_n of a pulsar with F+^2 + Fx^2 = 1) from the coefficients alone, without the integrals;
+        shape (n_pairs,) [s^3].
+
+        |s_n| <= a_n = sqrt(P^2 + Q^2), and the oscillating part of the closed form is at most
+        a_n^2 min(T, 1/omega) / 2, so I_n <= a_n^2 tau_n with tau_n = (T + min(T, 1/omega_n)) / 2;
+        with the s(0) offset subtracted, sqrt(I_n) grows by at most a_n sqrt(T). By Cauchy-Schwarz
+        a_n^2 <= (p+^2 + px^2 + q+^2 + qx^2)(F+^2 + Fx^2).
+        """
+        tau = (self.span + np.minimum(self.span, 1 / (2 * np.pi * self.f))) / 2
+        if self._subtract_t0:
+            tau = (np.sqrt(tau) + np.sqrt(self.span)) ** 2
+        return tau * np.square(self.coefficients).sum(axis=0)
 
     def subset(self, keep):
         """The terms of the sources selected by the boolean mask ``keep`` (shape (m,)), renumbered."""
-        return self._subset(keep)[0]
+        return self.subset_with_pairs(keep)[0]
 
-    def _subset(self, keep):
+    def subset_with_pairs(self, keep):
         """:meth:`subset` and the mask of the pairs kept, shape (n_pairs,)."""
         keep = np.asarray(keep, dtype=bool)
         out = object.__new__(type(self))
         out.sources = {k: v[keep] for k, v in self.sources.items()}
-        out.size, out.span, out.cadence = int(keep.sum()), self.span, self.cadence
+        out.size, out.span, out.cadence, out._subtract_t0 = int(keep.sum()), self.span, self.cadence, self._subtract_t0
         pairs = keep[self.source]
         out.source = (np.cumsum(keep) - 1)[self.source[pairs]]
         out.n, out.bins, out.f, out.hc2 = self.n[pairs], self.bins[pairs], self.f[pairs], self.hc2[pairs]
-        out.basis, out.coefficients = self.basis[:, pairs], self.coefficients[:, pairs]
+        out.bessel = self.bessel[:, pairs]
+        for name in ("coefficients", "basis"):  # those computed already
+            if name in self.__dict__:
+                out.__dict__[name] = self.__dict__[name][:, pairs]
         return out, pairs
 
     def check_background(self, background):
@@ -189,7 +222,7 @@ class HarmonicTerms:
                 f"to this PTA (span {self.span} s, cadence {self.cadence} s)"
             )
 
-    def snr2_bound(self, pta, sh=None, *, n_classes=8, transmission=None, coherent_bins=False):
+    def snr2_bound(self, pta, sh=None, *, n_classes=8, transmission=None, coherent_bins=False, integrals=True):
         """Upper bound on every source's SNR^2 in ``pta`` that costs O(n_classes) per pair
         instead of one term per noise group; shape (m,).
 
@@ -200,12 +233,16 @@ class HarmonicTerms:
         ``transmission`` (shape (n_pairs,)) scales each pair's I_n (the fraction a timing model
         leaves). ``coherent_bins``: the harmonics of a source in one bin (closer than 1/T, so not
         orthogonal over the span) add in amplitude, (sum of square roots)^2 per bin by Cauchy-Schwarz,
-        instead of in power. The bound is raised by 1e-9 (relative) against rounding.
+        instead of in power. ``integrals=False``: lambda_max from :meth:`integral_bound` instead, a
+        looser bound that needs no integrals. The bound is raised by 1e-9 (relative) against rounding.
         """
         if sh is None:
             sh = np.zeros(self.n.size)
-        b0, b1, b2 = self.basis
-        lam = (b0 + b2) / 2 + np.sqrt(((b0 - b2) / 2) ** 2 + b1**2 / 4)
+        if integrals:
+            b0, b1, b2 = self.basis
+            lam = (b0 + b2) / 2 + np.sqrt(((b0 - b2) / 2) ** 2 + b1**2 / 4)
+        else:
+            lam = self.integral_bound()
         if transmission is not None:
             lam = lam * transmission
         white = pta.white_psd

@@ -148,7 +148,7 @@ class SourceBatch(HarmonicTerms):
 
     def subset(self, keep):
         """The batch of the sources selected by the boolean mask ``keep`` (shape (m,)), renumbered."""
-        out, pairs = self._subset(keep)
+        out, pairs = self.subset_with_pairs(keep)
         out.pattern_sums, out.group_noise = self.pattern_sums[:, :, pairs], self.group_noise[:, pairs]
         return out
 
