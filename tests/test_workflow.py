@@ -303,12 +303,18 @@ def test_corrupted_or_truncated_draws_file_stops_the_job_naming_it(tiny_run, tmp
     assert proc.returncode != 0 and f"cannot read {rel}" in proc.stdout + proc.stderr
 
 
+#: the targets of the killed run: N_res of both presets, i.e. the model library, the SKA pool, the
+#: population stages and the resolve jobs (the jobs that write the large HDF5 files)
+RESOLVED = ["results/tiny/resolve/paper/nres.csv", "results/tiny/resolve/timing/nres.csv"]
+
+
 def test_killed_run_resumes_with_identical_outputs(tiny_run, tmp_path):
-    """SIGKILL the tiny workflow's whole process tree mid-run, unlock, rerun: every output is
-    byte-identical to the uninterrupted run and every HDF5 file opens and verifies."""
+    """SIGKILL the tiny workflow's whole process tree while it writes the populations, unlock, rerun
+    (to N_res of both presets): every output is byte-identical to the uninterrupted run's and every
+    HDF5 file opens and verifies."""
     wd = tiny_workdir(tmp_path)
     proc = subprocess.Popen(
-        SNAKEMAKE + ["--cores", "2", *TINY],
+        SNAKEMAKE + ["--cores", "2", *TINY, "--", *RESOLVED],
         cwd=wd,
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
@@ -322,10 +328,11 @@ def test_killed_run_resumes_with_identical_outputs(tiny_run, tmp_path):
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()
     run(["--unlock", *TINY], cwd=wd)
-    run(["--cores", "2", *TINY], cwd=wd)
+    run(["--cores", "2", *TINY, "--", *RESOLVED], cwd=wd)
     ref, got = result_files(tiny_run / "results" / "tiny"), result_files(wd / "results" / "tiny")
-    assert sorted(got) == sorted(ref)
-    differ = [str(k) for k in ref if ref[k].read_bytes() != got[k].read_bytes()]
+    assert {Path(t).relative_to("results/tiny") for t in RESOLVED} <= set(got) <= set(ref)
+    assert any(p.parts[0] == "populations" for p in got) and any(p.parts[0] == "resolve" for p in got)
+    differ = [str(k) for k in got if ref[k].read_bytes() != got[k].read_bytes()]
     assert not differ, f"outputs differ after the resumed run: {differ}"
     assert all(verify_file(p) > 0 for p in got.values() if p.suffix == ".h5")
 

@@ -7,10 +7,13 @@ The paper uses Planck 2013 values, H0 = 67.3 km/s/Mpc, Omega_m = 0.315, Omega_b 
 from __future__ import annotations
 
 import functools
+from typing import TYPE_CHECKING
 
 import numpy as np
 from astropy import units as u
-from astropy.cosmology import FlatLambdaCDM
+
+if TYPE_CHECKING:
+    from astropy.cosmology import FlatLambdaCDM
 
 __all__ = ["make_cosmology", "dt_dz_gyr", "hubble_time_gyr"]
 
@@ -32,6 +35,8 @@ def make_cosmology(H0: float = 67.3, Om0: float = 0.315, Ob0: float = 0.045) -> 
     -------
     astropy.cosmology.FlatLambdaCDM
     """
+    from astropy.cosmology import FlatLambdaCDM  # imported here: it takes seconds, and most jobs never need it
+
     if not np.isfinite(H0) or H0 <= 0:
         raise ValueError(f"H0 must be a positive number, got {H0!r}")
     if not (0 < Om0 <= 1):

@@ -279,7 +279,9 @@ def resolve_sources(
     before the iterations: an upper bound on the SNR against the background without any candidate
     that costs no sum over noise groups (:meth:`HarmonicTerms.snr2_bound`; with a timing model it is
     the bound of the harmonic sum with the sub-band harmonics against white noise, times
-    :data:`TIMING_BOUND_MARGIN`), then the SNR without any background (with a timing model: the exact
+    :data:`TIMING_BOUND_MARGIN`), taken first in its looser form without the integrals I_n
+    (:meth:`HarmonicTerms.integral_bound`), so that the integrals are formed only for the candidates
+    it leaves, then the SNR without any background (with a timing model: the exact
     SNR against that lowest background), then the SNR against the background minus every remaining
     candidate (:func:`floor_snr2`). The first leaves about 1% of the candidates of a heavy
     population (SKA: 99-154 of 12,000; MPTA: 20-42), so the noise-group sums, the costly part,
