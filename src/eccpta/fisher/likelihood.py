@@ -27,7 +27,7 @@ import numpy as np
 from scipy import sparse
 
 from ..signal.geometry import antenna_patterns
-from ..signal.harmonics import bessel_terms
+from ..signal.harmonics import unchecked_bessel_terms
 from ..signal.snr import exact_background_psd
 from ..signal.timing import check_timing_model, timing_grid
 from ..signal.timing_snr import signal_harmonics
@@ -91,15 +91,16 @@ class TimingLikelihood:
         self._m = m
         if m:
             a = (w @ grid.mm).reshape(n_groups, m, m)
-            self._chol = np.linalg.cholesky(np.linalg.inv(a))  # L L^T = a^-1: the correction is |L^T b|^2
+            chol = np.linalg.cholesky(np.linalg.inv(a))  # L L^T = a^-1: the correction is |L^T b|^2
             # w = U V over the groups, to SVD_TOL: the projections cost rank x m x 2 n_f, not n_groups x ...
             u, sv, vt = np.linalg.svd(w, full_matrices=False)
             rank = int(np.count_nonzero(sv > SVD_TOL * sv[0]))
-            self._u = u[:, :rank] * sv[:rank]  # (G, r)
             xm = np.concatenate([grid.xm.real, grid.xm.imag])  # (2 n_f, m)
             v2 = np.concatenate([vt[:rank], vt[:rank]], axis=1)  # (r, 2 n_f)
             #: rows (r, j): the r-th weight vector times design column j, shape (r m, 2 n_f)
             self._proj = (v2[:, None, :] * xm.T[None]).reshape(rank * m, -1)
+            #: L_g^T M^T C_g^-1 = sum_r L_g^T U_gr (row r of _proj): rows (g, j), columns (r, i), shape (G m, r m)
+            self._lift = np.einsum("gij,gr->gjri", chol, u[:, :rank] * sv[:rank]).reshape(n_groups * m, rank * m)
         self._onehot = sparse.csr_matrix(
             (np.ones(pta.n_psr), (group, np.arange(pta.n_psr))), shape=(n_groups, pta.n_psr)
         )
@@ -117,7 +118,7 @@ class TimingLikelihood:
             return np.zeros((2 * n_f, 2))
         n = np.arange(1, n_top + 1)
         coef = polarisation_coefficients(
-            src["zeta"], src["fk"], src["e"], src["inc"], src["gamma"], n, *bessel_terms(n, src["e"])
+            src["zeta"], src["fk"], src["e"], src["inc"], src["gamma"], n, *unchecked_bessel_terms(n, src["e"])
         )
         series = harmonic_series(
             src["l0"] + 2 * np.pi * src["fk"] * self.grid.t, np.stack(coef[:2]), np.stack(coef[2:])
@@ -131,9 +132,7 @@ class TimingLikelihood:
         """L_g^T M^T C_g^-1 of the series ``x`` (shape (2 n_f, q)), shape (G, m, q)."""
         if not self._m:
             return np.zeros((self._w.shape[0], 0, x.shape[1]))
-        c = (self._proj @ x).reshape(self._u.shape[1], self._m * x.shape[1])
-        b = (self._u @ c).reshape(-1, self._m, x.shape[1])  # M^T C_g^-1 x, (G, m, q)
-        return np.einsum("gmj,gmq->gjq", self._chol, b)
+        return (self._lift @ (self._proj @ x)).reshape(self._w.shape[0], self._m, x.shape[1])
 
     def _raw(self, x, y):
         """sum_i w_gi Re(conj(X_ia) Y_ib) of the stacked transforms x, y (2 n_f, q), shape (G, q, q')."""
@@ -151,7 +150,7 @@ class TimingLikelihood:
         out = np.concatenate([top, bottom], axis=1)
         if self._m:
             bb = np.concatenate([b, self._b0], axis=2)  # (G, m, 4)
-            out = out - np.einsum("gma,gmb->gab", bb, bb)
+            out = out - np.matmul(bb.transpose(0, 2, 1), bb)
         return out
 
     def chi2(self, src):

@@ -45,7 +45,13 @@ def bessel_terms(n, e):
     if np.any(n < 1):
         raise ValueError("harmonic numbers n must be >= 1")
     require_eccentricity(e)
-    n, e = np.broadcast_arrays(n.astype(float), np.asarray(e, dtype=float))
+    return unchecked_bessel_terms(n, e)
+
+
+def unchecked_bessel_terms(n, e):
+    """:func:`bessel_terms` without the checks of its arguments (integers n >= 1, 0 <= e < 1), for
+    the inner loop of a sampler whose prior already bounds them."""
+    n, e = np.broadcast_arrays(np.asarray(n).astype(float), np.asarray(e, dtype=float))
     x = n * e
     jp2, jp1 = jv(n + 2, x), jv(n + 1, x)
     with np.errstate(divide="ignore", invalid="ignore"):
