@@ -33,6 +33,17 @@ def test_sum_of_g_is_F(e, expected):
         assert F_e(e) == approx(expected, rel=1e-10)
 
 
+@pytest.mark.parametrize("e", [0.0, 0.1, 0.5, 0.9, 0.95])
+def test_residual_power_sums_are_two_and_e_squared(e):
+    """The residual coefficients' sums over all harmonics (Parseval over one orbit): the Kapteyn series
+    sum_n 4 J_n(ne)^2 / n^2 = e^2, and sum_n [B_n^2 + (1 - e^2) A_n^2 + 4 J_n(ne)^2 / n^2] = 2 for every e."""
+    n = np.arange(1, max(50, int(np.ceil(40 * n_peak(e)))) + 1)
+    A, B, J = bessel_terms(n, e)
+    kapteyn = np.sum(4 * J**2 / n**2)
+    assert kapteyn == approx(e**2, rel=1e-10, abs=1e-14)
+    assert np.sum(B**2 + (1 - e**2) * A**2) + kapteyn == approx(2.0, rel=1e-10)
+
+
 def test_paper_misprint_of_F_fails_the_sum():
     """I9: the paper's (1 - e)^(7/2) denominator gives 20.19 at e = 0.5, not sum g = 4.884."""
     e = 0.5
