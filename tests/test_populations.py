@@ -3,6 +3,7 @@ g(n, e) table and the fast background against the exact one, power conservation 
 the h_c ~ f^(-2/3) slope of a circular GW-driven population, unbiased Poisson draws,
 reproducibility and bit-identical rechunking (of the populations and of their resolution)."""
 
+import dataclasses
 from pathlib import Path
 
 import h5py
@@ -479,3 +480,18 @@ def test_orientation_override_matches_inclinations():
     b = binned_backgrounds(zeta, fk, e, None, orientation=orientation_factor(inc), **kw)[0]
     np.testing.assert_allclose(b.hc2, a.hc2, rtol=1e-12)
     np.testing.assert_allclose(b.sh_vp, a.sh_vp, rtol=1e-12)
+
+
+def test_track_tables_are_kept_for_several_tracks_and_read_only(study, tracks05):
+    """The tables of several tracks stay memoised (a robustness task goes through every (C, e0) for each
+    model): building them for other tracks and coming back gives the same read-only arrays, equal to a
+    fresh computation."""
+    first = distribution_module._track_tables(tracks05, study)
+    other = dataclasses.replace(tracks05)  # equal values, another object: its own entry
+    distribution_module._track_tables(other, study)
+    again = distribution_module._track_tables(tracks05, study)
+    assert all(a is b for a, b in zip(again, first))
+    assert not any(t.flags.writeable for t in again)
+    distribution_module._TRACK_MEMO.clear()
+    fresh = distribution_module._track_tables(tracks05, study)
+    assert all(np.array_equal(a, b) for a, b in zip(fresh, first))

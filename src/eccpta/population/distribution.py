@@ -410,16 +410,22 @@ class Distribution:
         return float(self.counts[h >= h_min].sum())
 
 
-_TRACK_MEMO = []
+#: (id(tracks), study) -> (tracks, tables) of the last _TRACK_MEMO_SIZE tracks, oldest first
+_TRACK_MEMO = {}
+#: the tracks whose tables are kept (~18 MB each): every (C, e0) of a robustness model task
+_TRACK_MEMO_SIZE = 12
 
 
 def _track_tables(tracks: Tracks, study: DrawSettings):
     """What a :class:`Distribution` needs of its tracks, the same for every model of one (C, e0):
     the residence time of each cell, shape (n_z, n_m, n_q, n_f) [s], and the eccentricity table
-    on (m, q, track ln f) for trilinear interpolation. Memoised for the last tracks (the models of a
-    draws job or of a draws file share them)."""
-    if _TRACK_MEMO and _TRACK_MEMO[0] is tracks and _TRACK_MEMO[1] == study:
-        return _TRACK_MEMO[2]
+    on (m, q, track ln f) for trilinear interpolation (both read-only). Memoised for the last
+    :data:`_TRACK_MEMO_SIZE` tracks: the models of a draws job share one, and a robustness model
+    task goes through every (C, e0) of its study for each model."""
+    key = (id(tracks), study)
+    if key in _TRACK_MEMO and _TRACK_MEMO[key][0] is tracks:
+        _TRACK_MEMO[key] = _TRACK_MEMO.pop(key)  # the most recent last
+        return _TRACK_MEMO[key][1]
     g = cell_grid(study)
     # residence time at f_r = f_k (1 + z) (cell centres), log-linear in ln f_r on the track grid
     ln_fr = g.lnf[None, :] + np.log1p(g.z)[:, None]  # (n_z, n_f)
@@ -440,7 +446,12 @@ def _track_tables(tracks: Tracks, study: DrawSettings):
     ok = np.isfinite(e_tab)
     first = np.take_along_axis(e_tab, np.argmax(ok, axis=-1)[..., None], axis=-1)
     e_tab = np.where(ok, e_tab, np.where(np.isfinite(first), first, 0.0))
-    _TRACK_MEMO[:] = [tracks, study, (r, e_tab)]
+    for table in (r, e_tab):
+        table.flags.writeable = False
+    _TRACK_MEMO.pop(key, None)
+    _TRACK_MEMO[key] = (tracks, (r, e_tab))
+    while len(_TRACK_MEMO) > _TRACK_MEMO_SIZE:
+        del _TRACK_MEMO[next(iter(_TRACK_MEMO))]
     return r, e_tab
 
 
