@@ -393,9 +393,9 @@ def test_integral_bound_bounds_the_integrals_from_f_T_0_1_to_100(rng, subtract_t
 
 
 def test_integral_bound_of_a_face_on_circular_source():
-    """Face-on and circular over whole cycles, the two polarisations carry equal power, so the
-    coefficients' norm is twice the largest eigenvalue's (2 I_n / T), and tau = (T + 1/omega) / 2:
-    the bound is 2 (1 + 1 / (omega T)) times the eigenvalue."""
+    """Face-on and circular, the two polarisations carry equal power: the coefficients' squared norm
+    is twice the largest a_n^2 / |F|^2, which over whole cycles is the largest eigenvalue over T/2;
+    with tau = (T + 1/omega) / 2 the bound is 2 (1 + 1 / (omega T)) times the eigenvalue."""
     src = {k: [v] for k, v in dict(zeta=1e-12, fk=10 / T30, e=0.0, inc=0.0, psi=0.4, l0=1.0, gamma=0.3).items()}
     terms = HarmonicTerms({**src, "ra": [1.0], "dec": [0.2]}, T30, DT)
     n2 = terms.n == 2  # the only harmonic of a circular orbit
