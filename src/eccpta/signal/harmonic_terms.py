@@ -182,8 +182,8 @@ class HarmonicTerms:
 
     def integral_bound(self):
         """Upper bound on the larger eigenvalue of every pair's quadratic form :attr:`basis` (the most
-        I_n of a pulsar with F+^2 + Fx^2 = 1) from the coefficients alone, without the integrals;
-        shape (n_pairs,) [s^3].
+        I_n of a pulsar with F+^2 + Fx^2 = 1) from the coefficients alone, without the integrals
+        (docs/equations.md §6, bounds); shape (n_pairs,) [s^3].
 
         |s_n| <= a_n = sqrt(P^2 + Q^2), and the oscillating part of the closed form is at most
         a_n^2 min(T, 1/omega) / 2, so I_n <= a_n^2 tau_n with tau_n = (T + min(T, 1/omega_n)) / 2;
