@@ -368,6 +368,32 @@ def test_snr2_bound_is_an_upper_bound_and_not_loose(rng, kwargs):
     assert np.all(wb.snr2_bound(white) >= wb.snr2())
 
 
+@pytest.mark.parametrize("coherent", [False, True])
+def test_pattern_bound_lies_between_the_exact_snr_and_the_eigenvalue_bound(rng, coherent):
+    """snr2_bound(patterns=True), each class's I_n summed over its pulsars exactly: >= the exact SNR^2
+    (several white levels and a background), <= the lambda_max |F|^2 bound, strictly below it for most
+    sources (only circular polarisation attains lambda_max), and equal to the SNR^2 for a face-on
+    circular source in pulsars of one white level."""
+    n = 40
+    pta = PTA(rng.uniform(0, 2 * np.pi, n), np.arcsin(rng.uniform(-1, 1, n)), T30, DT, 10 ** rng.uniform(-7.5, -6, n))
+    batch = SourceBatch(_random_sources(rng, 200), pta, harmonics_below_band=True)
+    sh = 10 ** rng.uniform(-13, -11, batch.n.size)
+    exact = batch.snr2(sh)
+    patterns = batch.snr2_bound(pta, sh, coherent_bins=coherent, patterns=True)
+    eigen = batch.snr2_bound(pta, sh, coherent_bins=coherent)
+    assert np.all(patterns >= exact) and np.all(patterns <= eigen * (1 + 1e-12))
+    assert np.mean(patterns < 0.95 * eigen) > 0.5
+    face_on = {
+        k: [v]
+        for k, v in dict(zeta=1e-12, fk=10 / T30, e=0.0, inc=0.0, psi=0.4, l0=1.0, gamma=0.3, ra=1.0, dec=0.2).items()
+    }
+    white = PTA([0.3, 2.0, 4.1], [0.5, -0.2, 1.0], T30, DT, 1e-7)
+    one = SourceBatch(face_on, white)
+    assert one.snr2_bound(white, patterns=True)[0] == approx(one.snr2()[0] * (1 + 1e-9), rel=1e-9)
+    with pytest.raises(ValueError, match="patterns=True needs the integrals"):
+        batch.snr2_bound(pta, sh, patterns=True, integrals=False)
+
+
 def _largest_eigenvalue(terms):
     b0, b1, b2 = terms.basis
     return (b0 + b2) / 2 + np.sqrt(((b0 - b2) / 2) ** 2 + b1**2 / 4)

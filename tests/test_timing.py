@@ -283,6 +283,53 @@ def test_timing_resolve_does_not_depend_on_the_bound():
     assert pruned.snr == approx(full.snr, 1e-12)
 
 
+def test_bound_excess_stays_below_the_margin():
+    """timing_bound_excess: the exact floor SNR^2 over the harmonic bound of the candidates above the
+    threshold, positive and below TIMING_BOUND_MARGIN on a small population; none without candidates."""
+    from eccpta.resolve.iterate import TIMING_BOUND_MARGIN, timing_bound_excess
+
+    rng = np.random.default_rng(12)
+    pop, pta = _population(rng, 300), small_pta(n=12, seed=5)
+    bg = Background.from_binaries(pop["zeta"], pop["fk"], pop["e"], pop["inc"], SPAN, CAD)
+    kw = dict(snr_threshold=3.0, timing_model="astrometric")
+    ratios = timing_bound_excess(pop, bg, pta, h_threshold=1e-16, **kw)
+    assert ratios.size >= 3 and np.all(ratios > 0) and ratios.max() < TIMING_BOUND_MARGIN
+    assert timing_bound_excess(pop, bg, pta, h_threshold=1.0, **kw).size == 0
+
+
+def test_for_array_regroups_the_noise_only():
+    """TimingBatch.for_array: the batch of one array in another of the same pulsars with other noise
+    (the SKA without its red noise) equals a batch built for it; a PTA of other pulsars is refused."""
+    rng = np.random.default_rng(7)
+    pta = small_pta(n=12, seed=3)
+    sources = pd.DataFrame([source(v, e) for v, e in zip(10 ** rng.uniform(-0.5, 1.5, 8), rng.uniform(0, 0.9, 8))])
+    batch = TimingBatch(sources, pta, timing_model="astrometric")
+    white = pta.white_only()
+    sh = powerlaw_background(pta).bin_psd()[1:]
+    expected = TimingBatch(sources, white, timing_model="astrometric").snr2(sh)
+    assert batch.for_array(white).snr2(sh) == approx(expected, 1e-13)
+    assert batch.snr2(sh) == approx(TimingBatch(sources, pta, timing_model="astrometric").snr2(sh), 1e-13)
+    with pytest.raises(ValueError, match="same span, cadence and pulsar positions"):
+        batch.for_array(small_pta(n=12, seed=4))
+
+
+def test_resolve_without_red_noise_shares_the_bounds_of_the_array_with_it():
+    """Resolving an array and then the same pulsars without red noise reuses the bounds' candidates
+    and transforms (memoised) and gives exactly what a fresh process gives."""
+    from eccpta.resolve.iterate import clear_memos
+
+    rng = np.random.default_rng(12)
+    pop, pta = _population(rng, 300), small_pta(n=12, seed=5)
+    bg = Background.from_binaries(pop["zeta"], pop["fk"], pop["e"], pop["inc"], SPAN, CAD)
+    kw = dict(snr_threshold=3.0, h_threshold=1e-16, timing_model="astrometric")
+    resolve_sources(pop, bg, pta, **kw)
+    shared = resolve_sources(pop, bg, pta.white_only(), **kw)
+    clear_memos()
+    fresh = resolve_sources(pop, bg, pta.white_only(), **kw)
+    assert shared.index.tolist() == fresh.index.tolist() and fresh.index.size >= 3
+    assert np.array_equal(shared.snr, fresh.snr)
+
+
 def test_dirichlet_transform_equals_the_fft_of_the_series():
     """Including harmonics exactly on a Fourier mode, at zero frequency and above the Nyquist frequency."""
     from eccpta.signal.timing_snr import dirichlet_transform

@@ -25,6 +25,7 @@ import numpy as np
 
 from ..signal.amplitude import hc2_harmonic
 from ..signal.background import PSD_MODES, Background, harmonic_contributions, residual_psd
+from ..signal.harmonic_terms import _BESSEL_MEMO
 from ..signal.snr import SNR_CONVENTIONS, HarmonicTerms, NoHarmonicsWarning, SourceBatch
 from ..signal.timing import check_timing_model, timing_grid
 from ..signal.timing_snr import TimingBatch
@@ -77,6 +78,13 @@ def _own_contributions(table, background, nmax_factor):
         own_hc2 += np.bincount(flat, weights=h, minlength=cells)
         own_sh += np.bincount(flat, weights=residual_psd(h, f), minlength=cells)
     return own_hc2.reshape(-1, size), own_sh.reshape(-1, size)
+
+
+def clear_memos():
+    """Forget the memoised rank orders, candidate terms, timing candidates and Bessel terms of the
+    last population (they are reused across its arrays; a new process starts without them)."""
+    for memo in (_RANK_MEMO, _TERMS_MEMO, _CANDIDATES_MEMO, _BESSEL_MEMO):
+        memo.clear()
 
 
 _RANK_MEMO = {}
@@ -224,15 +232,95 @@ _UNBOUNDED_MODELS = ("no_fit", "offset")
 
 def timing_bound(terms, pta, floor, background_psd, timing_model, *, integrals=True):
     """The harmonic bound on the exact SNR^2 with ``timing_model`` of every source of ``terms`` against
-    the background ``floor = (hc2, sh_vp)`` (module constants above, without the margin); shape (m,).
-    ``integrals=False``: the looser form without the integrals I_n (:meth:`HarmonicTerms.snr2_bound`)."""
+    the background ``floor = (hc2, sh_vp)`` (module constants above, without the margin); shape (m,):
+    each class's I_n summed over its pulsars (``patterns``). ``integrals=False``: the looser form
+    without the integrals I_n, from lambda_max |F|^2 (:meth:`HarmonicTerms.snr2_bound`)."""
     levels = _bin_levels(*floor, background_psd, terms.span)
     shifted = levels[np.minimum(np.maximum(terms.bins, 1) + TIMING_BOUND_SHIFT, levels.size) - 1]
     shifted = np.where(terms.bins <= levels.size, shifted, 0.0)
     grid = timing_grid(pta.span, pta.cadence, timing_model)
     return terms.snr2_bound(
-        pta, shifted, transmission=grid.transmission(terms.f), coherent_bins=True, integrals=integrals
+        pta,
+        shifted,
+        transmission=grid.transmission(terms.f),
+        coherent_bins=True,
+        integrals=integrals,
+        patterns=integrals,
     )
+
+
+def timing_bound_excess(
+    binaries,
+    background,
+    pta,
+    *,
+    snr_threshold,
+    h_threshold,
+    timing_model,
+    background_psd="bin_centre",
+    nmax_factor=4.0,
+    reach=100.0,
+    **conventions,
+):
+    """How close the harmonic bound comes to failing in one population: the exact SNR^2 against the
+    floor background over the bound :func:`timing_bound` (no margin) of every candidate whose exact
+    floor SNR^2 exceeds the threshold (those the bound must keep, which it does while the ratio stays
+    below :data:`TIMING_BOUND_MARGIN`); shape (n,). Exact SNRs are computed for the candidates whose
+    bound times ``reach`` passes the threshold, so a ratio above ``reach`` would go unseen."""
+    h = binaries["h"].to_numpy(float)
+    order = _ranked(binaries, np.flatnonzero(h > h_threshold))
+    terms = _candidate_terms(binaries.iloc[order], pta, nmax_factor, {**conventions, "harmonics_below_band": True})
+    floor = _floor_background(terms, background)
+    bound = timing_bound(terms, pta, floor, background_psd, timing_model)
+    near = reach * bound > snr_threshold**2
+    batch = TimingBatch.from_terms(
+        terms.subset(near), pta, timing_model=timing_model, subtract_t0=conventions.get("subtract_t0", False)
+    )
+    exact = _TimingSNR(batch, background_psd).snr2(*floor)
+    above = exact > snr_threshold**2
+    return exact[above] / bound[near][above]
+
+
+_CANDIDATES_MEMO = {}
+
+
+def _timing_candidates(terms, pta, floor, background_psd, timing_model, threshold2, bound_margin, subtract_t0):
+    """The candidates of ``terms`` left by the bounds of a timing-model resolve (boolean mask, shape
+    (m,)) and their :class:`TimingBatch` in ``pta``.
+
+    Bounds in turn: the harmonic bound without and with the integrals (:func:`timing_bound`, times
+    ``bound_margin``), then the exact SNR against the floor background with white classes and no red
+    noise. None of them sees the red noise, so arrays that differ only in it (the SKA with and without)
+    share them: the last call is memoised, and a call for such an array only regroups the noise.
+    """
+    key = (
+        id(terms),
+        pta.span,
+        pta.cadence,
+        pta.white_psd.tobytes(),
+        pta.unit_vectors.tobytes(),
+        *(level.tobytes() for level in floor),
+        background_psd,
+        timing_model,
+        threshold2,
+        bound_margin,
+        subtract_t0,
+    )
+    if key in _CANDIDATES_MEMO and _CANDIDATES_MEMO[key][0] is terms:
+        _, keep, batch = _CANDIDATES_MEMO[key]
+        return keep, batch.for_array(pta)
+    keep = np.ones(terms.size, dtype=bool)
+    left = terms
+    if timing_model not in _UNBOUNDED_MODELS and np.isfinite(bound_margin):
+        for integrals in (False, True):
+            possible = bound_margin * timing_bound(left, pta, floor, background_psd, timing_model, integrals=integrals)
+            keep[keep], left = possible > threshold2, left.subset(possible > threshold2)
+    batch = TimingBatch.from_terms(left, pta, timing_model=timing_model, subtract_t0=subtract_t0)
+    possible = batch.snr2_bound(_bin_levels(*floor, background_psd, terms.span)) > threshold2
+    keep[keep], batch = possible, batch.subset(possible)
+    _CANDIDATES_MEMO.clear()
+    _CANDIDATES_MEMO[key] = (terms, keep, batch)
+    return keep, batch
 
 
 def resolve_sources(
@@ -355,17 +443,11 @@ def resolve_sweep(
         order, snrs = order[possible], _HarmonicSNR(SourceBatch.from_terms(terms.subset(possible), pta), background_psd)
         viable = snrs.batch.snr2() > threshold2
     else:
-        if timing_model not in _UNBOUNDED_MODELS and np.isfinite(bound_margin):
-            for integrals in (False, True):
-                bound = timing_bound(terms, pta, floor, background_psd, timing_model, integrals=integrals)
-                possible = bound_margin * bound > threshold2
-                order, terms = order[possible], terms.subset(possible)
-        batch = TimingBatch.from_terms(
-            terms, pta, timing_model=timing_model, subtract_t0=conventions.get("subtract_t0", False)
+        subtract_t0 = conventions.get("subtract_t0", False)
+        possible, batch = _timing_candidates(
+            terms, pta, floor, background_psd, timing_model, threshold2, bound_margin, subtract_t0
         )
-        # exact against the floor background: with white classes and no red noise (a bound), then exactly
-        possible = batch.snr2_bound(_bin_levels(*floor, background_psd, terms.span)) > threshold2
-        order, snrs = order[possible], _TimingSNR(batch.subset(possible), background_psd)
+        order, snrs = order[possible], _TimingSNR(batch, background_psd)
         viable = snrs.snr2(*floor) > threshold2
     order, snrs = order[viable], snrs.subset(viable)
     own = _own_contributions(binaries.iloc[order], background, nmax_factor)

@@ -13,7 +13,7 @@ import numpy as np
 from ..validation import check_sources
 from .amplitude import hc2_from_power
 from .background import harmonic_bin, n_bins
-from .geometry import unit_vector
+from .geometry import antenna_patterns, unit_vector
 from .harmonics import bessel_table, bessel_terms, n_max, power_from_terms
 from .waveform import polarisation_coefficients
 
@@ -222,7 +222,9 @@ class HarmonicTerms:
                 f"to this PTA (span {self.span} s, cadence {self.cadence} s)"
             )
 
-    def snr2_bound(self, pta, sh=None, *, n_classes=8, transmission=None, coherent_bins=False, integrals=True):
+    def snr2_bound(
+        self, pta, sh=None, *, n_classes=8, transmission=None, coherent_bins=False, integrals=True, patterns=False
+    ):
         """Upper bound on every source's SNR^2 in ``pta`` that costs O(n_classes) per pair
         instead of one term per noise group; shape (m,).
 
@@ -234,10 +236,17 @@ class HarmonicTerms:
         leaves). ``coherent_bins``: the harmonics of a source in one bin (closer than 1/T, so not
         orthogonal over the span) add in amplitude, (sum of square roots)^2 per bin by Cauchy-Schwarz,
         instead of in power. ``integrals=False``: lambda_max from :meth:`integral_bound` instead, a
-        looser bound that needs no integrals. The bound is raised by 1e-9 (relative) against rounding.
+        looser bound that needs no integrals. ``patterns`` (needs the integrals): each class's sum of
+        I_n over its pulsars exactly, from the sums of F+^2, F+ Fx and Fx^2 over them, instead of
+        lambda_max |F|^2 (tighter, by up to 2 for a linearly polarised source; O(m n_psr) more work).
+        The bound is raised by 1e-9 (relative) against rounding.
         """
         if sh is None:
             sh = np.zeros(self.n.size)
+        if patterns:
+            if not integrals:
+                raise ValueError("patterns=True needs the integrals (integrals=True)")
+            return self._pattern_bound(pta, sh, n_classes, transmission, coherent_bins)
         if integrals:
             b0, b1, b2 = self.basis
             lam = (b0 + b2) / 2 + np.sqrt(((b0 - b2) / 2) ** 2 + b1**2 / 4)
@@ -261,6 +270,31 @@ class HarmonicTerms:
         for members, r in zip(classes, response):
             amplitude = np.add.reduceat(np.sqrt(2 * lam / (white[members].min() + sh)), first)
             total += r * np.bincount(self.source[first], weights=amplitude**2, minlength=self.size)
+        return total * (1 + 1e-9)
+
+    def _pattern_bound(self, pta, sh, n_classes, transmission, coherent_bins):
+        """:meth:`snr2_bound` with ``patterns=True``: sum over the classes of each pulsar's I_n against
+        the class's lowest white level, shape (m,)."""
+        total = np.zeros(self.size)
+        if self.n.size == 0:
+            return total
+        fplus, fcross = antenna_patterns(self.sources["ra"], self.sources["dec"], self.sources["psi"], pta.unit_vectors)
+        fplus, fcross = fplus.reshape(self.size, -1), fcross.reshape(self.size, -1)  # (m, n_psr)
+        white = pta.white_psd
+        first = np.flatnonzero(np.r_[True, (np.diff(self.source) != 0) | (np.diff(self.bins) != 0)])
+        for members in white_classes(white, n_classes):
+            fp, fx = fplus[:, members], fcross[:, members]
+            sums = np.stack([(fp * fp).sum(axis=1), (fp * fx).sum(axis=1), (fx * fx).sum(axis=1)])  # (3, m)
+            power = np.clip(np.einsum("kp,kp->p", self.basis, sums[:, self.source]), 0.0, None)
+            if transmission is not None:
+                power = power * transmission
+            ratio = 2 * power / (white[members].min() + sh)
+            if coherent_bins:  # (sum of square roots)^2 per bin, then Minkowski over the pulsars
+                total += np.bincount(
+                    self.source[first], weights=np.add.reduceat(np.sqrt(ratio), first) ** 2, minlength=self.size
+                )
+            else:
+                total += np.bincount(self.source, weights=ratio, minlength=self.size)
         return total * (1 + 1e-9)
 
     def _class_response(self, pta, classes):

@@ -198,16 +198,35 @@ class TimingBatch:
             )
             x[:, 0, :] -= n_t * s0
         self.stacked = grid.stack(x)
-        rep, group = pta.noise_groups()
-        self.white = pta.white_psd[rep]
-        modes = np.arange(1, grid.n_bins + 1) / (n_t * pta.cadence)
-        self.red = pta.subset(rep).red_psd(modes)
         fplus, fcross = antenna_patterns(src["ra"], src["dec"], src["psi"], pta.unit_vectors)
         fplus, fcross = np.atleast_2d(fplus), np.atleast_2d(fcross)  # (m, n_psr)
         #: F+^2, F+ Fx, Fx^2 of every source and pulsar, shape (3, m, n_psr)
         self.products = np.stack([fplus**2, fplus * fcross, fcross**2]) if self.size else np.zeros((3, 0, pta.n_psr))
+        self.unit_vectors = pta.unit_vectors
+        self._set_noise(pta)
+
+    def _set_noise(self, pta):
+        """The noise groups of ``pta`` and the pattern sums over them."""
+        rep, group = pta.noise_groups()
+        self.white = pta.white_psd[rep]
+        modes = np.arange(1, self.grid.n_bins + 1) / (self.grid.t.size * pta.cadence)
+        self.red = pta.subset(rep).red_psd(modes)
         self.pattern_sums = self._sums(group, rep.size)
         self.pulsar_white = pta.white_psd
+
+    def for_array(self, pta):
+        """The same sources in ``pta``, an array of the same span, cadence and pulsar positions with
+        other noise (e.g. the SKA without its red noise): only the noise groups are new."""
+        if not (
+            np.isclose(pta.span, self.grid.span)
+            and np.isclose(pta.cadence, self.grid.cadence)
+            and np.array_equal(pta.unit_vectors, self.unit_vectors)
+        ):
+            raise ValueError("for_array needs a PTA of the same span, cadence and pulsar positions")
+        out = object.__new__(type(self))
+        out.__dict__.update(self.__dict__)
+        out._set_noise(pta)
+        return out
 
     def _sums(self, member_of, n_sets):
         """Pattern products summed over the pulsars of each of ``n_sets`` sets, shape (3, m, n_sets)."""
