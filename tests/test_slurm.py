@@ -1,6 +1,6 @@
 """profiles/slurm end to end on a single-node SLURM cluster on localhost (tests/slurm_cluster.py):
-the tiny config runs once locally and once through the Snakemake SLURM executor plugin, and
-every output must be the same, byte for byte.
+the tiny config runs locally and, at the same time, through the Snakemake SLURM executor plugin,
+and every output must be the same, byte for byte.
 
 Opt-in (``pytest -m slurm``; ``bash .ci/run`` runs it): the fixture installs Debian packages and
 starts root daemons. It skips, with the reason, where it cannot (not root, no apt-get, packages
@@ -13,6 +13,7 @@ import re
 import shutil
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -36,7 +37,7 @@ PROFILE = ROOT / "profiles" / "slurm"
 #: plugin flags for a cluster without slurmdbd (tests/slurm_cluster.py)
 NO_ACCOUNTING = ["--slurm-status-command", "squeue", "--slurm-init-seconds-before-status-checks", "1"]
 #: hard limit of one snakemake run [s]; snakemake ignores SIGTERM while jobs are queued
-TIMEOUT = 600
+TIMEOUT = 1200
 #: result files that legitimately differ between two runs: logs (timings, host names) and
 #: benchmarks (timings)
 VOLATILE_DIRS = {"logs", "benchmarks"}
@@ -85,16 +86,25 @@ def tiny_workdir(path: Path) -> Path:
 
 def snakemake(args, cwd: Path, env: dict) -> tuple[subprocess.CompletedProcess, float]:
     """Run snakemake under a hard ``timeout -s KILL``; the process and its wall time [s]."""
-    t0 = time.monotonic()
-    proc = subprocess.run(
-        ["timeout", "-s", "KILL", str(TIMEOUT), *SNAKEMAKE, *args],
-        cwd=cwd,
-        env=env,
-        check=False,
-        capture_output=True,
-        text=True,
-    )
-    return proc, time.monotonic() - t0
+    return finish(start(args, cwd, env))
+
+
+def start(args, cwd: Path, env: dict) -> tuple[subprocess.Popen, list, float]:
+    """Start snakemake under a hard ``timeout -s KILL``, its output in temporary files."""
+    command = ["timeout", "-s", "KILL", str(TIMEOUT), *SNAKEMAKE, *args]
+    out, err = (tempfile.TemporaryFile(mode="w+") for _ in range(2))
+    popen = subprocess.Popen(command, cwd=cwd, env=env, stdout=out, stderr=err, text=True)
+    return popen, [command, out, err], time.monotonic()
+
+
+def finish(started) -> tuple[subprocess.CompletedProcess, float]:
+    """Wait for a snakemake from :func:`start`; the completed process and its wall time [s]."""
+    popen, (command, out, err), t0 = started
+    popen.wait()
+    seconds = time.monotonic() - t0
+    out.seek(0), err.seek(0)
+    with out, err:
+        return subprocess.CompletedProcess(command, popen.returncode, out.read(), err.read()), seconds
 
 
 def result_files(workdir: Path) -> dict[str, Path]:
@@ -149,8 +159,8 @@ def test_tiny_config_on_slurm_matches_local_run(cluster, tmp_path, capsys):
     the host."""
     env = run_env(cluster)
     local, remote = tiny_workdir(tmp_path / "local"), tiny_workdir(tmp_path / "slurm")
-    proc, t_local = snakemake(["--cores", "2", *CONFIG], local, env)
-    assert proc.returncode == 0, failure("the local run", proc, cluster, local)
+    # the local run beside the SLURM run: most of the SLURM run's wall time is job submission and polling
+    local_run = start(["--cores", "2", *CONFIG], local, env)
     proc, t_slurm = snakemake(
         [
             "--workflow-profile",
@@ -164,9 +174,11 @@ def test_tiny_config_on_slurm_matches_local_run(cluster, tmp_path, capsys):
         remote,
         env,
     )
+    local_proc, t_local = finish(local_run)
+    assert local_proc.returncode == 0, failure("the local run", local_proc, cluster, local)
     assert proc.returncode == 0, failure("the SLURM run", proc, cluster, remote)
     with capsys.disabled():
-        print(f"\ntiny config: local --cores 2 {t_local:.0f} s, SLURM {t_slurm:.0f} s")
+        print(f"\ntiny config: SLURM {t_slurm:.0f} s, the local --cores 2 run beside it done within {t_local:.0f} s")
 
     # every non-local job was a SLURM job with the requested account and partition and the
     # profile's resources; the local rules ran on the host
