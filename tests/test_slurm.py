@@ -98,7 +98,8 @@ def start(args, cwd: Path, env: dict) -> tuple[subprocess.Popen, list, float]:
 
 
 def finish(started) -> tuple[subprocess.CompletedProcess, float]:
-    """Wait for a snakemake from :func:`start`; the completed process and its wall time [s]."""
+    """Wait for a snakemake from :func:`start`; the completed process and the time from its start
+    until it was waited for [s] (its wall time when waited for at once)."""
     popen, (command, out, err), t0 = started
     popen.wait()
     seconds = time.monotonic() - t0

@@ -238,7 +238,7 @@ class HarmonicTerms:
         instead of in power. ``integrals=False``: lambda_max from :meth:`integral_bound` instead, a
         looser bound that needs no integrals. ``patterns`` (needs the integrals): each class's sum of
         I_n over its pulsars exactly, from the sums of F+^2, F+ Fx and Fx^2 over them, instead of
-        lambda_max |F|^2 (tighter, by up to 2 for a linearly polarised source; O(m n_psr) more work).
+        lambda_max |F|^2 (tighter, by about 2 for a linearly polarised source; O(m n_psr) more work).
         The bound is raised by 1e-9 (relative) against rounding.
         """
         if sh is None:
