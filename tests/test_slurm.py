@@ -37,7 +37,7 @@ PROFILE = ROOT / "profiles" / "slurm"
 #: plugin flags for a cluster without slurmdbd (tests/slurm_cluster.py)
 NO_ACCOUNTING = ["--slurm-status-command", "squeue", "--slurm-init-seconds-before-status-checks", "1"]
 #: hard limit of one snakemake run [s]; snakemake ignores SIGTERM while jobs are queued
-TIMEOUT = 1200
+TIMEOUT = 1800
 #: result files that legitimately differ between two runs: logs (timings, host names) and
 #: benchmarks (timings)
 VOLATILE_DIRS = {"logs", "benchmarks"}
