@@ -313,8 +313,9 @@ def _timing_candidates(terms, pta, floor, background_psd, timing_model, threshol
     left = terms
     if timing_model not in _UNBOUNDED_MODELS and np.isfinite(bound_margin):
         for integrals in (False, True):
-            possible = bound_margin * timing_bound(left, pta, floor, background_psd, timing_model, integrals=integrals)
-            keep[keep], left = possible > threshold2, left.subset(possible > threshold2)
+            bound = timing_bound(left, pta, floor, background_psd, timing_model, integrals=integrals)
+            possible = bound_margin * bound > threshold2
+            keep[keep], left = possible, left.subset(possible)
     batch = TimingBatch.from_terms(left, pta, timing_model=timing_model, subtract_t0=subtract_t0)
     possible = batch.snr2_bound(_bin_levels(*floor, background_psd, terms.span)) > threshold2
     keep[keep], batch = possible, batch.subset(possible)

@@ -243,59 +243,46 @@ class HarmonicTerms:
         """
         if sh is None:
             sh = np.zeros(self.n.size)
-        if patterns:
-            if not integrals:
-                raise ValueError("patterns=True needs the integrals (integrals=True)")
-            return self._pattern_bound(pta, sh, n_classes, transmission, coherent_bins)
-        if integrals:
-            b0, b1, b2 = self.basis
-            lam = (b0 + b2) / 2 + np.sqrt(((b0 - b2) / 2) ** 2 + b1**2 / 4)
-        else:
-            lam = self.integral_bound()
-        if transmission is not None:
-            lam = lam * transmission
+        if patterns and not integrals:
+            raise ValueError("patterns=True needs the integrals (integrals=True)")
         white = pta.white_psd
         classes = white_classes(white, n_classes)
-        response = self._class_response(pta, classes)  # (n_classes, m)
-        if not coherent_bins:
-            weights = np.zeros(self.n.size)
-            for members, r in zip(classes, response):
-                weights += r[self.source] / (white[members].min() + sh)
-            return np.bincount(self.source, weights=2 * lam * weights, minlength=self.size) * (1 + 1e-9)
         total = np.zeros(self.size)
         if self.n.size == 0:
             return total
-        # the pairs sort by source and then harmonic, so each (source, bin) is one run of pairs
+        # each class's power of every pair: sum over its pulsars of I_n, or lambda_max times sum |F|^2
+        if patterns:
+            powers = self._class_pattern_powers(pta, classes)
+        else:
+            if integrals:
+                b0, b1, b2 = self.basis
+                lam = (b0 + b2) / 2 + np.sqrt(((b0 - b2) / 2) ** 2 + b1**2 / 4)
+            else:
+                lam = self.integral_bound()
+            powers = (lam * r[self.source] for r in self._class_response(pta, classes))
+        if transmission is not None:
+            powers = (power * transmission for power in powers)
+        ratios = (2 * power / (white[members].min() + sh) for members, power in zip(classes, powers))
+        if not coherent_bins:
+            return np.bincount(self.source, weights=sum(ratios), minlength=self.size) * (1 + 1e-9)
+        # the pairs sort by source and then harmonic, so each (source, bin) is one run of pairs; per
+        # pulsar (sum of square roots)^2 per bin, summed over a class's pulsars by Minkowski
         first = np.flatnonzero(np.r_[True, (np.diff(self.source) != 0) | (np.diff(self.bins) != 0)])
-        for members, r in zip(classes, response):
-            amplitude = np.add.reduceat(np.sqrt(2 * lam / (white[members].min() + sh)), first)
-            total += r * np.bincount(self.source[first], weights=amplitude**2, minlength=self.size)
+        for ratio in ratios:
+            amplitude = np.add.reduceat(np.sqrt(ratio), first)
+            total += np.bincount(self.source[first], weights=amplitude**2, minlength=self.size)
         return total * (1 + 1e-9)
 
-    def _pattern_bound(self, pta, sh, n_classes, transmission, coherent_bins):
-        """:meth:`snr2_bound` with ``patterns=True``: sum over the classes of each pulsar's I_n against
-        the class's lowest white level, shape (m,)."""
-        total = np.zeros(self.size)
-        if self.n.size == 0:
-            return total
+    def _class_pattern_powers(self, pta, classes):
+        """Sum over the pulsars of each class of I_n (F+^2 basis[0] + F+ Fx basis[1] + Fx^2 basis[2]) of
+        every pair, from the class's sums of F+^2, F+ Fx and Fx^2 per source; one array of shape
+        (n_pairs,) [s^3] per class."""
         fplus, fcross = antenna_patterns(self.sources["ra"], self.sources["dec"], self.sources["psi"], pta.unit_vectors)
         fplus, fcross = fplus.reshape(self.size, -1), fcross.reshape(self.size, -1)  # (m, n_psr)
-        white = pta.white_psd
-        first = np.flatnonzero(np.r_[True, (np.diff(self.source) != 0) | (np.diff(self.bins) != 0)])
-        for members in white_classes(white, n_classes):
+        for members in classes:
             fp, fx = fplus[:, members], fcross[:, members]
             sums = np.stack([(fp * fp).sum(axis=1), (fp * fx).sum(axis=1), (fx * fx).sum(axis=1)])  # (3, m)
-            power = np.clip(np.einsum("kp,kp->p", self.basis, sums[:, self.source]), 0.0, None)
-            if transmission is not None:
-                power = power * transmission
-            ratio = 2 * power / (white[members].min() + sh)
-            if coherent_bins:  # (sum of square roots)^2 per bin, then Minkowski over the pulsars
-                total += np.bincount(
-                    self.source[first], weights=np.add.reduceat(np.sqrt(ratio), first) ** 2, minlength=self.size
-                )
-            else:
-                total += np.bincount(self.source, weights=ratio, minlength=self.size)
-        return total * (1 + 1e-9)
+            yield np.clip(np.einsum("kp,kp->p", self.basis, sums[:, self.source]), 0.0, None)
 
     def _class_response(self, pta, classes):
         """Sum over the pulsars of each class of |F|^2 = (1 + n.p)^2 / 4 for every source, shape
