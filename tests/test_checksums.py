@@ -12,8 +12,8 @@ from eccpta.checksums import CorruptFileError, create_dataset, read_dataset, ver
 from eccpta.constants import DAY, YR
 from eccpta.population.parameters import ArrayTiming
 from eccpta.population.store import BINARY_DTYPE, DrawsFile, write_draws
-from eccpta.resolve.catalogue import read_resolved, write_resolved
-from eccpta.signal.background import n_bins
+from eccpta.resolve.catalogue import read_final_backgrounds, read_resolved, write_resolved
+from eccpta.signal.background import Background, n_bins
 
 SPAN, CADENCE = 30 * YR, 14 * DAY
 
@@ -88,6 +88,23 @@ def test_resolved_catalogue_is_checked(tmp_path):
         h5["sources/snr"][0] = 8.0
     with pytest.raises(CorruptFileError, match=rf"/sources/snr of {path}"):
         read_resolved(path)
+    final = [
+        {
+            "model": 0,
+            "e0": 0.5,
+            "C": 1.0,
+            "draw": 0,
+            "array": "ska",
+            "background": Background(9.0, 1.0, np.ones(4), np.ones(4)),
+        }
+    ]
+    write_resolved(path, [sources], [harmonics], {"test": True}, [final])
+    back = read_final_backgrounds(path)[("ska", 0, 0.5, 1.0, 0)]
+    assert (back.span, back.cadence) == (9.0, 1.0) and back.hc2.tolist() == [1.0] * 4
+    with h5py.File(path, "r+") as h5:
+        h5["final_backgrounds/ska/sh_vp"][0, 1] = 2.0
+    with pytest.raises(CorruptFileError, match=rf"/final_backgrounds/ska/sh_vp of {path}"):
+        read_final_backgrounds(path)
 
 
 def test_dataset_without_checksum_is_refused(tmp_path):

@@ -18,6 +18,7 @@ from eccpta.population.distribution import model_tracks
 from eccpta.population.draws import draw_chunk
 from eccpta.population.store import DrawsFile
 from eccpta.pta import mpta
+from eccpta.resolve.catalogue import write_resolved
 from eccpta.resolve.statistics import fisher_snr_bins
 from eccpta.resolve.study import resolve_chunk
 from eccpta.settings import StudySettings, draw_settings
@@ -164,9 +165,10 @@ def test_a_new_span_and_cadence_adds_a_background_and_changes_nothing_else(draws
         ref.background("T20yr_dt7d", 0)
 
 
-def test_the_mpta_table_as_a_custom_array_resolves_as_the_mpta(draws, table):
+def test_the_mpta_table_as_a_custom_array_resolves_as_the_mpta(draws, table, tmp_path):
     settings = _study(mine={"table": table, **AS_MPTA}).with_conventions("paper")
-    nres, sources, _, _ = resolve_chunk(draws["builtin"].path, settings)
+    part = resolve_chunk(draws["builtin"].path, settings, final_draws=[0, 1])
+    nres, sources = part.nres, part.sources
     assert set(nres["array"]) == {"mpta", "ska", "ska_white", "mine"}
     ids = ["model", "e0", "C", "draw"]
     cols = [c for c in nres.columns if c != "array"]
@@ -177,7 +179,9 @@ def test_the_mpta_table_as_a_custom_array_resolves_as_the_mpta(draws, table):
     mine, ref = (sources[sources["array"] == a][cols].reset_index(drop=True) for a in ("mine", "mpta"))
     pd.testing.assert_frame_equal(mine, ref)
     assert len(ref) == nres.loc[nres["array"] == "mpta", "n_res"].sum() and set(ids) <= set(cols)
-    fisher = fisher_chunk(draws["builtin"].path, settings, draws=[0, 1])
+    path = tmp_path / "resolved.h5"
+    write_resolved(path, [part.sources], [part.harmonics], {"test": True}, [part.final_backgrounds])
+    fisher = fisher_chunk(path, settings, draws=[0, 1])
     cols = [c for c in fisher.columns if c != "array"]
     mine, ref = (fisher[fisher["array"] == a][cols].reset_index(drop=True) for a in ("mine", "mpta"))
     assert len(ref) > 0
@@ -201,8 +205,8 @@ def test_a_custom_array_of_its_own_span_resolves_against_its_own_background(draw
     ).to_csv(path, index=False)
     long = {"table": str(path), "span_yr": 20.0, "cadence_days": 7.0, "snr_threshold": 3.0}
     settings = _study(long=long).with_conventions("paper")
-    nres, _, _, _ = resolve_chunk(draws["long"].path, settings)
-    ref, _, _, _ = resolve_chunk(draws["mpta_long"].path, mpta_long)
+    nres = resolve_chunk(draws["long"].path, settings).nres
+    ref = resolve_chunk(draws["mpta_long"].path, mpta_long).nres
     got, want = (t[t["array"] == a]["n_res"].to_numpy() for t, a in ((nres, "long"), (ref, "mpta")))
     assert want.sum() > 0
     np.testing.assert_array_equal(got, want)

@@ -336,11 +336,11 @@ def test_resolving_is_identical_across_chunkings_and_equals_the_api(tmp_path, st
     draw_chunk(tmp_path / "ab.h5", [4, 9], ["a", "b"], np.stack([d4, d9]), tracks05, 0.5, 1.0, study, {})
     draw_chunk(tmp_path / "a.h5", [4], ["a"], d4[None], tracks05, 0.5, 1.0, study, {})
     draw_chunk(tmp_path / "b.h5", [9], ["b"], d9[None], tracks05, 0.5, 1.0, study, {})
-    nres, sources, harm, _ = resolve_chunk(tmp_path / "ab.h5", config)
+    nres, sources, harm, _, _ = resolve_chunk(tmp_path / "ab.h5", config)
     parts = [resolve_chunk(tmp_path / f, config) for f in ("a.h5", "b.h5")]
-    assert nres.equals(pd.concat([p[0] for p in parts], ignore_index=True))
-    assert sources.equals(pd.concat([p[1] for p in parts], ignore_index=True))
-    np.testing.assert_array_equal(harm["snr2"], np.concatenate([p[2]["snr2"] for p in parts]))
+    assert nres.equals(pd.concat([p.nres for p in parts], ignore_index=True))
+    assert sources.equals(pd.concat([p.sources for p in parts], ignore_index=True))
+    np.testing.assert_array_equal(harm["snr2"], np.concatenate([p.harmonics["snr2"] for p in parts]))
     assert nres["n_res"].sum() > 10 and (nres.groupby("array")["n_res"].sum() > 0).sum() >= 2
 
     csv = tmp_path / "models.csv"

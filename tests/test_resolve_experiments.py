@@ -113,8 +113,8 @@ def test_e0_decomposition_counts_candidates_and_resolved_per_bin(draws_files, po
     resolved, candidates = {}, None
     for preset, draws in (("paper", None), ("corrected", [0])):
         parts = [resolve_chunk(p, CONFIG.with_conventions(preset), draws=draws, pool=pool) for p in draws_files]
-        resolved[preset] = pd.concat([p[1] for p in parts], ignore_index=True)
-        candidates = pd.concat([p[3] for p in parts], ignore_index=True) if draws is None else candidates
+        resolved[preset] = pd.concat([p.sources for p in parts], ignore_index=True)
+        candidates = pd.concat([p.candidates for p in parts], ignore_index=True) if draws is None else candidates
     table = e0_decomposition(candidates, resolved, subsample_draws=[0])
     fk = table[table["binning"] == "fk"]
     # candidates: mean per population of h > h_th in each f_k bin, summing to the mean candidates

@@ -5,8 +5,7 @@
 
 rule fisher_chunk:
     input:
-        draws=chunk_draws_files,
-        sources=chunk_draw_sources,
+        resolved=rules.resolve_chunk.output.h5,
         pool=rules.arrays_ska_pool.output.pool,
         tables=CUSTOM_TABLES,
     output:

@@ -26,8 +26,7 @@ rule posterior_selection:
 rule posterior_chunk:
     input:
         selection=rules.posterior_selection.output.csv,
-        draws=all_draws_files(),
-        sources=draw_sources(),
+        resolved=resolved_files(_POST["preset"]),
         pool=rules.arrays_ska_pool.output.pool,
     output:
         csv=results("posterior/posterior_chunk~{job}.csv"),

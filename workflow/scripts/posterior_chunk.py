@@ -22,7 +22,7 @@ pool = MSPPool.from_hdf5(sm.input.pool)
 sampler = {k: post[k] for k in ("nlive", "dlogz", "maxcall", "zeta_decades", "e_max")}
 rows = []
 for _, row in mine.iterrows():
-    out = posterior_row(row.to_dict(), int(row["source"]), sm.input.draws, settings, sampler, pool=pool)
+    out = posterior_row(row.to_dict(), int(row["source"]), sm.input.resolved, settings, sampler, pool=pool)
     print(
         f"source {out['source']} ({out['array']}, SNR {out['snr']:.1f}, e {out['e']:.2f}): {out['seconds']:.0f} s, "
         f"{out['n_likelihood_calls']} calls, converged {out['converged']}, runs agree to {out['run_agreement']:.1%}",

@@ -1,5 +1,6 @@
 """Rule resolve_chunk: resolve every population of a model chunk's draws files (all e0 at one C)
-in the three arrays; N_res per population (CSV) and the resolved sources (HDF5)."""
+in the three arrays; N_res per population (CSV) and the resolved sources with the subsample's final
+backgrounds (HDF5)."""
 
 import sys
 
@@ -23,17 +24,18 @@ for path in sm.input.draws:
     t0 = time.perf_counter()
     parts.append(resolve_chunk(path, settings, draws=sm.params.draws, pool=pool))
     print(
-        f"{path}: {len(parts[-1][0])} (population, array) pairs, {len(parts[-1][1])} resolved, "
+        f"{path}: {len(parts[-1].nres)} (population, array) pairs, {len(parts[-1].sources)} resolved, "
         f"{time.perf_counter() - t0:.1f} s",
         file=sys.stderr,
         flush=True,
     )
-nres = pd.concat([p[0] for p in parts], ignore_index=True)
+nres = pd.concat([p.nres for p in parts], ignore_index=True)
 write_csv(sm.output.csv, nres, float_format="%.10g")
-write_csv(sm.output.candidates, pd.concat([p[3] for p in parts], ignore_index=True))
+write_csv(sm.output.candidates, pd.concat([p.candidates for p in parts], ignore_index=True))
 write_resolved(
     sm.output.h5,
-    [p[1] for p in parts],
-    [p[2] for p in parts],
+    [p.sources for p in parts],
+    [p.harmonics for p in parts],
     provenance(config=sm.params.sections, conventions=sm.wildcards.conventions, draws=sm.params.draws),
+    [p.final_backgrounds for p in parts],
 )

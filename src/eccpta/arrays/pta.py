@@ -8,6 +8,9 @@ the pulsar noise; it is added by :mod:`eccpta.signal.snr` from a :class:`eccpta.
 
 from __future__ import annotations
 
+import copy
+import functools
+
 import numpy as np
 
 from ..constants import F_YR, YR
@@ -440,7 +443,18 @@ def red_noise_relation(gamma_min=SKA_DEFAULTS["red_fit_gamma_min"], table=None):
         ``slope``, ``intercept``, ``n`` (pulsars fitted), ``rms`` (residual rms of gamma),
         ``pulsars`` (names), ``source`` (the pta label of the rows used).
     """
-    t = read_red_noise_table() if table is None else table
+    if table is None:  # the shipped table's fit, computed once (every SKA draw uses it)
+        return copy.deepcopy(_shipped_red_noise_relation(float(gamma_min)))
+    return _fit_red_noise_relation(table, gamma_min)
+
+
+@functools.lru_cache(maxsize=8)
+def _shipped_red_noise_relation(gamma_min):
+    return _fit_red_noise_relation(read_red_noise_table(), gamma_min)
+
+
+def _fit_red_noise_relation(t, gamma_min):
+    """:func:`red_noise_relation` of the table ``t``."""
     a = t["red_log10_A"].to_numpy(dtype=float)
     g = t["red_gamma"].to_numpy(dtype=float)
     sel = np.isfinite(a) & np.isfinite(g) & (g > gamma_min)

@@ -1,6 +1,6 @@
 """The posterior check of the validation sample (docs/fisher.md, "Posterior check"): each selected
-source's population resolved again exactly as in the Fisher step (the same array draw and final
-background), two seeded posterior runs, and their widths beside the source's Fisher errors.
+source with the array draw and final background of its Fisher errors (from the resolve step's
+catalogue), two seeded posterior runs, and their widths beside the source's Fisher errors.
 """
 
 from __future__ import annotations
@@ -9,8 +9,8 @@ import numpy as np
 import pandas as pd
 
 from ..population.distribution import population_seed
-from ..population.store import DrawsFile
-from ..resolve.study import resolve_in_array
+from ..population.store import COLUMNS
+from ..resolve.catalogue import read_final_backgrounds, read_resolved
 from .posterior import CREDIBLE, posterior_errors
 
 __all__ = ["WIDTHS", "POSTERIOR_SEED_KEY", "locate_source", "posterior_row", "median_table"]
@@ -23,15 +23,16 @@ POSTERIOR_SEED_KEY = 2122
 SKY_TO_CREDIBLE = -np.log(1 - CREDIBLE)
 
 
-def locate_source(row, draws_paths, settings, pool=None):
+def locate_source(row, resolved_paths, settings, pool=None):
     """The source of a Fisher-table row, its array and its population's final background.
 
     Parameters
     ----------
     row : mapping
         A row of :func:`eccpta.fisher.study.fisher_chunk` (model, e0, C, draw, array, fk, zeta, ...).
-    draws_paths : sequence of path
-        Draws chunk files; the one with the row's (e0, C) and model is used.
+    resolved_paths : sequence of path
+        The resolve step's catalogues of the row's preset (:func:`eccpta.resolve.catalogue.write_resolved`);
+        the one holding the row's source is used.
     settings : eccpta.settings.StudySettings
         The settings of the row's preset.
     pool : MSPPool, optional
@@ -43,28 +44,33 @@ def locate_source(row, draws_paths, settings, pool=None):
     background : eccpta.signal.background.Background
     """
     model, draw, array = int(row["model"]), int(row["draw"]), str(row["array"])
-    for path in draws_paths:
-        chunk = DrawsFile(path)
-        if not (np.isclose(chunk.e0, row["e0"]) and np.isclose(chunk.C, row["C"])):
+    for path in resolved_paths:
+        sources, _ = read_resolved(path)
+        if sources.empty:
             continue
-        for k, rec in enumerate(chunk.records):
-            if int(rec["model"]) != model or int(rec["draw"]) != draw:
-                continue
-            pop = chunk.binaries(k)
-            seed = population_seed(settings.draws, model, chunk.e0, chunk.C, draw).entropy
-            pta = settings.arrays.array(array, seed=seed, pool=pool)
-            res = resolve_in_array(pop, chunk.background(settings.arrays.background(array), k), array, pta, settings)
-            for j in res.index:
-                src = pop.iloc[j].to_dict()
-                if np.isclose(src["fk"], row["fk"], rtol=1e-5) and np.isclose(src["zeta"], row["zeta"], rtol=1e-5):
-                    return src, pta, res.background
+        match = (
+            (sources["model"] == model)
+            & (sources["draw"] == draw)
+            & (sources["array"] == array)
+            & np.isclose(sources["e0"], row["e0"])
+            & np.isclose(sources["C"], row["C"])
+            & np.isclose(sources["fk"], row["fk"], rtol=1e-5)
+            & np.isclose(sources["zeta"], row["zeta"], rtol=1e-5)
+        )
+        if match.any():
+            hit = sources[match].iloc[0]
+            key = (array, model, float(hit["e0"]), float(hit["C"]), draw)
+            background = read_final_backgrounds(path)[key]
+            seed = population_seed(settings.draws, model, key[2], key[3], draw).entropy
+            source = {c: float(hit[c]) for c in COLUMNS}
+            return source, settings.arrays.array(array, seed=seed, pool=pool), background
     raise LookupError(
         f"no resolved source with f_k = {row['fk']} Hz, zeta = {row['zeta']} in model {model}, draw {draw}, "
         f"e0 = {row['e0']}, C = {row['C']}, array {array}"
     )
 
 
-def posterior_row(row, source_id, draws_paths, settings, sampler, pool=None):
+def posterior_row(row, source_id, resolved_paths, settings, sampler, pool=None):
     """Two seeded posterior runs of a Fisher-table row and their comparison with its Fisher errors.
 
     Parameters
@@ -73,7 +79,7 @@ def posterior_row(row, source_id, draws_paths, settings, sampler, pool=None):
         A row of the selection (:func:`eccpta.fisher.selection.select_sources`).
     source_id : int
         The source's number in the selection (keys its seeds).
-    draws_paths, settings, pool
+    resolved_paths, settings, pool
         As for :func:`locate_source`.
     sampler : mapping
         Keywords of :func:`eccpta.fisher.posterior_errors` (sampler and prior options).
@@ -87,7 +93,7 @@ def posterior_row(row, source_id, draws_paths, settings, sampler, pool=None):
         relative difference of a width between the two runs), ``ess``, ``n_likelihood_calls`` and
         ``seconds`` (both runs).
     """
-    src, pta, background = locate_source(row, draws_paths, settings, pool)
+    src, pta, background = locate_source(row, resolved_paths, settings, pool)
     options = settings.signal.snr_options
     timing_model = options.pop("timing_model") or "astrometric"
     runs = []

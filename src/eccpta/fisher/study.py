@@ -1,10 +1,10 @@
 """Fisher errors of every source resolved in the study's subsample (paper Sect. 5.3).
 
-Each subsample population (``resolve.subsample.draws`` of every distribution) is resolved again in
-the array, exactly as in the resolve step, and every resolved source gets its Fisher errors with
-the same harmonic set, conventions and noise as the SNR that resolved it: the population's final
-background in that array (every resolved source subtracted, so its own contributions are out) plus
-pulsar noise.
+Every source resolved in a subsample population (``resolve.subsample.draws`` of every
+distribution) gets its Fisher errors with the same harmonic set, conventions and noise as the SNR
+that resolved it: the population's final background in that array (every resolved source
+subtracted, so its own contributions are out), as the resolve step stored it
+(:mod:`eccpta.resolve.catalogue`), plus pulsar noise.
 """
 
 from __future__ import annotations
@@ -13,8 +13,9 @@ import pandas as pd
 
 from ..arrays.msp_population import MSPPool
 from ..population.distribution import population_seed
-from ..population.store import COLUMNS, DrawsFile
-from ..resolve.study import fixed_arrays, resolve_in_array
+from ..population.store import COLUMNS
+from ..resolve.catalogue import POPULATION_KEYS, read_final_backgrounds, read_resolved
+from ..resolve.study import fixed_arrays
 from .errors import CONDITIONAL, fisher_errors
 
 __all__ = ["ERROR_COLUMNS", "fisher_chunk"]
@@ -35,13 +36,14 @@ ERROR_COLUMNS = (
 )
 
 
-def fisher_chunk(draws_h5, settings, *, draws=None, arrays=None, pool=None):
-    """Fisher errors of the resolved sources of the subsample populations of a draws chunk file.
+def fisher_chunk(resolved_h5, settings, *, draws=None, arrays=None, pool=None):
+    """Fisher errors of the resolved sources of the subsample populations of a resolve chunk file.
 
     Parameters
     ----------
-    draws_h5 : path
-        Draws chunk file (:class:`eccpta.population.store.DrawsFile`).
+    resolved_h5 : path
+        The resolve step's catalogue of a draws chunk (:func:`eccpta.resolve.catalogue.write_resolved`,
+        resolved with the conventions of ``settings``), holding the final backgrounds of ``draws``.
     settings : eccpta.settings.StudySettings
         The study's settings (the conventions: ``settings.signal``).
     draws : sequence of int, optional
@@ -53,9 +55,9 @@ def fisher_chunk(draws_h5, settings, *, draws=None, arrays=None, pool=None):
     Returns
     -------
     pandas.DataFrame
-        One row per resolved source: model, e0, C, draw, array, the population columns, ``snr``
-        (of the resolve step), ``snr_fisher`` (sqrt(Gamma_zz) zeta, the same number) and
-        :data:`ERROR_COLUMNS`.
+        One row per resolved source, in the order of the catalogue's populations and then of
+        ``arrays``: model, e0, C, draw, array, the population columns, ``snr`` (of the resolve step),
+        ``snr_fisher`` (sqrt(Gamma_zz) zeta, the same number) and :data:`ERROR_COLUMNS`.
     """
     study, options = settings.draws, settings.signal.snr_options
     arrays = ("ska", "mpta", *settings.arrays.custom_names) if arrays is None else tuple(arrays)
@@ -63,29 +65,32 @@ def fisher_chunk(draws_h5, settings, *, draws=None, arrays=None, pool=None):
     keep = {int(d) for d in (settings.resolve.subsample.draws if draws is None else draws)}
     if pool is not None and not isinstance(pool, MSPPool):
         pool = MSPPool.from_hdf5(pool)
-    chunk = DrawsFile(draws_h5)
+    sources, _ = read_resolved(resolved_h5)
+    finals = read_final_backgrounds(resolved_h5)
     rows = []
-    for k, rec in enumerate(chunk.records):
-        model, draw = int(rec["model"]), int(rec["draw"])
-        if draw not in keep:
-            continue
-        pop = chunk.binaries(k)
-        seed = population_seed(study, model, chunk.e0, chunk.C, draw).entropy
-        for array in arrays:
+    if len(sources):
+        sources = sources[sources["draw"].isin(keep) & sources["array"].isin(arrays)]
+    for key, group in sources.groupby(list(POPULATION_KEYS), sort=False) if len(sources) else ():
+        model, e0, C, draw = key
+        seed = population_seed(study, model, e0, C, draw).entropy
+        by_array = dict(tuple(group.groupby("array", sort=False)))
+        for array in (a for a in arrays if a in by_array):
+            background = finals.get((array, *key))
+            if background is None:
+                raise ValueError(
+                    f"{resolved_h5} holds no final background of population (model={model}, e0={e0:g}, C={C:g}, "
+                    f"draw={draw}) in {array}: resolve it with draw {draw} among the kept draws "
+                    "(resolve.subsample.draws)"
+                )
             pta = fixed[array] if array in fixed else settings.arrays.array(array, seed=seed, pool=pool)
-            res = resolve_in_array(pop, chunk.background(settings.arrays.background(array), k), array, pta, settings)
-            for j, s in zip(res.index, res.snr):
-                source = pop.iloc[j]
-                err = fisher_errors(source.to_dict(), pta, res.background, **options)
+            for source in by_array[array].to_dict("records"):
+                binary = {c: float(source[c]) for c in COLUMNS}  # stored in single precision but f_k
+                err = fisher_errors(binary, pta, background, **options)
                 rows.append(
                     {
-                        "model": model,
-                        "e0": chunk.e0,
-                        "C": chunk.C,
-                        "draw": draw,
-                        "array": array,
-                        **source.to_dict(),
-                        "snr": float(s),
+                        **{k: source[k] for k in ("model", "e0", "C", "draw", "array")},
+                        **binary,
+                        "snr": float(source["snr"]),
                         "snr_fisher": err["snr"],
                         **{c: err[c] for c in ERROR_COLUMNS},
                     }

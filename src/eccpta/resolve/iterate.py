@@ -30,6 +30,7 @@ from ..signal.snr import SNR_CONVENTIONS, HarmonicTerms, NoHarmonicsWarning, Sou
 from ..signal.timing import check_timing_model, timing_grid
 from ..signal.timing_snr import TimingBatch
 from ..validation import SOURCE_KEYS, require_positive
+from .prescreen import table_snr2_bound
 
 
 @dataclass(frozen=True)
@@ -81,9 +82,9 @@ def _own_contributions(table, background, nmax_factor):
 
 
 def clear_memos():
-    """Forget the memoised rank orders, candidate terms, timing candidates and Bessel terms of the
+    """Forget the memoised rank orders, table bounds, candidate terms, timing candidates and Bessel terms of the
     last population (they are reused across its arrays; a new process starts without them)."""
-    for memo in (_RANK_MEMO, _TERMS_MEMO, _CANDIDATES_MEMO, _BESSEL_MEMO):
+    for memo in (_RANK_MEMO, _PRESCREEN_MEMO, _TERMS_MEMO, _CANDIDATES_MEMO, _BESSEL_MEMO):
         memo.clear()
 
 
@@ -100,6 +101,38 @@ def _ranked(binaries, rows):
         ranked.flags.writeable = False
         _RANK_MEMO[key] = ranked
     return _RANK_MEMO[key]
+
+
+_PRESCREEN_MEMO = {}
+
+
+def _prescreen(table, pta, background, background_psd, nmax_factor, conventions):
+    """:func:`eccpta.resolve.prescreen.table_snr2_bound` of the candidates ``table``, memoised for the
+    last call: the SKA with and without red noise share it (the bound sees only white noise)."""
+    key = (
+        pta.span,
+        pta.cadence,
+        pta.white_psd.tobytes(),
+        pta.unit_vectors.tobytes(),
+        background.hc2.tobytes(),
+        background.sh_vp.tobytes(),
+        background_psd,
+        nmax_factor,
+        tuple(sorted(conventions.items())),
+        *(table[c].to_numpy(float).tobytes() for c in SOURCE_KEYS),
+    )
+    if key not in _PRESCREEN_MEMO:
+        _PRESCREEN_MEMO.clear()
+        _PRESCREEN_MEMO[key] = table_snr2_bound(
+            table,
+            pta,
+            background,
+            background_psd=background_psd,
+            nmax_factor=nmax_factor,
+            subtract_t0=conventions.get("subtract_t0", False),
+            harmonics_below_band=conventions.get("harmonics_below_band", False),
+        )
+    return _PRESCREEN_MEMO[key]
 
 
 _TERMS_MEMO = {}
@@ -430,6 +463,10 @@ def resolve_sweep(
     candidates = h[order]
     threshold2 = snr_threshold**2
     if timing_model is None:
+        if not conventions.get("harmonics_above_nyquist", False):  # the table bound first, no Bessel terms
+            order = order[
+                _prescreen(binaries.iloc[order], pta, background, background_psd, nmax_factor, conventions) > threshold2
+            ]
         terms = _candidate_terms(binaries.iloc[order], pta, nmax_factor, conventions)
     else:  # the bound's harmonic set: every harmonic below the last bin
         terms = _candidate_terms(binaries.iloc[order], pta, nmax_factor, {**conventions, "harmonics_below_band": True})

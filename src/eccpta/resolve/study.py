@@ -8,6 +8,8 @@ the conventions come from the study's settings (:class:`eccpta.settings.StudySet
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 import pandas as pd
 
@@ -26,6 +28,7 @@ __all__ = [
     "resolve_in_array",
     "resolve_population",
     "resolve_chunk",
+    "ChunkResolution",
     "nres_summary",
     "preset_table",
 ]
@@ -92,7 +95,17 @@ def resolve_population(model, e0, C, draw, array, *, settings=None, conventions=
     return resolved_table(pop, resolve_in_array(pop, background, array, pta, settings))
 
 
-def resolve_chunk(draws_h5, settings, *, draws=None, pool=None):
+class ChunkResolution(NamedTuple):
+    """What :func:`resolve_chunk` gives for one draws chunk file (see its Returns)."""
+
+    nres: pd.DataFrame
+    sources: pd.DataFrame
+    harmonics: dict
+    candidates: pd.DataFrame
+    final_backgrounds: list
+
+
+def resolve_chunk(draws_h5, settings, *, draws=None, pool=None, final_draws=None) -> ChunkResolution:
     """Resolve every population of a draws chunk file (:class:`eccpta.population.store.DrawsFile`) in every
     array of the study (``settings.array_names``).
 
@@ -107,9 +120,14 @@ def resolve_chunk(draws_h5, settings, *, draws=None, pool=None):
         Resolve only these draw numbers (e.g. the subsample); default every population.
     pool : MSPPool or path, optional
         SKA pool.
+    final_draws : sequence of int, optional
+        The draws whose final backgrounds are kept (the Fisher step's noise); default
+        ``resolve.subsample.draws``.
 
     Returns
     -------
+    ChunkResolution
+        A named tuple of:
     nres : pandas.DataFrame
         One row per population and array: model, e0, C, draw, array, n_res, n_candidates, n_iterations.
     sources : pandas.DataFrame
@@ -120,6 +138,10 @@ def resolve_chunk(draws_h5, settings, *, draws=None, pool=None):
     candidates : pandas.DataFrame
         One row per population: model, e0, C, draw and its candidates per bin of f_k, Mc and e
         (:func:`eccpta.resolve.decomposition.candidate_counts`).
+    final_backgrounds : list of dict
+        Per resolved population of ``final_draws`` and array: model, e0, C, draw, array and
+        ``background``, the population's background after every resolved source is subtracted
+        (:attr:`eccpta.resolve.iterate.Resolution.background`).
     """
     h_threshold, study = settings.resolve.h_threshold, settings.draws
     if pool is not None and not isinstance(pool, MSPPool):
@@ -130,7 +152,8 @@ def resolve_chunk(draws_h5, settings, *, draws=None, pool=None):
     bg_of = {a: settings.arrays.background(a) for a in settings.array_names}
     backgrounds = {key: chunk.backgrounds(key) for key in set(bg_of.values())}
     keep = None if draws is None else {int(d) for d in draws}
-    nres_rows, tables, n_all, snr2_all, cand_rows = [], [], [], [], []
+    finals = {int(d) for d in (settings.resolve.subsample.draws if final_draws is None else final_draws)}
+    nres_rows, tables, n_all, snr2_all, cand_rows, backgrounds_out = [], [], [], [], [], []
     for k, rec in enumerate(records):
         model, draw = int(rec["model"]), int(rec["draw"])
         if keep is not None and draw not in keep:
@@ -162,6 +185,8 @@ def resolve_chunk(draws_h5, settings, *, draws=None, pool=None):
             tables.append(table)
             n_all.extend(res.harmonics)
             snr2_all.extend(res.snr2)
+            if draw in finals:
+                backgrounds_out.append({**ids, "background": res.background})
     sources = pd.concat(tables, ignore_index=True) if tables else pd.DataFrame()
     lengths = np.array([len(a) for a in n_all], dtype=np.int64)
     harmonics = {
@@ -169,7 +194,7 @@ def resolve_chunk(draws_h5, settings, *, draws=None, pool=None):
         "snr2": np.concatenate(snr2_all) if snr2_all else np.zeros(0),
         "offset": np.concatenate([[0], np.cumsum(lengths)]),
     }
-    return pd.DataFrame(nres_rows), sources, harmonics, pd.DataFrame(cand_rows)
+    return ChunkResolution(pd.DataFrame(nres_rows), sources, harmonics, pd.DataFrame(cand_rows), backgrounds_out)
 
 
 def nres_summary(nres):

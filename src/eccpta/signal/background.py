@@ -282,6 +282,15 @@ class GTable:
         j = np.clip(np.floor(x).astype(np.int64), 0, self.e.size - 2)
         return j, x - j
 
+    def rounding_allowance(self, e):
+        """Upper bound on the rounding error of the sums of :func:`table_bin_sums` (differences of
+        cumulative sums) at eccentricities ``e`` (<= e_max): 1e-12 of the largest cumulative sums of
+        the two rows interpolated; arrays (for s1, s4)."""
+        j, _ = self.row_weights(e)
+        nc = self.n_cols + 1
+        last = [np.maximum(c[j * nc + nc - 1], c[(j + 1) * nc + nc - 1]) for c in (self._cum1, self._cum4)]
+        return 1e-12 * last[0], 1e-12 * last[1]
+
     def __call__(self, n, e):
         """Interpolated g(n, e) for broadcast ``n`` (1 <= n <= n_cols) and e <= e_max."""
         n, e = np.broadcast_arrays(np.asarray(n, dtype=np.int64), np.asarray(e, dtype=float))
@@ -302,6 +311,72 @@ def _harmonic_range(i, x, n_lo, n_hi, b_first, b_last):
     n_a = np.where(i == b_first, n_lo, np.maximum(np.ceil(i / x).astype(np.int64), n_lo))
     n_b = np.where(i == b_last, n_hi, np.minimum(np.ceil((i + 1) / x).astype(np.int64) - 1, n_hi))
     return n_a, n_b
+
+
+def table_bin_sums(fk, e, span, top, g_table, nmax_factor=4.0, chunk=2_000_000):
+    """Yield, chunk by chunk, the sums over the harmonics n of each binary that fall in bin i < ``top``
+    of g(n, e) 4/n (s1) and g(n, e) 4/n^4 (s4), from the cumulative sums of ``g_table``.
+
+    Harmonics n = 1..n_max(e) are summed (n = 2 alone for e = 0: g(n != 2, 0) = 0 exactly);
+    binaries with e > ``g_table.e_max`` are skipped (the table does not cover them).
+
+    Parameters
+    ----------
+    fk, e : ndarray, shape (n_b,)
+        Keplerian frequency [Hz] and eccentricity.
+    span : float
+        T [s]; bin i holds n f_k in [i/T, (i + 1)/T).
+    top : int
+        Bins 0..top-1 are summed.
+    g_table : GTable
+    nmax_factor : float
+    chunk : int
+        Upper bound on (binary, bin) pairs yielded at once.
+
+    Yields
+    ------
+    binary, i : ndarray of int, shape (n_pairs,)
+        Binary index and bin of every (binary, bin) pair with at least one harmonic.
+    s1, s4 : ndarray, shape (n_pairs,)
+        The two sums (dimensionless), interpolated linearly in u = -ln(1 - e) between table rows.
+    """
+    exact = e > g_table.e_max
+    j, w = g_table.row_weights(np.where(exact, 0.0, e))
+    nc = g_table.n_cols + 1
+    n_in = np.ceil(top / (fk * span)).astype(np.int64)
+    n_hi = np.minimum(np.asarray(n_max(e, nmax_factor)), n_in)
+    circular = e == 0
+    n_lo = np.where(circular, 2, 1)
+    n_hi = np.where(circular, np.minimum(n_hi, 2), n_hi)
+    tab = ~exact & (n_hi >= n_lo)
+    idx = np.nonzero(tab)[0]
+    x_all = fk * span
+    b_lo = np.floor(n_lo[idx] * x_all[idx]).astype(np.int64)
+    b_last = np.floor(n_hi[idx] * x_all[idx]).astype(np.int64)
+    b_hi = np.minimum(b_last, top - 1)
+    count = np.maximum(b_hi - b_lo + 1, 0)
+    ends = np.cumsum(count)
+    starts = ends - count
+    lo = 0
+    while lo < idx.size:
+        hi = max(int(np.searchsorted(ends - starts[lo], chunk, side="right")), lo + 1)
+        c = count[lo:hi]
+        k = np.repeat(np.arange(lo, hi), c)
+        binary = idx[k]
+        i = np.arange(k.size) - np.repeat(starts[lo:hi] - starts[lo], c) + b_lo[k]
+        n_a, n_b = _harmonic_range(i, x_all[binary], n_lo[binary], n_hi[binary], b_lo[k], b_last[k])
+        ok = n_b >= n_a
+        binary, i, n_a, n_b = binary[ok], i[ok], n_a[ok], n_b[ok]
+        r0 = j[binary] * nc
+        wb = w[binary]
+        s1 = (1 - wb) * (g_table._cum1[r0 + n_b] - g_table._cum1[r0 + n_a - 1]) + wb * (
+            g_table._cum1[r0 + nc + n_b] - g_table._cum1[r0 + nc + n_a - 1]
+        )
+        s4 = (1 - wb) * (g_table._cum4[r0 + n_b] - g_table._cum4[r0 + n_a - 1]) + wb * (
+            g_table._cum4[r0 + nc + n_b] - g_table._cum4[r0 + nc + n_a - 1]
+        )
+        yield binary, i, s1, s4
+        lo = hi
 
 
 def binned_backgrounds(
@@ -359,48 +434,14 @@ def binned_backgrounds(
         else np.broadcast_to(np.asarray(orientation, dtype=float), zeta.shape)
     )
     amp = orient / (8 / 5) * 32 / 5 * zeta**2 * (2 * np.pi * fk) ** (4 / 3) * fk
-    j, w = g_table.row_weights(np.where(exact, 0.0, e))
-    nc = g_table.n_cols + 1
     for span in spans:
         top = n_bins(span, cadence) + 1
         hc2, sh = np.zeros(top), np.zeros(top)
         if zeta.size:
-            n_in = np.ceil(top / (fk * span)).astype(np.int64)
-            n_hi = np.minimum(np.asarray(n_max(e, nmax_factor)), n_in)
-            circular = e == 0
-            n_lo = np.where(circular, 2, 1)
-            n_hi = np.where(circular, np.minimum(n_hi, 2), n_hi)
-            tab = ~exact & (n_hi >= n_lo)
-            idx = np.nonzero(tab)[0]
-            x_all = fk * span
-            b_lo = np.floor(n_lo[idx] * x_all[idx]).astype(np.int64)
-            b_last = np.floor(n_hi[idx] * x_all[idx]).astype(np.int64)
-            b_hi = np.minimum(b_last, top - 1)
-            count = np.maximum(b_hi - b_lo + 1, 0)
-            ends = np.cumsum(count)
-            starts = ends - count
-            lo = 0
-            while lo < idx.size:
-                hi = max(int(np.searchsorted(ends - starts[lo], chunk, side="right")), lo + 1)
-                c = count[lo:hi]
-                k = np.repeat(np.arange(lo, hi), c)
-                binary = idx[k]
-                i = np.arange(k.size) - np.repeat(starts[lo:hi] - starts[lo], c) + b_lo[k]
-                n_a, n_b = _harmonic_range(i, x_all[binary], n_lo[binary], n_hi[binary], b_lo[k], b_last[k])
-                ok = n_b >= n_a
-                binary, i, n_a, n_b = binary[ok], i[ok], n_a[ok], n_b[ok]
-                r0 = j[binary] * nc
-                wb = w[binary]
-                s1 = (1 - wb) * (g_table._cum1[r0 + n_b] - g_table._cum1[r0 + n_a - 1]) + wb * (
-                    g_table._cum1[r0 + nc + n_b] - g_table._cum1[r0 + nc + n_a - 1]
-                )
-                s4 = (1 - wb) * (g_table._cum4[r0 + n_b] - g_table._cum4[r0 + n_a - 1]) + wb * (
-                    g_table._cum4[r0 + nc + n_b] - g_table._cum4[r0 + nc + n_a - 1]
-                )
+            for binary, i, s1, s4 in table_bin_sums(fk, e, span, top, g_table, nmax_factor, chunk):
                 a = amp[binary] * span
                 hc2 += np.bincount(i, weights=a * s1, minlength=top)
                 sh += np.bincount(i, weights=residual_psd(a * s4, fk[binary]), minlength=top)
-                lo = hi
             if np.any(exact):
                 # the exact path takes inc; rescale to the requested orientation factor
                 scale = orient[exact] / orientation_factor(inc[exact])

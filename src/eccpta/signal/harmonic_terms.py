@@ -17,7 +17,7 @@ from .geometry import antenna_patterns, unit_vector
 from .harmonics import bessel_table, bessel_terms, n_max, power_from_terms
 from .waveform import polarisation_coefficients
 
-__all__ = ["harmonic_integrals", "harmonic_selection", "white_classes", "HarmonicTerms"]
+__all__ = ["harmonic_integrals", "harmonic_selection", "white_classes", "class_response", "HarmonicTerms"]
 
 
 def harmonic_integrals(P, Q, x0, omega, span, *, subtract_t0=False):
@@ -285,11 +285,18 @@ class HarmonicTerms:
             yield np.clip(np.einsum("kp,kp->p", self.basis, sums[:, self.source]), 0.0, None)
 
     def _class_response(self, pta, classes):
-        """Sum over the pulsars of each class of |F|^2 = (1 + n.p)^2 / 4 for every source, shape
-        (n_classes, m), from the class's moments sum p and sum p p^T (no sum over source-pulsar pairs)."""
-        n = unit_vector(self.sources["ra"], self.sources["dec"]).reshape(-1, 3)  # (m, 3)
-        out = []
-        for members in classes:
-            p = pta.unit_vectors[members]  # (k, 3)
-            out.append(0.25 * (members.size + 2 * n @ p.sum(axis=0) + np.einsum("si,ij,sj->s", n, p.T @ p, n)))
-        return np.clip(np.array(out).reshape(len(classes), -1), 0.0, None)
+        """:func:`class_response` of this batch's sources."""
+        return class_response(self.sources["ra"], self.sources["dec"], pta.unit_vectors, classes)
+
+
+def class_response(ra, dec, unit_vectors, classes):
+    """Sum over the pulsars of each class of |F|^2 = F+^2 + Fx^2 = (1 + n.p)^2 / 4 for every source at
+    (ra, dec) [rad] (shape (m,) each), from the class's moments sum p and sum p p^T (no sum over
+    source-pulsar pairs); ``unit_vectors`` shape (n_psr, 3), ``classes`` index arrays
+    (:func:`white_classes`); shape (n_classes, m)."""
+    n = unit_vector(ra, dec).reshape(-1, 3)  # (m, 3)
+    out = []
+    for members in classes:
+        p = unit_vectors[members]  # (k, 3)
+        out.append(0.25 * (members.size + 2 * n @ p.sum(axis=0) + np.einsum("si,ij,sj->s", n, p.T @ p, n)))
+    return np.clip(np.array(out).reshape(len(classes), -1), 0.0, None)
