@@ -171,10 +171,7 @@ def main(argv=None):
         + f"; total {sum(disk(results).values()):.2f}"
     )
     if (results / "resolve").is_dir():
-        print(
-            "\nper preset (resolve: per (population, array) pair; Fisher: per source, including the "
-            "re-resolution of its population):"
-        )
+        print("\nper preset (resolve: per (population, array) pair; Fisher: per source):")
         print(preset_costs(jobs, results).to_string(float_format=lambda v: f"{v:.4g}"))
     model, summed = cost_model(jobs, args.scale, args.cores, args.cluster_jobs, args.cluster_overhead)
     print(

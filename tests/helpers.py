@@ -1,12 +1,14 @@
 """Shared by the tests: the float comparison, small population studies (a few hundred cells,
-seconds to draw) and the shipped MPTA data as a user table."""
+seconds to draw), random binaries and the shipped MPTA data as a user table."""
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from eccpta.arrays.pta import read_mpta_table, toas_per_epoch
 from eccpta.population.distribution import cell_grid
 from eccpta.settings import StudySettings
+from eccpta.signal.amplitude import threshold_amplitude
 
 
 def approx(expected, rel=1e-6, abs=0.0):
@@ -57,3 +59,23 @@ def mpta_table(path, **extra):
         out[key] = value
     out.to_csv(path, index=False)
     return path
+
+
+def random_population(rng, m, log_zeta=(-12.0, -9.8), fk=(1e-9, 2e-8), e_max=0.8):
+    """``m`` random binaries: log-uniform zeta [s^(2/3)] and f_k [Hz] over the given ranges, e uniform
+    on [0, e_max), isotropic orientations and sky, and their threshold amplitude h."""
+    pop = pd.DataFrame(
+        dict(
+            zeta=10 ** rng.uniform(*log_zeta, m),
+            fk=10 ** rng.uniform(np.log10(fk[0]), np.log10(fk[1]), m),
+            e=rng.uniform(0, e_max, m),
+            inc=np.arccos(rng.uniform(-1, 1, m)),
+            psi=rng.uniform(0, np.pi, m),
+            l0=rng.uniform(0, 2 * np.pi, m),
+            gamma=rng.uniform(0, 2 * np.pi, m),
+            ra=rng.uniform(0, 2 * np.pi, m),
+            dec=np.arcsin(rng.uniform(-1, 1, m)),
+        )
+    )
+    pop["h"] = threshold_amplitude(pop["zeta"], pop["fk"])
+    return pop

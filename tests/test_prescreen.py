@@ -4,6 +4,7 @@ bound itself above the resolve step's first bound, so pruning by it loses no sou
 import numpy as np
 import pandas as pd
 import pytest
+from helpers import random_population
 
 from eccpta.arrays.pta import PTA
 from eccpta.constants import DAY, YR
@@ -50,20 +51,9 @@ def test_the_coefficient_bound_holds_and_is_attained():
 
 
 def _population(rng, m, e_max=0.8):
-    pop = pd.DataFrame(
-        dict(
-            zeta=10 ** rng.uniform(-12.0, -9.8, m),
-            fk=10 ** rng.uniform(-10.5, -7.5, m),
-            e=np.where(rng.random(m) < 0.1, 0.0, rng.uniform(0, e_max, m)),
-            inc=np.arccos(rng.uniform(-1, 1, m)),
-            psi=rng.uniform(0, np.pi, m),
-            l0=rng.uniform(0, 2 * np.pi, m),
-            gamma=rng.uniform(0, 2 * np.pi, m),
-            ra=rng.uniform(0, 2 * np.pi, m),
-            dec=np.arcsin(rng.uniform(-1, 1, m)),
-        )
-    )
-    pop["h"] = threshold_amplitude(pop["zeta"], pop["fk"])
+    """Random binaries over f_k T = 0.1-12, a tenth of them circular."""
+    pop = random_population(rng, m, fk=(10**-10.5, 10**-7.5), e_max=e_max)
+    pop.loc[rng.random(m) < 0.1, "e"] = 0.0
     return pop
 
 

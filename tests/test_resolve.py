@@ -4,7 +4,7 @@ monotonicity, empty and single-loud-binary populations."""
 import numpy as np
 import pandas as pd
 import pytest
-from helpers import approx
+from helpers import approx, random_population
 
 from eccpta.arrays.pta import PTA
 from eccpta.constants import DAY, YR
@@ -19,7 +19,6 @@ from eccpta.resolve.iterate import (
     resolve_sweep,
     resolved_table,
 )
-from eccpta.signal.amplitude import threshold_amplitude
 from eccpta.signal.background import Background
 from eccpta.signal.snr import HarmonicTerms, SourceBatch, snr, snr2_per_harmonic
 
@@ -28,24 +27,6 @@ SPAN, CAD = 10 * YR, 14 * DAY
 
 def array(rng, n=20):
     return PTA(rng.uniform(0, 2 * np.pi, n), np.arcsin(rng.uniform(-1, 1, n)), SPAN, CAD, 1e-7)
-
-
-def population(rng, m, log_zeta=(-12.0, -9.8), fk=(1e-9, 2e-8), e_max=0.8):
-    pop = pd.DataFrame(
-        dict(
-            zeta=10 ** rng.uniform(*log_zeta, m),
-            fk=10 ** rng.uniform(np.log10(fk[0]), np.log10(fk[1]), m),
-            e=rng.uniform(0, e_max, m),
-            inc=np.arccos(rng.uniform(-1, 1, m)),
-            psi=rng.uniform(0, np.pi, m),
-            l0=rng.uniform(0, 2 * np.pi, m),
-            gamma=rng.uniform(0, 2 * np.pi, m),
-            ra=rng.uniform(0, 2 * np.pi, m),
-            dec=np.arcsin(rng.uniform(-1, 1, m)),
-        )
-    )
-    pop["h"] = threshold_amplitude(pop["zeta"], pop["fk"])
-    return pop
 
 
 def background_of(pop):
@@ -60,7 +41,7 @@ PAPER_ALIASED = {"subtract_t0": True, "harmonics_below_band": True, "harmonics_a
 def test_fast_form_equals_one_at_a_time(seed, psd):
     """The fast form resolves the set of the paper's procedure (Background.without and snr per source)."""
     rng = np.random.default_rng(seed)
-    pop, pta = population(rng, 150), array(rng)
+    pop, pta = random_population(rng, 150), array(rng)
     bg = background_of(pop)
     res = resolve_sources(pop, bg, pta, snr_threshold=5.0, h_threshold=1e-16, background_psd=psd)
     reference = resolve_one_at_a_time(pop, bg, pta, snr_threshold=5.0, h_threshold=1e-16, background_psd=psd)
@@ -73,7 +54,7 @@ def test_fast_form_equals_one_at_a_time_with_every_switch_on():
     """The same with the offset, the harmonics below 1/T and those above the last bin counted, and
     harmonics to ceil(3 n_peak) instead of ceil(4 n_peak)."""
     rng = np.random.default_rng(3)
-    pop, pta = population(rng, 150), array(rng)
+    pop, pta = random_population(rng, 150), array(rng)
     bg = Background.from_binaries(pop["zeta"], pop["fk"], pop["e"], pop["inc"], SPAN, CAD, nmax_factor=3.0)
     batch = SourceBatch(pop, pta, **PAPER_ALIASED)
     assert np.any(batch.bins > bg.n_bins) and np.any(batch.bins == 0)
@@ -89,7 +70,7 @@ def test_final_snr_is_against_the_background_without_every_resolved_source(psd):
     """Each reported SNR is snr() against the full background minus all resolved sources (itself
     included once), and the returned background is that background."""
     rng = np.random.default_rng(1)
-    pop, pta = population(rng, 150), array(rng)
+    pop, pta = random_population(rng, 150), array(rng)
     bg = background_of(pop)
     res = resolve_sources(pop, bg, pta, snr_threshold=5.0, h_threshold=1e-16, background_psd=psd)
     done = pop.iloc[res.index]
@@ -105,7 +86,7 @@ def test_subtraction_resolves_more_than_a_single_pass(rng):
     gained = 0
     for seed in (1, 3, 7):
         r = np.random.default_rng(seed)
-        pop, pta = population(r, 150), array(r)
+        pop, pta = random_population(r, 150), array(r)
         res = resolve_sources(pop, background_of(pop), pta, snr_threshold=5.0, h_threshold=1e-16)
         gained += res.n_iterations > 2
     assert gained >= 1
@@ -113,7 +94,7 @@ def test_subtraction_resolves_more_than_a_single_pass(rng):
 
 def test_self_exclusion(rng):
     """A lone loud source is not masked by its own background."""
-    pop = population(rng, 1, log_zeta=(-9.5, -9.5))
+    pop = random_population(rng, 1, log_zeta=(-9.5, -9.5))
     pta = array(rng)
     res = resolve_sources(pop, background_of(pop), pta, snr_threshold=5.0, h_threshold=1e-17)
     assert res.index.tolist() == [0]
@@ -123,7 +104,7 @@ def test_self_exclusion(rng):
 def test_floor_background_is_the_background_of_the_others(rng):
     """_floor_background (the background without every candidate) equals the background of the
     remaining binaries in every bin where a candidate's harmonic counts."""
-    pop = population(rng, 120)
+    pop = random_population(rng, 120)
     bg = background_of(pop)
     loud = np.arange(len(pop)) < 30
     terms = HarmonicTerms(pop[loud], SPAN, CAD)
@@ -136,7 +117,7 @@ def test_floor_background_is_the_background_of_the_others(rng):
 
 def test_own_contributions_are_each_binarys_background(rng):
     """Row j of _own_contributions is the background of binary j alone, at the given nmax_factor."""
-    pop = population(rng, 5)
+    pop = random_population(rng, 5)
     bg = background_of(pop)
     own_hc2, own_sh = _own_contributions(pop, bg, 3.0)
     for j, row in pop.iterrows():
@@ -149,7 +130,7 @@ def test_own_contributions_are_each_binarys_background(rng):
 def test_pair_levels_are_the_background_psd_at_each_harmonic(rng, psd):
     """Without own contributions, _pair_levels is Background.psd at each pair's frequency (0 above
     the last bin), the last bin included."""
-    pop = population(rng, 40)
+    pop = random_population(rng, 40)
     last = pop.iloc[:1].assign(fk=129.5 / SPAN / 2, e=0.0)  # its n = 2 lies in bin N = 129
     pop = pd.concat([last, pop], ignore_index=True)
     bg = background_of(pop)
@@ -160,14 +141,14 @@ def test_pair_levels_are_the_background_psd_at_each_harmonic(rng, psd):
 
 def test_resolved_sources_are_listed_in_rank_order(rng):
     """Resolution.index lists the resolved binaries by decreasing rank_strain (the paper's order)."""
-    pop, pta = population(np.random.default_rng(1), 150), array(rng)
+    pop, pta = random_population(np.random.default_rng(1), 150), array(rng)
     res = resolve_sources(pop, background_of(pop), pta, snr_threshold=5.0, h_threshold=1e-16)
     assert res.index.size >= 3
     assert np.all(np.diff(rank_strain(pop.iloc[res.index])) <= 0)
 
 
 def test_lower_background_never_lowers_snr(rng):
-    pop, pta = population(rng, 20), array(rng)
+    pop, pta = random_population(rng, 20), array(rng)
     batch = SourceBatch(pop, pta)
     sh = 10 ** rng.uniform(-16, -12, batch.n.size)
     assert np.all(batch.snr2(sh) <= batch.snr2(0.5 * sh))
@@ -180,7 +161,7 @@ def test_floor_snr_bounds_every_reachable_state(psd):
     """floor_snr2 >= the SNR of a member against the background minus itself and any subset of the
     other members, and it drops candidates here, none of which the reference would resolve."""
     rng = np.random.default_rng(4)
-    pop, pta = population(rng, 150), array(rng)
+    pop, pta = random_population(rng, 150), array(rng)
     bg = background_of(pop)
     batch = SourceBatch(pop, pta)
     own = _own_contributions(pop, bg, 4.0)
@@ -201,17 +182,17 @@ def test_floor_snr_bounds_every_reachable_state(psd):
 
 def test_empty_and_quiet_populations(rng):
     pta = array(rng)
-    empty = population(rng, 0)
+    empty = random_population(rng, 0)
     res = resolve_sources(empty, Background.empty(SPAN, CAD), pta, snr_threshold=3.0, h_threshold=6e-17)
     assert res.index.size == 0 and res.n_candidates == 0
-    quiet = population(rng, 200, log_zeta=(-13, -12.5))
+    quiet = random_population(rng, 200, log_zeta=(-13, -12.5))
     res = resolve_sources(quiet, background_of(quiet), pta, snr_threshold=3.0, h_threshold=1e-20)
     assert res.index.size == 0 and res.n_candidates == 200
 
 
 def test_one_loud_binary_is_exactly_what_resolves(rng):
-    pop, pta = population(rng, 300, log_zeta=(-13, -11.5)), array(rng)
-    loud = population(rng, 1, log_zeta=(-9, -9))
+    pop, pta = random_population(rng, 300, log_zeta=(-13, -11.5)), array(rng)
+    loud = random_population(rng, 1, log_zeta=(-9, -9))
     both = pd.concat([pop, loud], ignore_index=True)
     res = resolve_sources(both, background_of(both), pta, snr_threshold=3.0, h_threshold=1e-17)
     assert res.index.tolist() == [300]
@@ -225,7 +206,7 @@ def test_one_loud_binary_is_exactly_what_resolves(rng):
 
 
 def test_threshold_cut_and_validation(rng):
-    pop, pta = population(rng, 50), array(rng)
+    pop, pta = random_population(rng, 50), array(rng)
     bg = background_of(pop)
     res = resolve_sources(pop, bg, pta, snr_threshold=5.0, h_threshold=1.0)
     assert res.n_candidates == 0
@@ -260,7 +241,7 @@ def test_resolve_settings_and_schema_defaults():
 def test_resolved_sources_round_trip(tmp_path, rng):
     from eccpta.resolve.catalogue import read_resolved, write_resolved
 
-    pop, pta = population(rng, 150), array(rng)
+    pop, pta = random_population(rng, 150), array(rng)
     res = resolve_sources(pop, background_of(pop), pta, snr_threshold=5.0, h_threshold=1e-16)
     table = resolved_table(pop, res)
     table.insert(0, "array", "ska")
@@ -279,7 +260,7 @@ def test_nres_never_grows_with_the_candidate_threshold():
     """A larger candidate set can only resolve more (least fixed points nest): N_res(h_th) is
     non-increasing in h_th, and the resolved sets nest."""
     rng = np.random.default_rng(11)
-    pop, pta = population(rng, 200, log_zeta=(-12.5, -9.8)), array(rng)
+    pop, pta = random_population(rng, 200, log_zeta=(-12.5, -9.8)), array(rng)
     bg = background_of(pop)
     previous = None
     for h_th in (3e-15, 1e-15, 3e-16, 1e-16, 3e-17, 1e-17):
@@ -294,7 +275,7 @@ def test_threshold_sweep_equals_separate_resolutions():
     """resolve_sweep (one SNR batch for all thresholds) gives what separate resolve_sources
     calls give, threshold by threshold: the same sources, SNRs, candidate counts and passes."""
     rng = np.random.default_rng(12)
-    pop, pta = population(rng, 200, log_zeta=(-12.5, -9.8)), array(rng)
+    pop, pta = random_population(rng, 200, log_zeta=(-12.5, -9.8)), array(rng)
     bg = background_of(pop)
     thresholds = [1e-16, 1e-17, 3e-15, 1e-15, 3e-17]
     sweep = resolve_sweep(pop, bg, pta, snr_threshold=5.0, h_thresholds=thresholds)

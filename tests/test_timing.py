@@ -7,14 +7,13 @@ import numpy as np
 import pandas as pd
 import pytest
 from hasasia.sensitivity import get_Tf
-from helpers import approx
+from helpers import approx, random_population
 
 from eccpta.arrays.pta import PTA
 from eccpta.constants import DAY, YR
 from eccpta.fisher import fisher_errors, fisher_matrix
 from eccpta.fisher.derivatives import PARAMETERS
 from eccpta.resolve.iterate import resolve_one_at_a_time, resolve_sources
-from eccpta.signal.amplitude import threshold_amplitude
 from eccpta.signal.background import Background
 from eccpta.signal.snr import snr, snr2_per_harmonic
 from eccpta.signal.timing import TIMING_MODELS, design_matrix, timing_grid, toa_times
@@ -234,28 +233,10 @@ def test_unknown_timing_model_is_named():
         snr(source(3.0, 0.5), small_pta(), timing_model="cubic")
 
 
-def _population(rng, m):
-    pop = pd.DataFrame(
-        dict(
-            zeta=10 ** rng.uniform(-12.0, -9.8, m),
-            fk=10 ** rng.uniform(np.log10(5e-10), np.log10(2e-8), m),
-            e=rng.uniform(0, 0.8, m),
-            inc=np.arccos(rng.uniform(-1, 1, m)),
-            psi=rng.uniform(0, np.pi, m),
-            l0=rng.uniform(0, 2 * np.pi, m),
-            gamma=rng.uniform(0, 2 * np.pi, m),
-            ra=rng.uniform(0, 2 * np.pi, m),
-            dec=np.arcsin(rng.uniform(-1, 1, m)),
-        )
-    )
-    pop["h"] = threshold_amplitude(pop["zeta"], pop["fk"])
-    return pop
-
-
 @pytest.mark.parametrize("psd", ["bin_centre", "variance_preserving"])
 def test_timing_resolve_equals_one_at_a_time(psd):
     rng = np.random.default_rng(11)
-    pop, pta = _population(rng, 120), small_pta(n=12, seed=4)
+    pop, pta = random_population(rng, 120, fk=(5e-10, 2e-8)), small_pta(n=12, seed=4)
     bg = Background.from_binaries(pop["zeta"], pop["fk"], pop["e"], pop["inc"], SPAN, CAD)
     res = resolve_sources(
         pop, bg, pta, snr_threshold=3.0, h_threshold=1e-16, background_psd=psd, timing_model="astrometric"
@@ -272,7 +253,7 @@ def test_timing_resolve_equals_one_at_a_time(psd):
 def test_timing_resolve_does_not_depend_on_the_bound():
     """The harmonic bound (times its margin) prunes no candidate that the exact SNR would resolve."""
     rng = np.random.default_rng(12)
-    pop, pta = _population(rng, 300), small_pta(n=12, seed=5)
+    pop, pta = random_population(rng, 300, fk=(5e-10, 2e-8)), small_pta(n=12, seed=5)
     bg = Background.from_binaries(pop["zeta"], pop["fk"], pop["e"], pop["inc"], SPAN, CAD)
     kw = dict(snr_threshold=3.0, h_thresholds=[1e-16], timing_model="quadratic")
     from eccpta.resolve.iterate import resolve_sweep
@@ -289,7 +270,7 @@ def test_bound_excess_stays_below_the_margin():
     from eccpta.resolve.iterate import TIMING_BOUND_MARGIN, timing_bound_excess
 
     rng = np.random.default_rng(12)
-    pop, pta = _population(rng, 300), small_pta(n=12, seed=5)
+    pop, pta = random_population(rng, 300, fk=(5e-10, 2e-8)), small_pta(n=12, seed=5)
     bg = Background.from_binaries(pop["zeta"], pop["fk"], pop["e"], pop["inc"], SPAN, CAD)
     kw = dict(snr_threshold=3.0, timing_model="astrometric")
     ratios = timing_bound_excess(pop, bg, pta, h_threshold=1e-16, **kw)
@@ -319,7 +300,7 @@ def test_resolve_without_red_noise_shares_the_bounds_of_the_array_with_it():
     from eccpta.resolve.iterate import clear_memos
 
     rng = np.random.default_rng(12)
-    pop, pta = _population(rng, 300), small_pta(n=12, seed=5)
+    pop, pta = random_population(rng, 300, fk=(5e-10, 2e-8)), small_pta(n=12, seed=5)
     bg = Background.from_binaries(pop["zeta"], pop["fk"], pop["e"], pop["inc"], SPAN, CAD)
     kw = dict(snr_threshold=3.0, h_threshold=1e-16, timing_model="astrometric")
     resolve_sources(pop, bg, pta, **kw)

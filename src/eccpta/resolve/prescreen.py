@@ -5,7 +5,7 @@ the integrals) needs the Bessel terms and polarisation coefficients of every (ca
 pair, and about 95 % of the candidates of a population fail it. This bound needs only the
 cumulative sums of the g(n, e) table of the backgrounds, per (candidate, bin)
 (:func:`eccpta.signal.background.table_bin_sums`), so the pairs' Bessel terms are computed only for
-the candidates that pass it (docs/resolve.md, "Pruning"):
+the candidates that pass it (docs/resolve.md, "Cost of the paper preset"):
 
 * each harmonic's coefficients obey p+^2 + px^2 + q+^2 + qx^2 <= K(i) zeta^2 omega^(-2/3) 32 g(n, e) / n^4
   with K(i) = max(2 (1 + cos^2 i), 6 sin^2 i) (tested);
