@@ -65,12 +65,14 @@ def fisher_chunk(resolved_h5, settings, *, draws=None, arrays=None, pool=None):
     keep = {int(d) for d in (settings.resolve.subsample.draws if draws is None else draws)}
     if pool is not None and not isinstance(pool, MSPPool):
         pool = MSPPool.from_hdf5(pool)
+    columns = ["model", "e0", "C", "draw", "array", *COLUMNS, "snr", "snr_fisher", *ERROR_COLUMNS]
     sources, _ = read_resolved(resolved_h5)
+    if sources.empty:
+        return pd.DataFrame(columns=columns)
     finals = read_final_backgrounds(resolved_h5)
     rows = []
-    if len(sources):
-        sources = sources[sources["draw"].isin(keep) & sources["array"].isin(arrays)]
-    for key, group in sources.groupby(list(POPULATION_KEYS), sort=False) if len(sources) else ():
+    sources = sources[sources["draw"].isin(keep) & sources["array"].isin(arrays)]
+    for key, group in sources.groupby(list(POPULATION_KEYS), sort=False):
         model, e0, C, draw = key
         seed = population_seed(study, model, e0, C, draw).entropy
         by_array = dict(tuple(group.groupby("array", sort=False)))
@@ -95,6 +97,4 @@ def fisher_chunk(resolved_h5, settings, *, draws=None, arrays=None, pool=None):
                         **{c: err[c] for c in ERROR_COLUMNS},
                     }
                 )
-    return pd.DataFrame(
-        rows, columns=["model", "e0", "C", "draw", "array", *COLUMNS, "snr", "snr_fisher", *ERROR_COLUMNS]
-    )
+    return pd.DataFrame(rows, columns=columns)

@@ -5,7 +5,7 @@ the integrals) needs the Bessel terms and polarisation coefficients of every (ca
 pair, and about 95 % of the candidates of a population fail it. This bound needs only the
 cumulative sums of the g(n, e) table of the backgrounds, per (candidate, bin)
 (:func:`eccpta.signal.background.table_bin_sums`), so the pairs' Bessel terms are computed only for
-the candidates that pass it (docs/resolve.md, "Cost of the paper preset"):
+the candidates that pass it (docs/equations.md §6, bounds; docs/resolve.md, "Cost of the paper preset"):
 
 * each harmonic's coefficients obey p+^2 + px^2 + q+^2 + qx^2 <= K(i) zeta^2 omega^(-2/3) 32 g(n, e) / n^4
   with K(i) = max(2 (1 + cos^2 i), 6 sin^2 i) (tested);
@@ -28,7 +28,14 @@ import functools
 import numpy as np
 
 from ..signal.amplitude import orientation_factor
-from ..signal.background import GTable, harmonic_contributions, n_bins, residual_psd, table_bin_sums
+from ..signal.background import (
+    GTable,
+    harmonic_contributions,
+    n_bins,
+    residual_psd,
+    table_amplitude,
+    table_bin_sums,
+)
 from ..signal.harmonic_terms import class_response, white_classes
 from ..validation import check_sources
 
@@ -81,7 +88,7 @@ def table_snr2_bound(
     Returns
     -------
     ndarray, shape (m,)
-        inf for sources with e above the table's range.
+        The bound on SNR^2 (dimensionless); inf for sources with e above the table's range.
     """
     src = check_sources(sources)
     zeta, fk, e, inc = (src[k] for k in ("zeta", "fk", "e", "inc"))
@@ -96,7 +103,7 @@ def table_snr2_bound(
     slack1, slack4 = table.rounding_allowance(np.where(beyond, 0.0, e))
     s1, s4 = s1 + slack1[source], s4 + slack4[source]
     # the lowest background: every source's contribution removed (as binned_backgrounds adds it)
-    amp = orientation_factor(inc) / (8 / 5) * 32 / 5 * zeta**2 * (2 * np.pi * fk) ** (4 / 3) * fk * span * TABLE_MARGIN
+    amp = table_amplitude(zeta, fk, orientation_factor(inc)) * span * TABLE_MARGIN
     hc2 = background.hc2 - np.bincount(bins, weights=amp[source] * s1, minlength=top)
     sh_vp = background.sh_vp - np.bincount(bins, weights=residual_psd(amp[source] * s4, fk[source]), minlength=top)
     for _, b, h, f in harmonic_contributions(

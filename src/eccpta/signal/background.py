@@ -313,6 +313,13 @@ def _harmonic_range(i, x, n_lo, n_hi, b_first, b_last):
     return n_a, n_b
 
 
+def table_amplitude(zeta, fk, orient):
+    """h_c^2 per unit span [1/s] of a binary per unit s1 of :func:`table_bin_sums`:
+    (A^2 + B^2)/2 / (8/5) 32/5 zeta^2 (2 pi f_k)^(4/3) f_k (docs/equations.md §5a, the sum over n of
+    h_c,n^2 = that T g(n, e) 4/n), for ``orient`` = (A^2 + B^2)/2; shape of the arguments."""
+    return orient / (8 / 5) * 32 / 5 * zeta**2 * (2 * np.pi * fk) ** (4 / 3) * fk
+
+
 def table_bin_sums(fk, e, span, top, g_table, nmax_factor=4.0, chunk=2_000_000):
     """Yield, chunk by chunk, the sums over the harmonics n of each binary that fall in bin i < ``top``
     of g(n, e) 4/n (s1) and g(n, e) 4/n^4 (s4), from the cumulative sums of ``g_table``.
@@ -433,7 +440,7 @@ def binned_backgrounds(
         if orientation is None
         else np.broadcast_to(np.asarray(orientation, dtype=float), zeta.shape)
     )
-    amp = orient / (8 / 5) * 32 / 5 * zeta**2 * (2 * np.pi * fk) ** (4 / 3) * fk
+    amp = table_amplitude(zeta, fk, orient)
     for span in spans:
         top = n_bins(span, cadence) + 1
         hc2, sh = np.zeros(top), np.zeros(top)
