@@ -342,6 +342,13 @@ def test_resolving_is_identical_across_chunkings_and_equals_the_api(tmp_path, st
     assert sources.equals(pd.concat([p.sources for p in parts], ignore_index=True))
     np.testing.assert_array_equal(harm["snr2"], np.concatenate([p.harmonics["snr2"] for p in parts]))
     assert nres["n_res"].sum() > 10 and (nres.groupby("array")["n_res"].sum() > 0).sum() >= 2
+    assert list(sources.columns[:5]) == ["model", "e0", "C", "draw", "array"] and list(sources.columns[-2:]) == [
+        "snr",
+        "f2",
+    ]
+    assert [str(t) for t in sources.dtypes[:4]] == ["int64", "float64", "float64", "int64"]
+    assert sources["array"].dtype == pd.Series(["mpta"]).dtype  # pandas' string dtype
+    np.testing.assert_array_equal(sources["f2"], 2 * sources["fk"])
 
     csv = tmp_path / "models.csv"
     csv.write_text("model_id,model_key\n" + "".join(f"{i},m{i}\n" for i in range(10)))  # every density is d9

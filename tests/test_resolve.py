@@ -11,6 +11,7 @@ from eccpta.constants import DAY, YR
 from eccpta.resolve.iterate import (
     _floor_background,
     _own_contributions,
+    _own_from_terms,
     _pair_levels,
     floor_snr2,
     rank_strain,
@@ -124,6 +125,20 @@ def test_own_contributions_are_each_binarys_background(rng):
         alone = Background.from_binaries([row.zeta], [row.fk], [row.e], [row.inc], SPAN, CAD, nmax_factor=3.0)
         np.testing.assert_allclose(own_hc2[j], alone.hc2, rtol=1e-12, atol=0)
         np.testing.assert_allclose(own_sh[j], alone.sh_vp, rtol=1e-12, atol=0)
+
+
+@pytest.mark.parametrize("above_nyquist", [False, True])
+def test_own_contributions_from_the_pairs_are_bit_for_bit_those_drawn_again(rng, above_nyquist):
+    """With the sub-band harmonics among the pairs, _own_from_terms gives exactly _own_contributions;
+    without them (or for another span) it declines."""
+    pop = random_population(rng, 60)
+    bg = background_of(pop)
+    terms = HarmonicTerms(pop, SPAN, CAD, harmonics_below_band=True, harmonics_above_nyquist=above_nyquist)
+    keep = rng.uniform(size=len(pop)) < 0.5
+    for a, b in zip(_own_from_terms(terms.subset(keep), bg), _own_contributions(pop[keep], bg, 4.0)):
+        np.testing.assert_array_equal(a, b)
+    assert _own_from_terms(HarmonicTerms(pop, SPAN, CAD), bg) is None
+    assert _own_from_terms(terms, Background(SPAN * (1 + 1e-15), CAD, bg.hc2, bg.sh_vp)) is None
 
 
 @pytest.mark.parametrize("psd", ["bin_centre", "variance_preserving"])

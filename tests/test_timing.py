@@ -14,6 +14,7 @@ from eccpta.constants import DAY, YR
 from eccpta.fisher import fisher_errors, fisher_matrix
 from eccpta.fisher.derivatives import PARAMETERS
 from eccpta.resolve.iterate import resolve_one_at_a_time, resolve_sources
+from eccpta.signal import timing_snr
 from eccpta.signal.background import Background
 from eccpta.signal.snr import snr, snr2_per_harmonic
 from eccpta.signal.timing import TIMING_MODELS, design_matrix, timing_grid, toa_times
@@ -320,7 +321,7 @@ def test_dirichlet_transform_equals_the_fft_of_the_series():
         j = np.arange(n_t)
         omega = np.r_[rng.uniform(0, 3, 3), 2 * np.pi * 7 / n_t, 2 * np.pi * (n_t + 3) / n_t, 0.0]
         phase, coef = rng.uniform(0, 6, 6), rng.normal(size=(4, 6))
-        owner = np.array([0, 0, 1, 2, 2, 2])
+        owner = np.array([0, 0, 1, 2, 2, 2]) if n_t % 2 else np.array([2, 0, 1, 2, 0, 2])  # any order of the pairs
         x = dirichlet_transform(coef, phase, omega, owner, 3, n_t)
         for c in range(3):
             for a in range(2):
@@ -364,7 +365,10 @@ def test_transmission_bounds_the_projected_power_of_a_sinusoid():
     assert grid.transmission(2.0 / SPAN) == 1.0
 
 
-def test_self_exclusion_in_a_few_bins_equals_a_background_per_source():
+@pytest.mark.parametrize("block", [timing_snr.CHANGE_BLOCK, 1])
+def test_self_exclusion_in_a_few_bins_equals_a_background_per_source(block, monkeypatch):
+    """Also with one noise group per block of the changes' sums."""
+    monkeypatch.setattr(timing_snr, "CHANGE_BLOCK", block)
     pta = small_pta()
     rng = np.random.default_rng(8)
     sources = pd.DataFrame([source(v, e) for v, e in zip(rng.uniform(0.5, 20, 5), rng.uniform(0, 0.8, 5))])

@@ -62,15 +62,13 @@ class Resolution:
 
 
 def _own_contributions(table, background, nmax_factor):
-    """Each candidate's own h_c^2 and variance-preserving S_h per bin, shape (m, N + 1) each."""
+    """Each candidate's own h_c^2 and variance-preserving S_h per bin, shape (m, N + 1) each (``table``:
+    a DataFrame or mapping of the candidates' columns)."""
     size = background.hc2.size
-    cells = len(table) * size
+    cells = np.asarray(table["zeta"]).size * size
     own_hc2, own_sh = np.zeros(cells), np.zeros(cells)
     for binary, b, h, f in harmonic_contributions(
-        table["zeta"].to_numpy(float),
-        table["fk"].to_numpy(float),
-        table["e"].to_numpy(float),
-        table["inc"].to_numpy(float),
+        *(np.asarray(table[c], dtype=float) for c in ("zeta", "fk", "e", "inc")),
         background.span,
         background.cadence,
         nmax_factor=nmax_factor,
@@ -78,6 +76,21 @@ def _own_contributions(table, background, nmax_factor):
         flat = binary * size + b
         own_hc2 += np.bincount(flat, weights=h, minlength=cells)
         own_sh += np.bincount(flat, weights=residual_psd(h, f), minlength=cells)
+    return own_hc2.reshape(-1, size), own_sh.reshape(-1, size)
+
+
+def _own_from_terms(terms, background):
+    """:func:`_own_contributions` of the sources of ``terms`` from their pairs, or None unless the pairs
+    are every harmonic of the background's bins 0..N (sub-band harmonics counted, the same span and
+    cadence): then the same numbers, without the Bessel terms again."""
+    if not (terms.below_band and terms.span == background.span and terms.cadence == background.cadence):
+        return None
+    size = background.hc2.size
+    inside = terms.bins < size
+    flat = terms.source[inside] * size + terms.bins[inside]
+    h, cells = terms.hc2[inside], terms.size * size
+    own_hc2 = np.bincount(flat, weights=h, minlength=cells)
+    own_sh = np.bincount(flat, weights=residual_psd(h, terms.f[inside]), minlength=cells)
     return own_hc2.reshape(-1, size), own_sh.reshape(-1, size)
 
 
@@ -91,13 +104,18 @@ def clear_memos():
 _RANK_MEMO = {}
 
 
-def _ranked(binaries, rows):
-    """The rows ``rows`` of ``binaries`` in descending :func:`rank_strain` (stable), memoised for the
-    last population: its arrays rank the same candidates."""
-    key = (rows.tobytes(), *(binaries[c].to_numpy(float)[rows].tobytes() for c in ("zeta", "fk", "e", "inc")))
+def _rows(columns, rows):
+    """The rows ``rows`` (int array) of a mapping of column arrays, as a dict."""
+    return {c: v[rows] for c, v in columns.items()}
+
+
+def _ranked(columns, rows):
+    """The rows ``rows`` of the column arrays ``columns`` (a dict) in descending :func:`rank_strain`
+    (stable), memoised for the last population: its arrays rank the same candidates."""
+    key = (rows.tobytes(), *(columns[c][rows].tobytes() for c in ("zeta", "fk", "e", "inc")))
     if key not in _RANK_MEMO:
         _RANK_MEMO.clear()
-        ranked = rows[np.argsort(-rank_strain(binaries.iloc[rows]), kind="stable")]
+        ranked = rows[np.argsort(-rank_strain(_rows(columns, rows)), kind="stable")]
         ranked.flags.writeable = False
         _RANK_MEMO[key] = ranked
     return _RANK_MEMO[key]
@@ -119,7 +137,7 @@ def _prescreen(table, pta, background, background_psd, nmax_factor, conventions)
         background_psd,
         nmax_factor,
         tuple(sorted(conventions.items())),
-        *(table[c].to_numpy(float).tobytes() for c in SOURCE_KEYS),
+        *(np.asarray(table[c], dtype=float).tobytes() for c in SOURCE_KEYS),
     )
     if key not in _PRESCREEN_MEMO:
         _PRESCREEN_MEMO.clear()
@@ -146,7 +164,7 @@ def _candidate_terms(table, pta, nmax_factor, conventions):
         pta.cadence,
         nmax_factor,
         tuple(sorted(conventions.items())),
-        *(table[c].to_numpy(float).tobytes() for c in SOURCE_KEYS),
+        *(np.asarray(table[c], dtype=float).tobytes() for c in SOURCE_KEYS),
     )
     if key not in _TERMS_MEMO:
         _TERMS_MEMO.clear()
@@ -301,8 +319,9 @@ def timing_bound_excess(
     below :data:`TIMING_BOUND_MARGIN`); shape (n,). Exact SNRs are computed for the candidates whose
     bound times ``reach`` passes the threshold, so a ratio above ``reach`` would go unseen."""
     h = binaries["h"].to_numpy(float)
-    order = _ranked(binaries, np.flatnonzero(h > h_threshold))
-    terms = _candidate_terms(binaries.iloc[order], pta, nmax_factor, {**conventions, "harmonics_below_band": True})
+    columns = {c: binaries[c].to_numpy(float) for c in SOURCE_KEYS}
+    order = _ranked(columns, np.flatnonzero(h > h_threshold))
+    terms = _candidate_terms(_rows(columns, order), pta, nmax_factor, {**conventions, "harmonics_below_band": True})
     floor = _floor_background(terms, background)
     bound = timing_bound(terms, pta, floor, background_psd, timing_model)
     near = reach * bound > snr_threshold**2
@@ -459,17 +478,20 @@ def resolve_sweep(
     if missing:
         raise ValueError(f"binaries lacks columns {missing}")
     h = binaries["h"].to_numpy(float)
-    order = _ranked(binaries, np.flatnonzero(h > h_thresholds.min()))
+    columns = {c: binaries[c].to_numpy(float) for c in SOURCE_KEYS}  # once, not a DataFrame per step
+    order = _ranked(columns, np.flatnonzero(h > h_thresholds.min()))
     candidates = h[order]
     threshold2 = snr_threshold**2
     if timing_model is None:
         if not conventions.get("harmonics_above_nyquist", False):  # the table bound first, no Bessel terms
             order = order[
-                _prescreen(binaries.iloc[order], pta, background, background_psd, nmax_factor, conventions) > threshold2
+                _prescreen(_rows(columns, order), pta, background, background_psd, nmax_factor, conventions)
+                > threshold2
             ]
-        terms = _candidate_terms(binaries.iloc[order], pta, nmax_factor, conventions)
+        terms = _candidate_terms(_rows(columns, order), pta, nmax_factor, conventions)
     else:  # the bound's harmonic set: every harmonic below the last bin
-        terms = _candidate_terms(binaries.iloc[order], pta, nmax_factor, {**conventions, "harmonics_below_band": True})
+        below = {**conventions, "harmonics_below_band": True}
+        terms = _candidate_terms(_rows(columns, order), pta, nmax_factor, below)
     terms.check_background(background)
     floor = _floor_background(terms, background)
     if timing_model is None:
@@ -478,8 +500,10 @@ def resolve_sweep(
         possible = terms.snr2_bound(pta, levels, integrals=False) > threshold2
         order, (terms, pairs) = order[possible], terms.subset_with_pairs(possible)
         possible = terms.snr2_bound(pta, levels[pairs]) > threshold2
-        order, snrs = order[possible], _HarmonicSNR(SourceBatch.from_terms(terms.subset(possible), pta), background_psd)
+        order, terms = order[possible], terms.subset(possible)
+        snrs = _HarmonicSNR(SourceBatch.from_terms(terms, pta), background_psd)
         viable = snrs.batch.snr2() > threshold2
+        terms = terms.subset(viable)
     else:
         subtract_t0 = conventions.get("subtract_t0", False)
         possible, batch = _timing_candidates(
@@ -487,8 +511,13 @@ def resolve_sweep(
         )
         order, snrs = order[possible], _TimingSNR(batch, background_psd)
         viable = snrs.snr2(*floor) > threshold2
+        kept = possible.copy()  # ``possible`` is memoised for the next array
+        kept[possible] = viable
+        terms = terms.subset(kept)
     order, snrs = order[viable], snrs.subset(viable)
-    own = _own_contributions(binaries.iloc[order], background, nmax_factor)
+    own = _own_from_terms(terms, background)
+    if own is None:
+        own = _own_contributions(_rows(columns, order), background, nmax_factor)
     out = []
     for h_th in h_thresholds:
         keep = h[order] > h_th
@@ -588,14 +617,7 @@ def _one_at_a_time(binaries, background, pta, snr, snr_threshold, h_threshold, s
 def rank_strain(binaries):
     """Ranking amplitude of each binary: its n = 2 characteristic strain squared per unit span,
     (A^2 + B^2)/2 zeta^2 (2 pi f_k)^(4/3) g(2, e) 2 f_k (the factor T is common to all)."""
-    return hc2_harmonic(
-        binaries["zeta"].to_numpy(float),
-        binaries["fk"].to_numpy(float),
-        binaries["e"].to_numpy(float),
-        binaries["inc"].to_numpy(float),
-        2,
-        1.0,
-    )
+    return hc2_harmonic(*(np.asarray(binaries[c], dtype=float) for c in ("zeta", "fk", "e", "inc")), 2, 1.0)
 
 
 def resolved_table(binaries, resolution):

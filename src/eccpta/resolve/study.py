@@ -166,6 +166,7 @@ def resolve_chunk(draws_h5, settings, *, draws=None, pool=None, final_draws=None
         pop = chunk.binaries(k)
         seed = population_seed(study, model, e0, C, draw).entropy
         cand_rows.append({"model": model, "e0": e0, "C": C, "draw": draw, **candidate_counts(pop, h_threshold)})
+        found = []  # (array, Resolution) of this population
         for array in settings.array_names:
             hc2, sh, span, cadence = backgrounds[bg_of[array]]
             pta = fixed[array] if array in fixed else settings.arrays.array(array, seed=seed, pool=pool)
@@ -179,14 +180,12 @@ def resolve_chunk(draws_h5, settings, *, draws=None, pool=None, final_draws=None
                     "n_iterations": res.n_iterations,
                 }
             )
-            table = resolved_table(pop, res)
-            for key, value in reversed(ids.items()):
-                table.insert(0, key, value)
-            tables.append(table)
+            found.append((array, res))
             n_all.extend(res.harmonics)
             snr2_all.extend(res.snr2)
             if draw in finals:
                 backgrounds_out.append({**ids, "background": res.background})
+        tables.append(_population_table(pop, found, model=model, e0=e0, C=C, draw=draw))
     sources = pd.concat(tables, ignore_index=True) if tables else pd.DataFrame()
     lengths = np.array([len(a) for a in n_all], dtype=np.int64)
     harmonics = {
@@ -195,6 +194,18 @@ def resolve_chunk(draws_h5, settings, *, draws=None, pool=None, final_draws=None
         "offset": np.concatenate([[0], np.cumsum(lengths)]),
     }
     return ChunkResolution(pd.DataFrame(nres_rows), sources, harmonics, pd.DataFrame(cand_rows), backgrounds_out)
+
+
+def _population_table(pop, found, **ids):
+    """The resolved sources of one population in every array, in array order: the id columns (``ids``
+    and ``array``), the population's columns, ``snr`` and ``f2`` = 2 f_k (:func:`resolved_table`)."""
+    counts = [res.index.size for _, res in found]
+    table = pop.iloc[np.concatenate([res.index for _, res in found]).astype(np.int64)].reset_index(drop=True)
+    table["snr"] = np.concatenate([res.snr for _, res in found])
+    table["f2"] = 2 * table["fk"]
+    columns = {key: np.repeat(np.asarray(value), sum(counts)) for key, value in ids.items()}
+    columns["array"] = np.repeat(np.array([array for array, _ in found], dtype=object), counts)
+    return pd.concat([pd.DataFrame(columns), table], axis=1)
 
 
 def nres_summary(nres):

@@ -122,6 +122,8 @@ class HarmonicTerms:
         The polarisation coefficients and the integrals I_n, computed on first use (the resolve step
         needs them only for the candidates that pass :meth:`snr2_bound` without them).
     sources : dict of ndarray, shape (m,) each
+    below_band : bool
+        Whether the sub-band harmonics (bin 0) are among the pairs.
     """
 
     def __init__(
@@ -145,6 +147,7 @@ class HarmonicTerms:
             bins, n_bins(span, cadence), below_band=harmonics_below_band, above_nyquist=harmonics_above_nyquist
         )
         self.source, self.n, self.bins = source[keep], n[keep], bins[keep]
+        self.below_band = bool(harmonics_below_band)
         self.f = self.n * src["fk"][self.source]
         if self.size == 1 and self.n.size:
             A, B, J = (v[self.n - 1] for v in bessel_table(src["e"][0], int(self.n.max())))
@@ -205,6 +208,7 @@ class HarmonicTerms:
         out = object.__new__(type(self))
         out.sources = {k: v[keep] for k, v in self.sources.items()}
         out.size, out.span, out.cadence, out._subtract_t0 = int(keep.sum()), self.span, self.cadence, self._subtract_t0
+        out.below_band = self.below_band
         pairs = keep[self.source]
         out.source = (np.cumsum(keep) - 1)[self.source[pairs]]
         out.n, out.bins, out.f, out.hc2 = self.n[pairs], self.bins[pairs], self.f[pairs], self.hc2[pairs]

@@ -134,9 +134,10 @@ class TimingGrid:
             self._transmission = (nodes, np.maximum(table, np.append(table[1:], table[-1])))
         nodes, table = self._transmission
         f = np.asarray(f, dtype=float)
-        return np.where(
-            f * self.span >= 1.0, 1.0, table[np.clip(np.floor(f / nodes[1]).astype(np.int64), 0, nodes.size - 1)]
-        )
+        out = np.ones(f.shape)
+        below = f * self.span < 1.0
+        out[below] = table[np.clip(np.floor(f[below] / nodes[1]).astype(np.int64), 0, nodes.size - 1)]
+        return out
 
     @property
     def n_model(self):
@@ -193,8 +194,8 @@ class TimingGrid:
             w = inverse_noise
             n_groups = w.shape[0]
             raw_pairs = [w @ p for p in products]  # (n_groups, n_src) each
-            wm = np.concatenate([w, w], axis=1)[:, :, None] * xm[None]  # (n_groups, 2 n_f, m)
-            wm = np.swapaxes(wm, 1, 2).reshape(n_groups * m, 2 * n_f)
+            wm = np.concatenate([w, w], axis=1)[:, None, :] * xm.T[None]  # (n_groups, m, 2 n_f)
+            wm = wm.reshape(n_groups * m, 2 * n_f)
             b = np.stack([(wm @ series[i]).reshape(n_groups, m, n_src) for i in range(q)], axis=-1)
             b = np.ascontiguousarray(np.moveaxis(b, 2, 0))  # (n_src, n_groups, m, q)
             a = (w @ self.mm).reshape(n_groups, m, m)

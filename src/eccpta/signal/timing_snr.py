@@ -27,6 +27,9 @@ from .timing import timing_grid
 
 __all__ = ["signal_harmonics", "dirichlet_transform", "TimingBatch"]
 
+#: numbers per block of noise groups in :meth:`TimingBatch.snr2_excluding` (its memory, 8 bytes each)
+CHANGE_BLOCK = 1 << 21
+
 
 def signal_harmonics(fk, e, span, cadence, *, nmax_factor=4.0, harmonics_above_nyquist=False):
     """The number n_top of harmonics in the exact signal of a source: they are always n = 1..n_top
@@ -46,6 +49,14 @@ def _dirichlet(theta, n_t):
     limit = n_t * np.where((turns * (n_t - 1)) % 2 == 1, -1.0, 1.0)
     ratio = np.where(small, limit, np.sin(0.5 * n_t * theta) / np.where(small, 1.0, half))
     return np.exp(0.5j * (n_t - 1) * theta) * ratio
+
+
+def _block_rows(data, indices, counts, n_blocks):
+    """CSR matrix of ``n_blocks`` blocks of rows, row b * len(counts) + s holding ``counts[s]`` entries:
+    ``data`` and column ``indices`` (shape (n_blocks * counts.sum(),)) already in row order."""
+    indptr = np.zeros(n_blocks * counts.size + 1, dtype=np.int64)
+    np.cumsum(np.tile(counts, n_blocks), out=indptr[1:])
+    return sparse.csr_matrix((data, indices, indptr), shape=(n_blocks * counts.size, int(counts.sum())))
 
 
 def dirichlet_transform(coefficients, phase, omega, source, n_sources, n_t):
@@ -78,10 +89,9 @@ def dirichlet_transform(coefficients, phase, omega, source, n_sources, n_t):
     cos_step, sin_step = np.cos(half_step), np.sin(half_step)
     along, across = np.outer(sw, cos_step), np.outer(cw, sin_step)
     buffer = np.empty_like(along)
-    rows = np.concatenate([source + j * n_sources for j in range(4)])
-    columns = np.tile(np.arange(source.size), 4)
-    pick = sparse.csr_matrix((np.ones(rows.size), (rows, columns)), shape=(4 * n_sources, source.size))
-    order = np.argsort(rows * source.size + columns, kind="stable")  # the CSR order of the entries
+    # rows a * n_sources + s (a: Re, Im of series 0 and 1) sum the pairs of sum s, in pair order
+    order = np.argsort(source, kind="stable")
+    pick = _block_rows(np.ones(4 * source.size), np.tile(order, 4), np.bincount(source, minlength=n_sources), 4)
     out = np.zeros((4 * n_sources, k.size))  # rows: Re and Im of series 0, then Re and Im of series 1
     cycles = n_t * omega / (2 * np.pi)
     limits = []
@@ -97,7 +107,7 @@ def dirichlet_transform(coefficients, phase, omega, source, n_sources, n_t):
         c = [
             0.5 * (coefficients[a + 2] + sign * 1j * coefficients[a]) * rot for a in (0, 1)
         ]  # (q -+ i p) e^(+-i phase)
-        pick.data[:] = np.concatenate([part for ca in c for part in ((ca * amp).real, (ca * amp).imag)])[order]
+        pick.data[:] = np.concatenate([part[order] for ca in c for part in ((ca * amp).real, (ca * amp).imag)])
         out += pick @ inverse
         # a harmonic on a Fourier mode: the kernel's limit (the mode factor is applied below, so divide it out)
         for p_, k_ in zip(on, near[on]):
@@ -231,7 +241,7 @@ class TimingBatch:
     def _sums(self, member_of, n_sets):
         """Pattern products summed over the pulsars of each of ``n_sets`` sets, shape (3, m, n_sets)."""
         onehot = sparse.csr_matrix(
-            (np.ones(member_of.size), (np.arange(member_of.size), member_of)), shape=(member_of.size, n_sets)
+            (np.ones(member_of.size), member_of, np.arange(member_of.size + 1)), shape=(member_of.size, n_sets)
         )
         return np.stack([np.asarray(p @ onehot) for p in self.products]) if self.size else np.zeros((3, 0, n_sets))
 
@@ -311,15 +321,17 @@ class TimingBatch:
             xx = np.real(xs.conj()[:, :, None] * xs[:, None, :]).reshape(-1, 4)
             xm = np.real(grid.xm[bins].conj()[:, :, None] * xs[:, None, :]).reshape(-1, 2 * m)
             terms = np.concatenate([xx, xm, grid.mm[bins]], axis=1)  # (n_changes, 4 + 2m + m^2)
-            # sorted by source, the changes are the CSR entries in order: one matrix, new data per group
-            pick = sparse.csr_matrix(
-                (np.ones(source.size), (source, np.arange(source.size))), shape=(self.size, source.size)
-            )
-            for g in range(base.shape[0]):
-                pick.data[:] = delta[g]
-                change = pick @ terms
-                gram["raw"][:, g] += change[:, :4].reshape(-1, 2, 2)
+            # sorted by source, the changes are the CSR entries in order: row g * m_src + s sums the changes
+            # of source s weighted by group g's delta; groups in blocks of at most ~CHANGE_BLOCK output numbers
+            counts = np.bincount(source, minlength=self.size)
+            n_groups = base.shape[0]
+            step = max(1, CHANGE_BLOCK // max(1, self.size * terms.shape[1]))
+            for lo in range(0, n_groups, step):
+                hi = min(lo + step, n_groups)
+                pick = _block_rows(delta[lo:hi].ravel(), np.tile(np.arange(source.size), hi - lo), counts, hi - lo)
+                change = np.moveaxis((pick @ terms).reshape(hi - lo, self.size, -1), 0, 1)  # (m_src, groups, width)
+                gram["raw"][:, lo:hi] += change[..., :4].reshape(self.size, hi - lo, 2, 2)
                 if m:
-                    gram["b"][:, g] += change[:, 4 : 4 + 2 * m].reshape(-1, m, 2)
-                    gram["a"][:, g] += change[:, 4 + 2 * m :].reshape(-1, m, m)
+                    gram["b"][:, lo:hi] += change[..., 4 : 4 + 2 * m].reshape(self.size, hi - lo, m, 2)
+                    gram["a"][:, lo:hi] += change[..., 4 + 2 * m :].reshape(self.size, hi - lo, m, m)
         return self._combine(grid.finish_gram(gram))
