@@ -12,6 +12,8 @@ with the number of populations.
 
 Job times come from Snakemake's metadata (``.snakemake/metadata``: start and end of every job
 of the run that made each output), so the numbers are those of the run itself, not of a re-timing.
+On a run still going, every number is that of its finished jobs (the units are counted from the
+per-chunk tables those jobs wrote).
 """
 
 from __future__ import annotations
@@ -52,7 +54,7 @@ def units(results):
     pops = results / "populations" / "summary" / "populations.csv"
     if pops.exists():
         out["population_draws"] = (len(pd.read_csv(pops)), "population")
-    pairs = sum(len(pd.read_csv(p)) for p in (results / "resolve").glob("*/nres.csv"))
+    pairs = sum(resolved_pairs(p) for p in (results / "resolve").iterdir() if p.is_dir())
     if pairs:
         out["resolve_chunk"] = (pairs, "(population, array)")
     sources = sum(len(pd.read_csv(p)) for p in (results / "fisher").glob("*/fisher_chunk~*.csv"))
@@ -61,17 +63,24 @@ def units(results):
     return out
 
 
+def resolved_pairs(preset_dir):
+    """(population, array) pairs in a preset's per-chunk N_res tables: those of its finished resolve
+    jobs, so a run still going is costed by what it has done."""
+    return sum(len(pd.read_csv(p)) for p in preset_dir.glob("nres_chunk~*.csv"))
+
+
 def preset_costs(jobs, results):
     """Per convention preset: the summed time of its resolve and Fisher jobs, its (population, array)
     pairs and Fisher sources, and their cost per unit, with each preset's ratio to the paper preset's."""
     rows = []
-    for preset_dir in sorted((results / "resolve").iterdir()):
-        if not (preset_dir / "nres.csv").exists():
+    for preset_dir in sorted(p for p in (results / "resolve").iterdir() if p.is_dir()):
+        pairs = resolved_pairs(preset_dir)
+        if not pairs:
             continue
         preset = preset_dir.name
         row = {"preset": preset}
         for rule, stage, unit_count in (
-            ("resolve_chunk", "resolve", len(pd.read_csv(preset_dir / "nres.csv"))),
+            ("resolve_chunk", "resolve", pairs),
             (
                 "fisher_chunk",
                 "fisher",
