@@ -272,7 +272,7 @@ class _TimingSNR(_Evaluator):
 #: the exact signal leaks into the nearby modes, where the background is lower), a sub-band pair's
 #: power is scaled by the timing model's largest transmission at its frequency, the harmonics of a
 #: source in one bin add in amplitude (they are closer than 1/T), and the bound is multiplied by
-#: TIMING_BOUND_MARGIN. Over 120 populations of the study the exact SNR^2 stays below 1.15 times the
+#: TIMING_BOUND_MARGIN. Over 180 populations of the study the exact SNR^2 stays below 1.30 times the
 #: bound (docs/resolve.md; :func:`timing_bound_excess`, benchmarks/bench_timing.py --check)
 TIMING_BOUND_SHIFT = 1
 TIMING_BOUND_MARGIN = 4.0
