@@ -13,6 +13,7 @@ from helpers import approx
 from eccpta.arrays.pta import PTA
 from eccpta.constants import DAY, YR
 from eccpta.population.diagnostics import frequency_drift
+from eccpta.population.distribution import model_tracks
 from eccpta.population.model_library import build_library, table_csv
 from eccpta.resolve import robustness as rb
 from eccpta.resolve.study import resolve_population
@@ -192,3 +193,22 @@ def test_the_study_on_real_populations_is_the_studys_own(quick_config):
     for array in ("mpta", "ska"):
         has = table[f"n_sources_{array}"] > 0
         assert table.loc[has, [f"median_log10_f2_{array}", f"median_z_{array}"]].notna().all().all()
+
+
+def test_the_study_gives_the_same_table_with_the_stored_tracks_and_two_workers(quick_config):
+    """Two workers holding the given tracks, and a model key shared by two libraries (its density
+    computed once), give the table and sources of one process computing everything itself."""
+    rob = {**ROB, "models": [0], "e0_values": [0.0], "C_values": [1.0], "variants": ["calibration_none"]}
+    settings = StudySettings.parse(quick_config)
+    libraries = [
+        (build_library(population_models_settings({**quick_config["population_models"], "calibration": c}))[1], [1.0])
+        for c in ("measured", "none")
+    ]
+    tasks, owners = rb._model_tasks(settings, libraries, rob, None)
+    assert len(tasks) == 1 and owners[0] == [(0, 0), (1, 0)]  # one model key, in both libraries
+    alone = rb.robustness_study(quick_config, rob, workers=1)
+    tracks = {(1.0, 0.0): model_tracks(1.0, 0.0, settings.draws)}
+    shared = rb.robustness_study(quick_config, rob, tracks=tracks, workers=2)
+    for ours, theirs in zip(alone, shared, strict=True):
+        pd.testing.assert_frame_equal(ours, theirs, check_exact=True)
+    assert list(alone[0]["variant"]) == ["baseline", "calibration_none"]

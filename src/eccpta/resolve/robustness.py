@@ -20,6 +20,7 @@ the variant's SKA with every preset of ``robustness.presets``.
 
 from __future__ import annotations
 
+import contextlib
 import json
 from concurrent.futures import ProcessPoolExecutor
 
@@ -157,10 +158,20 @@ def _ska_arrays(settings, seed, scales, pool):
 
 
 def _model_task(args):
-    """Draw and resolve every population of one model of a library (a worker's job)."""
-    settings, presets, model_id, model_key, density_scale, e0_values, C_values, draws, scales, pool = args
+    """Draw and resolve every population of the models of one model key (a worker's job): the
+    key's merger-rate density is computed once and scaled by each library's ``density_scale``.
+    Returns ``[(pops, tables)]``, one per instance of ``instances``."""
+    settings, presets, model_key, instances, e0_values, C_values, draws, pool = args
+    dens = model_density(model_key, settings.draws)
+    return [
+        _model_populations(settings, presets, model_id, dens * float(scale), e0_values, C_values, draws, scales, pool)
+        for model_id, scale, scales in instances
+    ]
+
+
+def _model_populations(settings, presets, model_id, dens, e0_values, C_values, draws, scales, pool):
+    """Draw and resolve every population of one model of density ``dens`` (see :func:`library_populations`)."""
     study = settings.draws
-    dens = model_density(model_key, study) * float(density_scale)
     mpta = settings.arrays.array("mpta")
     by_preset = {p: settings.with_conventions(p) for p in presets}
     pops, tables = [], []
@@ -191,19 +202,56 @@ def _model_task(args):
     return pops, tables
 
 
+#: tracks {(C, e0, study): Tracks} of this process: computed once (:func:`_tracks`) or given to
+#: each worker of the study by :func:`_share_tracks`
 _TRACKS = {}
 
 
 def _tracks(C, e0, study):
-    """Tracks of (C, e0), cached per worker process."""
+    """Tracks of (C, e0), cached per process."""
     key = (float(C), float(e0), study)
     if key not in _TRACKS:
         _TRACKS[key] = model_tracks(C, e0, study)
     return _TRACKS[key]
 
 
+def _share_tracks(tracks):
+    """Worker initializer: ``tracks`` {(C, e0, study): Tracks} become this process's cache."""
+    _TRACKS.update(tracks)
+
+
+def _compute_tracks(args):
+    return model_tracks(*args)
+
+
+def _library_models(section):
+    """The models.csv rows of the library of a ``population_models`` section."""
+    return build_library(population_models_settings(section))[1]
+
+
+def _model_tasks(settings, libraries, robustness, pool):
+    """The :func:`_model_task` arguments of the models of every library, one per model key (the
+    largest first), and ``[(library, model id)]`` of each task's instances.
+
+    ``libraries``: ``[(models, scales)]``, a library's models.csv rows and its SKA red-noise scales."""
+    by_key = {}
+    for lib, (models, scales) in enumerate(libraries):
+        ids = robustness["models"] if robustness["models"] is not None else range(len(models))
+        for i in ids:
+            m = models[int(i)]
+            by_key.setdefault(m["model_key"], []).append(
+                (lib, int(m["model_id"]), float(m["density_scale"]), tuple(scales))
+            )
+    common = tuple(tuple(robustness[k]) for k in ("e0_values", "C_values", "draws"))
+    tasks, owners = [], []
+    for key, inst in sorted(by_key.items(), key=lambda kv: -sum(len(i[3]) for i in kv[1])):
+        tasks.append((settings, tuple(robustness["presets"]), key, [i[1:] for i in inst], *common, pool))
+        owners.append([(i[0], i[1]) for i in inst])
+    return tasks, owners
+
+
 def library_populations(settings, library_models, robustness, *, scales=(1.0,), pool=None, executor=None):
-    """Draw and resolve the subsample of one library.
+    """Draw and resolve the subsample of one library (:func:`robustness_study` draws every library at once).
 
     Parameters
     ----------
@@ -215,7 +263,7 @@ def library_populations(settings, library_models, robustness, *, scales=(1.0,), 
     scales : sequence of float
         SKA red-noise scales to resolve with (0: white noise only).
     executor : concurrent.futures.Executor, optional
-        Runs one model per task (the result does not depend on it); default: in this process.
+        Runs one model key per task (the result does not depend on it); default: in this process.
 
     Returns
     -------
@@ -225,29 +273,25 @@ def library_populations(settings, library_models, robustness, *, scales=(1.0,), 
     sources : pandas.DataFrame
         The resolved sources: model, e0, C, draw, preset, array, red_noise_scale, mc, q, z, fk, e, f2, snr.
     """
-    ids = robustness["models"] if robustness["models"] is not None else range(len(library_models))
-    tasks = []
-    for i in ids:
-        m = library_models[int(i)]
-        tasks.append(
-            (
-                settings,
-                tuple(robustness["presets"]),
-                int(m["model_id"]),
-                m["model_key"],
-                float(m["density_scale"]),
-                tuple(robustness["e0_values"]),
-                tuple(robustness["C_values"]),
-                tuple(robustness["draws"]),
-                tuple(scales),
-                pool,
-            )
-        )
-    results = list(executor.map(_model_task, tasks)) if executor is not None else [_model_task(t) for t in tasks]
-    pops = pd.DataFrame([r for p, _ in results for r in p])
-    tables = [t for _, ts in results for t in ts]
-    sources = pd.concat(tables, ignore_index=True) if tables else pd.DataFrame()
-    return pops, sources
+    return _libraries_populations(settings, [(library_models, scales)], robustness, pool, executor)[0]
+
+
+def _libraries_populations(settings, libraries, robustness, pool, executor):
+    """:func:`library_populations` of every library of ``[(models, scales)]``, all models' tasks
+    at once; the rows of each library in the order of its model ids."""
+    tasks, owners = _model_tasks(settings, libraries, robustness, pool)
+    results = executor.map(_model_task, tasks) if executor is not None else map(_model_task, tasks)
+    done = {}
+    for owner, result in zip(owners, results):
+        done.update(zip(owner, result))
+    out = []
+    for lib, (models, _) in enumerate(libraries):
+        ids = robustness["models"] if robustness["models"] is not None else range(len(models))
+        per_model = [done[(lib, int(models[int(i)]["model_id"]))] for i in ids]
+        pops = pd.DataFrame([r for p, _ in per_model for r in p])
+        tables = [t for _, ts in per_model for t in ts]
+        out.append((pops, pd.concat(tables, ignore_index=True) if tables else pd.DataFrame()))
+    return out
 
 
 def _median(v):
@@ -321,7 +365,7 @@ def variant_rows(name, switches, base, library_models, pops, sources, robustness
     return rows
 
 
-def robustness_study(config, robustness, *, pool=None, workers=1, log=None):
+def robustness_study(config, robustness, *, pool=None, tracks=None, workers=1, log=None):
     """The robustness table: one row per (variant, preset).
 
     Parameters
@@ -332,8 +376,10 @@ def robustness_study(config, robustness, *, pool=None, workers=1, log=None):
         The ``robustness`` section: ``models`` (ids; null = all), ``e0_values``, ``C_values``,
         ``draws``, ``presets``, ``variants`` (null = all), ``red_noise_factor``.
     pool : path or MSPPool, optional
+    tracks : mapping, optional
+        ``{(C, e0): Tracks}`` of the study (e.g. its stored tracks files); the missing ones are computed.
     workers : int
-        Processes, shared by every library (each keeps its tracks); 1: this process.
+        Processes, shared by every library (each gets the tracks); 1: this process.
     log : file, optional
 
     Returns
@@ -350,34 +396,61 @@ def robustness_study(config, robustness, *, pool=None, workers=1, log=None):
         Every resolved source of every library (with a ``library`` column).
     """
     settings = StudySettings.parse(config)
+    study = settings.draws
     variants = study_variants(config, robustness)
     base = variants["baseline"]
     spans = {name: t.span for name, t in settings.arrays.timing}
-    libraries = {}
+    by_library = {}
     for name, sw in variants.items():
-        libraries.setdefault(tuple(sw[k] for k in LIBRARY_SWITCHES), []).append(name)
+        by_library.setdefault(tuple(sw[k] for k in LIBRARY_SWITCHES), []).append(name)
+    switches = [dict(zip(LIBRARY_SWITCHES, k)) for k in by_library]
+    sections = [
+        {**config.get("population_models", {}), **{k.split(".")[1]: v for k, v in sw.items()}} for sw in switches
+    ]
+    given = {(float(C), float(e0)): t for (C, e0), t in (tracks or {}).items()}
+    todo = [
+        (float(C), float(e0), study)
+        for C in robustness["C_values"]
+        for e0 in robustness["e0_values"]
+        if (float(C), float(e0)) not in given
+    ]
+    # the libraries and the missing tracks first, then every library's models at once, each worker
+    # holding every track
+    with _executor(workers) as ex:
+        run = ex.map if ex is not None else map
+        models = list(run(_library_models, sections))
+        given.update({k[:2]: t for k, t in zip(todo, run(_compute_tracks, todo))})
+    shared = {(C, e0, study): t for (C, e0), t in given.items()}
+    libraries = [
+        (m, sorted({float(variants[n]["arrays.ska.red_noise_scale"]) for n in names}))
+        for m, names in zip(models, by_library.values())
+    ]
+    if workers > 1:
+        with _executor(workers, initializer=_share_tracks, initargs=(shared,)) as ex:
+            drawn = _libraries_populations(settings, libraries, robustness, pool, ex)
+    else:
+        saved = dict(_TRACKS)
+        _share_tracks(shared)
+        try:
+            drawn = _libraries_populations(settings, libraries, robustness, pool, None)
+        finally:
+            _TRACKS.clear()
+            _TRACKS.update(saved)
     rows, all_sources = [], []
-    executor = ProcessPoolExecutor(max_workers=int(workers)) if workers > 1 else None
-    try:
-        for lib_key, names in libraries.items():
-            switches = dict(zip(LIBRARY_SWITCHES, lib_key))
-            section = {**config.get("population_models", {}), **{k.split(".")[1]: v for k, v in switches.items()}}
-            _, models, _ = build_library(population_models_settings(section))
-            scales = sorted({float(variants[n]["arrays.ska.red_noise_scale"]) for n in names})
-            pops, sources = library_populations(
-                settings, models, robustness, scales=scales, pool=pool, executor=executor
-            )
-            if log is not None:
-                print(f"library {switches}: {len(pops)} rows, {len(sources)} sources", file=log, flush=True)
-            for n in names:
-                rows.extend(variant_rows(n, variants[n], base, models, pops, sources, robustness, spans))
-            if len(sources):
-                all_sources.append(sources.assign(library=json.dumps(switches, sort_keys=True)))
-    finally:
-        if executor is not None:
-            executor.shutdown()
+    for sw, names, lib_models, (pops, sources) in zip(switches, by_library.values(), models, drawn):
+        if log is not None:
+            print(f"library {sw}: {len(pops)} rows, {len(sources)} sources", file=log, flush=True)
+        for n in names:
+            rows.extend(variant_rows(n, variants[n], base, lib_models, pops, sources, robustness, spans))
+        if len(sources):
+            all_sources.append(sources.assign(library=json.dumps(sw, sort_keys=True)))
     order = {n: i for i, n in enumerate(variants)}
     table = pd.DataFrame(rows).sort_values(
         ["variant", "preset"], key=lambda c: c.map(order) if c.name == "variant" else c
     )
     return table.reset_index(drop=True), (pd.concat(all_sources, ignore_index=True) if all_sources else pd.DataFrame())
+
+
+def _executor(workers, **kwargs):
+    """A process pool of ``workers`` (> 1), else a context holding None (work in this process)."""
+    return ProcessPoolExecutor(max_workers=int(workers), **kwargs) if workers > 1 else contextlib.nullcontext()
