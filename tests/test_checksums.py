@@ -116,3 +116,37 @@ def test_dataset_without_checksum_is_refused(tmp_path):
         np.testing.assert_array_equal(read_dataset(h5, "y"), np.arange(3))
         with pytest.raises(CorruptFileError, match="has no checksum"):
             read_dataset(h5, "x")
+
+
+def test_compressed_dataset_keeps_values_and_checksum_and_a_flipped_byte_is_refused(tmp_path, rng):
+    """Compression is lossless (same values, same checksum as without it); a byte flipped inside a
+    compressed chunk is refused, whether it breaks the gzip stream or only the values."""
+    values = rng.normal(size=(40, 391))
+    path = tmp_path / "c.h5"
+    with h5py.File(path, "w") as h5:
+        plain = create_dataset(h5, "plain", values)
+        packed = create_dataset(h5, "packed", values, compress=True)
+        create_dataset(h5, "scalar", 3.0, compress=True)  # no chunks for a scalar
+        assert packed.compression == "gzip" and packed.shuffle and plain.compression is None
+        assert packed.attrs["sha256"] == plain.attrs["sha256"]
+        offset = packed.id.get_chunk_info(0).byte_offset
+    with h5py.File(path, "r") as h5:
+        np.testing.assert_array_equal(read_dataset(h5, "packed"), values)
+        assert read_dataset(h5, "scalar") == 3.0
+    with open(path, "r+b") as f:
+        f.seek(offset + 100)
+        byte = f.read(1)
+        f.seek(offset + 100)
+        f.write(bytes([byte[0] ^ 0xFF]))
+    with h5py.File(path, "r") as h5, pytest.raises(CorruptFileError, match=rf"packed of {path}"):
+        read_dataset(h5, "packed")
+
+
+def test_resolved_catalogue_is_compressed(tmp_path):
+    path = tmp_path / "resolved.h5"
+    sources = pd.DataFrame({"model": [0, 1], "array": ["ska", "mpta"], "snr": [7.0, 4.0]})
+    harmonics = {"n": np.array([2, 2, 3]), "snr2": np.array([40.0, 9.0, 7.0]), "offset": np.array([0, 1, 3])}
+    write_resolved(path, [sources], [harmonics], {"test": True})
+    with h5py.File(path, "r") as h5:
+        assert {h5[f"sources/{c}"].compression for c in sources} == {"gzip"}
+        assert h5["harmonics/snr2"].compression == "gzip"

@@ -35,9 +35,17 @@ def digest(values) -> str:
     return h.hexdigest()
 
 
-def create_dataset(group, name, data):
-    """``group.create_dataset(name, data=data)`` with the checksum of the stored values recorded."""
-    dset = group.create_dataset(name, data=data)
+#: HDF5 filters of a compressed dataset: byte shuffle, then gzip at level 1 (standard HDF5, so any
+#: HDF5 reader opens it; higher levels shrink the resolve catalogues by ~1% more at twice the time)
+COMPRESSION = {"shuffle": True, "compression": "gzip", "compression_opts": 1}
+
+
+def create_dataset(group, name, data, *, compress=False):
+    """``group.create_dataset(name, data=data)`` with the checksum of the stored values recorded;
+    ``compress``: through the lossless filters :data:`COMPRESSION` (same values, same checksum)."""
+    data = np.asarray(data)
+    filters = COMPRESSION if compress and data.ndim and data.size else {}
+    dset = group.create_dataset(name, data=data, **filters)
     dset.attrs[ATTR] = digest(dset[()])
     return dset
 

@@ -6,11 +6,12 @@ Layout: group ``sources`` (one dataset per column; ``array`` as bytes), group ``
 and ``hc2``, ``sh_vp`` (shape (n_populations, N + 1); attributes ``span``, ``cadence`` [s]): the
 background each population ends with in that array, every resolved source subtracted (the noise
 of its sources' Fisher errors), root attribute ``provenance`` (JSON). Written atomically; every
-dataset checksummed (:mod:`eccpta.checksums`).
+dataset checksummed and gzip-compressed (:mod:`eccpta.checksums`).
 """
 
 from __future__ import annotations
 
+import functools
 import json
 
 import h5py
@@ -46,24 +47,25 @@ def write_resolved(path, sources, harmonics, provenance_record, final_background
     n = [h["n"] for h in harmonics]
     snr2 = [h["snr2"] for h in harmonics]
     lengths = np.concatenate([np.diff(h["offset"]) for h in harmonics]) if harmonics else np.zeros(0, np.int64)
+    store = functools.partial(create_dataset, compress=True)
     with atomic_output(path) as tmp:
         with h5py.File(tmp, "w") as h5:
             h5.attrs["provenance"] = json.dumps(provenance_record, sort_keys=True, default=str)
             grp = h5.create_group("sources")
             for col in table.columns:
                 values = table[col].to_numpy()
-                create_dataset(grp, col, values.astype("S16") if values.dtype == object else values)
-            create_dataset(h5, "harmonics/n", np.concatenate(n) if n else np.zeros(0, np.int64))
-            create_dataset(h5, "harmonics/snr2", np.concatenate(snr2) if snr2 else np.zeros(0))
-            create_dataset(h5, "harmonics/offset", np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64))
+                store(grp, col, values.astype("S16") if values.dtype == object else values)
+            store(h5, "harmonics/n", np.concatenate(n) if n else np.zeros(0, np.int64))
+            store(h5, "harmonics/snr2", np.concatenate(snr2) if snr2 else np.zeros(0))
+            store(h5, "harmonics/offset", np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64))
             for array in dict.fromkeys(row["array"] for row in rows):
                 mine = [row for row in rows if row["array"] == array]
                 grp = h5.create_group(f"final_backgrounds/{array}")
                 grp.attrs["span"], grp.attrs["cadence"] = mine[0]["background"].span, mine[0]["background"].cadence
                 for key in POPULATION_KEYS:
-                    create_dataset(grp, key, np.array([row[key] for row in mine]))
-                create_dataset(grp, "hc2", np.stack([row["background"].hc2 for row in mine]))
-                create_dataset(grp, "sh_vp", np.stack([row["background"].sh_vp for row in mine]))
+                    store(grp, key, np.array([row[key] for row in mine]))
+                store(grp, "hc2", np.stack([row["background"].hc2 for row in mine]))
+                store(grp, "sh_vp", np.stack([row["background"].sh_vp for row in mine]))
 
 
 def read_resolved(path):

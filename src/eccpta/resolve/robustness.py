@@ -276,14 +276,17 @@ def library_populations(settings, library_models, robustness, *, scales=(1.0,), 
     return _libraries_populations(settings, [(library_models, scales)], robustness, pool, executor)[0]
 
 
-def _libraries_populations(settings, libraries, robustness, pool, executor):
+def _libraries_populations(settings, libraries, robustness, pool, executor, log=None):
     """:func:`library_populations` of every library of ``[(models, scales)]``, all models' tasks
-    at once; the rows of each library in the order of its model ids."""
+    at once; the rows of each library in the order of its model ids. ``log``: a line per tenth of
+    the tasks done."""
     tasks, owners = _model_tasks(settings, libraries, robustness, pool)
     results = executor.map(_model_task, tasks) if executor is not None else map(_model_task, tasks)
     done = {}
-    for owner, result in zip(owners, results):
+    for k, (owner, result) in enumerate(zip(owners, results), start=1):
         done.update(zip(owner, result))
+        if log is not None and (10 * k) // len(tasks) > (10 * (k - 1)) // len(tasks):
+            print(f"{k} of {len(tasks)} model keys drawn and resolved", file=log, flush=True)
     out = []
     for lib, (models, _) in enumerate(libraries):
         ids = robustness["models"] if robustness["models"] is not None else range(len(models))
@@ -427,12 +430,12 @@ def robustness_study(config, robustness, *, pool=None, tracks=None, workers=1, l
     ]
     if workers > 1:
         with _executor(workers, initializer=_share_tracks, initargs=(shared,)) as ex:
-            drawn = _libraries_populations(settings, libraries, robustness, pool, ex)
+            drawn = _libraries_populations(settings, libraries, robustness, pool, ex, log)
     else:
         saved = dict(_TRACKS)
         _share_tracks(shared)
         try:
-            drawn = _libraries_populations(settings, libraries, robustness, pool, None)
+            drawn = _libraries_populations(settings, libraries, robustness, pool, None, log)
         finally:
             _TRACKS.clear()
             _TRACKS.update(saved)
