@@ -269,3 +269,28 @@ def test_robustness_cause_names_the_variant_that_moves_a_claim_most():
     assert "is a (" in text and "1.2 (+0.2) (± 0.05 → ± 0.06)" in text
     assert robustness_cause("snr15", t, "paper") == ""  # no robustness column for the claim
     assert "is small (" in robustness_cause("f2_ska", t, "paper", min_fraction=0.05)
+
+
+def test_an_agreeing_n_res_at_high_e0_cites_the_robustness_study_when_the_e0_trend_differs():
+    """SKA: 40 at e0 = 0.9 can agree while the published rise 40/30 does not: the cause then cites
+    the variant that moves the e0 ratio most; a ratio within 2 standard errors of 4/3 does not."""
+    from eccpta.report.comparison import PAPER_CLAIMS, _cause, _trend_differs
+
+    claim = next(c for c in PAPER_CLAIMS if c.key == "nres_ska_09")
+    t = pd.DataFrame(
+        {
+            "variant": ["baseline", "C_10"],
+            "preset": "paper",
+            "config_diff": ["{}", '{"C_values": [[0.1, 1.0, 10.0], [10.0]]}'],
+            "n_populations": [972, 324],
+            "e0_ratio_ska": [1.03, 1.39],
+            "e0_ratio_se_ska": [0.03, 0.05],
+        }
+    )
+    context = {"headline_preset": "paper", "robustness": t}
+    assert _trend_differs(claim, t, "paper")
+    assert "is C_10 (" in _cause(claim, "agrees", context)
+    near = t.assign(e0_ratio_ska=[1.30, 1.39])
+    assert not _trend_differs(claim, near, "paper")
+    assert _cause(claim, "agrees", {**context, "robustness": near}) == ""
+    assert not _trend_differs(next(c for c in PAPER_CLAIMS if c.key == "nres_ska_0"), t, "paper")

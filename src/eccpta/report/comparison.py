@@ -455,6 +455,20 @@ def robustness_cause(claim_key, robustness, preset, min_fraction=0.25):
     )
 
 
+def _trend_differs(claim, robustness, preset):
+    """Whether the robustness baseline's e0 ratio of an e0 = 0.9 N_res claim, mean N_res(0.9) /
+    N_res(0), lies more than twice its standard error from the published ratio of medians (an
+    N_res that agrees at e0 = 0.9 can still miss the paper's trend with e0)."""
+    if claim.quantity != "n_res" or claim.e0 != 0.9:
+        return False
+    t = robustness[(robustness["variant"] == "baseline") & (robustness["preset"] == preset)]
+    if t.empty:
+        return False
+    ratio, se = (float(t[f"{k}_{claim.array}"].iloc[0]) for k in ("e0_ratio", "e0_ratio_se"))
+    published = paper.NRES[(claim.array, 0.9)][0] / paper.NRES[(claim.array, 0.0)][0]
+    return bool(abs(ratio - published) > 2 * se)
+
+
 def _cause(claim, verdict, context):
     """Cause of a difference, from the experiments in ``context``; '' where none applies."""
     notes = []
@@ -488,7 +502,7 @@ def _cause(claim, verdict, context):
     if headline is not None and claim.key == "f2_ska":
         notes.append(_white_cause(claim, headline, preset))
     moved = robustness_cause(claim.key, context["robustness"], preset) if "robustness" in context else ""
-    if moved and not verdict.startswith("agrees"):
+    if moved and (not verdict.startswith("agrees") or _trend_differs(claim, context["robustness"], preset)):
         notes.append(moved)
     if verdict == "differs" and not notes:
         notes.append("not isolated by an experiment of the pipeline")
