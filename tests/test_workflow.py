@@ -66,14 +66,23 @@ def test_paper_dag_is_small(tmp_path):
     assert counts.get("total", 0) <= 500
 
 
-@pytest.mark.parametrize("overlay", ["robustness_reduced.yaml", "robustness_timing.yaml"])
-def test_robustness_overlays_run_as_documented(tmp_path, overlay):
+@pytest.mark.parametrize("overlay, n_tracks", [("robustness_reduced.yaml", 6), ("robustness_timing.yaml", 9)])
+def test_robustness_overlays_run_as_documented(tmp_path, overlay, n_tracks):
     """The robustness study's shipped overlays, layered on the paper config as docs/resolve.md says,
-    are valid and make the study one job (after the SKA pool)."""
+    are valid and make the study one job (after the SKA pool and the tracks of its C and e0)."""
     wd = workdir(tmp_path)
     shutil.copy(ROOT / "config" / overlay, wd / "config" / overlay)
     counts = job_counts(["--configfile", f"config/{overlay}", "--", "robustness_study"], wd)
-    assert counts.get("robustness_study") == 1 and counts.get("total") == 2, counts
+    assert counts.get("robustness_study") == 1 and counts.get("population_tracks") == n_tracks, counts
+    assert counts.get("total") == 2 + n_tracks, counts
+
+
+def test_with_robustness_puts_the_study_in_the_full_run(tmp_path):
+    """config/with_robustness.yaml: `rule all` runs the robustness study once, for the report."""
+    wd = workdir(tmp_path)
+    shutil.copy(ROOT / "config" / "with_robustness.yaml", wd / "config" / "with_robustness.yaml")
+    assert "robustness_study" not in job_counts([], wd)
+    assert job_counts(["--configfile", "config/with_robustness.yaml"], wd).get("robustness_study") == 1
 
 
 #: bad configurations and the key each message must name
