@@ -2,7 +2,7 @@
 # (docs/figures.md): results_dir/tables/headline.csv, results_dir/report/comparison.{md,csv}; the gallery.
 import os
 
-from eccpta.report.gallery import GALLERY_FIGURES
+from eccpta.report.gallery import GALLERY_FIGURES, ROBUSTNESS_FIGURE
 
 
 rule report_comparison:
@@ -47,7 +47,7 @@ _GALLERY_FIGURES = [
     (stem.format(preset=p), title.format(preset=p))
     for stem, title in GALLERY_FIGURES
     for p in (PRESETS if "{preset}" in stem else [None])
-]
+] + ([ROBUSTNESS_FIGURE] if config["robustness"]["enabled"] else [])
 
 
 rule gallery:

@@ -13,6 +13,7 @@ from PIL import Image
 
 __all__ = [
     "GALLERY_FIGURES",
+    "ROBUSTNESS_FIGURE",
     "MAX_PNG_BYTES",
     "shrink_png",
     "nres_markdown",
@@ -38,6 +39,8 @@ GALLERY_FIGURES = (
     ("{preset}/fig10_precession", "Fig. 10: periastron precession during the observation ({preset} preset)"),
     ("{preset}/figA1_fisher_mpta", "Fig. A1: Fisher errors of the MPTA sources ({preset} preset)"),
 )
+#: the robustness study's figure, in the gallery of a run with ``robustness.enabled``
+ROBUSTNESS_FIGURE = ("robustness", "Which claims are robust: each claim per variant, beside the paper's value")
 
 
 def shrink_png(source, target, max_bytes=MAX_PNG_BYTES):
