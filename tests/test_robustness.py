@@ -196,9 +196,11 @@ def test_the_study_on_real_populations_is_the_studys_own(quick_config):
 
 
 def test_the_study_gives_the_same_table_with_the_stored_tracks_and_two_workers(quick_config):
-    """Two workers holding the given tracks, and a model key shared by two libraries (its density
-    computed once), give the table and sources of one process computing everything itself."""
-    rob = {**ROB, "models": [0], "e0_values": [0.0], "C_values": [1.0], "variants": ["calibration_none"]}
+    """Two workers holding the given tracks, a model key shared by two libraries (its density
+    computed once) and the mass calibration's root-finds on the pool give the table and sources of
+    one process computing everything itself."""
+    variants = ["calibration_none", "calibration_by_mbh_mass"]
+    rob = {**ROB, "models": [0], "e0_values": [0.0], "C_values": [1.0], "variants": variants}
     settings = StudySettings.parse(quick_config)
     libraries = [
         (build_library(population_models_settings({**quick_config["population_models"], "calibration": c}))[1], [1.0])
@@ -211,4 +213,4 @@ def test_the_study_gives_the_same_table_with_the_stored_tracks_and_two_workers(q
     shared = rb.robustness_study(quick_config, rob, tracks=tracks, workers=2)
     for ours, theirs in zip(alone, shared, strict=True):
         pd.testing.assert_frame_equal(ours, theirs, check_exact=True)
-    assert list(alone[0]["variant"]) == ["baseline", "calibration_none"]
+    assert list(alone[0]["variant"]) == ["baseline", *variants]

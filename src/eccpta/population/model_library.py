@@ -297,7 +297,7 @@ def calibration_scales(log10_a_selected, measured):
     return 10.0 ** (2 * (target - la))
 
 
-def mass_calibration_shifts(models, a_target, config=None, *, tol_dex=1e-5, max_iter=30):
+def mass_calibration_shifts(models, a_target, config=None, *, tol_dex=1e-5, max_iter=30, map=map):
     """Shift of each model's MBH-bulge normalisation [dex, rounded to 1e-6] that brings its A_yr
     to ``a_target`` with its merger-rate density unchanged.
 
@@ -315,6 +315,9 @@ def mass_calibration_shifts(models, a_target, config=None, *, tol_dex=1e-5, max_
     config : PopulationModelsSettings, optional
     tol_dex : float
         Convergence: |log10 A_yr - log10 a_target| below this.
+    map : callable
+        ``map(function, iterable)`` over the models' root-finds (e.g. a process pool's; the result
+        does not depend on it).
 
     Returns
     -------
@@ -325,26 +328,31 @@ def mass_calibration_shifts(models, a_target, config=None, *, tol_dex=1e-5, max_
     """
     cfg = config or PopulationModelsSettings.parse()
     target = np.log10(np.asarray(a_target, dtype=float))
-    shifts, reached = np.empty(target.size), np.empty(target.size)
-
-    def log_a(m, s):
-        return float(np.log10(candidate_a_yr([dataclasses.replace(m, mbh_shift_dex=float(s))], cfg)[0]))
-
-    for i, (m, t) in enumerate(zip(models, target)):
+    for m in models:
         if m.mbh_shift_dex:
             raise ValueError(f"model {m.key} is already shifted")
-        s0, f0 = 0.0, log_a(m, 0.0) - t
-        s1 = round(1.2 * -f0, 6)
-        f1 = log_a(m, s1) - t
-        for _ in range(max_iter):
-            if abs(f1) < tol_dex or f1 == f0:
-                break
-            s0, s1, f0 = s1, round(s1 - f1 * (s1 - s0) / (f1 - f0), 6), f1
-            f1 = log_a(m, s1) - t
-        if abs(f1) >= max(tol_dex, 1e-6):
-            raise RuntimeError(f"mass calibration of {m.key} did not converge (log10 A_yr off by {f1:.2g} dex)")
-        shifts[i], reached[i] = s1, 10.0 ** (f1 + t)
-    return shifts, reached
+    found = list(map(_mass_shift, [(m, t, cfg, tol_dex, max_iter) for m, t in zip(models, target)]))
+    return np.array([f[0] for f in found]), np.array([f[1] for f in found])
+
+
+def _mass_shift(args):
+    """(shift [dex], A_yr reached) of one model: the secant of :func:`mass_calibration_shifts`."""
+    m, t, cfg, tol_dex, max_iter = args
+
+    def log_a(s):
+        return float(np.log10(candidate_a_yr([dataclasses.replace(m, mbh_shift_dex=float(s))], cfg)[0]))
+
+    s0, f0 = 0.0, log_a(0.0) - t
+    s1 = round(1.2 * -f0, 6)
+    f1 = log_a(s1) - t
+    for _ in range(max_iter):
+        if abs(f1) < tol_dex or f1 == f0:
+            break
+        s0, s1, f0 = s1, round(s1 - f1 * (s1 - s0) / (f1 - f0), 6), f1
+        f1 = log_a(s1) - t
+    if abs(f1) >= max(tol_dex, 1e-6):
+        raise RuntimeError(f"mass calibration of {m.key} did not converge (log10 A_yr off by {f1:.2g} dex)")
+    return s1, 10.0 ** (f1 + t)
 
 
 def _describe(m: PopulationModel) -> dict:
@@ -374,9 +382,10 @@ def _describe(m: PopulationModel) -> dict:
     }
 
 
-def build_library(config=None):
+def build_library(config=None, *, map=map):
     """Enumerate candidates, compute their A_yr, select the models (``config``: the
-    PopulationModelsSettings, defaults otherwise).
+    PopulationModelsSettings, defaults otherwise; ``map``: runs the mass calibration's root-finds,
+    e.g. a process pool's, :func:`mass_calibration_shifts`).
 
     Returns
     -------
@@ -417,7 +426,7 @@ def build_library(config=None):
     a_drawn, la_drawn = a[sel] * np.sqrt(scales), la[sel] + 0.5 * np.log10(scales)
     shifts = np.zeros(sel.size)
     if by_mass:  # the same targets, reached by the masses: densities unchanged
-        shifts, a_drawn = mass_calibration_shifts([cands[i] for i in sel], a_drawn, cfg)
+        shifts, a_drawn = mass_calibration_shifts([cands[i] for i in sel], a_drawn, cfg, map=map)
         scales, la_drawn = np.ones(sel.size), np.log10(a_drawn)
     models = []
     for j, (i, k, s, ad, lad) in enumerate(zip(sel, scales, shifts, a_drawn, la_drawn)):

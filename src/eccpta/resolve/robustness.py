@@ -221,12 +221,26 @@ def _share_tracks(tracks):
 
 
 def _compute_tracks(args):
+    """:func:`model_tracks` of (C, e0, study) (a worker's job)."""
     return model_tracks(*args)
 
 
 def _library_models(section):
     """The models.csv rows of the library of a ``population_models`` section."""
     return build_library(population_models_settings(section))[1]
+
+
+def _build_libraries(sections, executor):
+    """The models.csv rows of the library of each section: on the pool's workers, except that a
+    library calibrated by MBH mass is built here with its per-model root-finds on the pool (they
+    are most of the time of all the libraries); in this process without a pool."""
+    if executor is None:
+        return [_library_models(s) for s in sections]
+    settings = [population_models_settings(s) for s in sections]
+    by_mass = [st.calibration == "measured" and st.calibration_by == "mbh_mass" for st in settings]
+    pending = {j: executor.submit(_library_models, s) for j, (s, m) in enumerate(zip(sections, by_mass)) if not m}
+    here = {j: build_library(st, map=executor.map)[1] for j, (st, m) in enumerate(zip(settings, by_mass)) if m}
+    return [here[j] if j in here else pending[j].result() for j in range(len(sections))]
 
 
 def _model_tasks(settings, libraries, robustness, pool):
@@ -420,9 +434,8 @@ def robustness_study(config, robustness, *, pool=None, tracks=None, workers=1, l
     # the libraries and the missing tracks first, then every library's models at once, each worker
     # holding every track
     with _executor(workers) as ex:
-        run = ex.map if ex is not None else map
-        models = list(run(_library_models, sections))
-        given.update({k[:2]: t for k, t in zip(todo, run(_compute_tracks, todo))})
+        models = _build_libraries(sections, ex)
+        given.update({k[:2]: t for k, t in zip(todo, (ex.map if ex else map)(_compute_tracks, todo))})
     shared = {(C, e0, study): t for (C, e0), t in given.items()}
     libraries = [
         (m, sorted({float(variants[n]["arrays.ska.red_noise_scale"]) for n in names}))
