@@ -15,22 +15,26 @@ and the projected Gram matrix G_g of the four series (s+, sx, s0+, s0x) in noise
 One evaluation is the two polarisations on the TOAs (:func:`eccpta.signal.waveform.harmonic_series`
 of the coefficients of :func:`eccpta.signal.waveform.polarisation_coefficients`), their rfft, and
 two matrix products over the Fourier modes: the noise-weighted products (n_groups, n_f) x (n_f, 8)
-and the timing-model projections (r m, 2 n_f) x (2 n_f, 2), with the inverse noise of the groups
-written as a rank-r product U V (its singular values above :data:`SVD_TOL` of the largest; r ~ 20
-for 61 SKA noise groups, 1-2 for the MPTA, whose pulsars differ in white noise only). Everything of the truth
-and the noise is precomputed once per source.
+and the timing-model projections V (r, 2 n_f) x (2 n_f, 2 m) of the design-weighted transforms, with
+the inverse noise of the groups written as a rank-r product U S V (its singular values above
+:data:`SVD_TOL` of the largest; r ~ 20 for 61 SKA noise groups, 1-2 for the MPTA, whose pulsars
+differ in white noise only), then lifted to the groups by U S and their Cholesky factors. The
+harmonic count and the antenna patterns of the trial source are formed with scalar arithmetic.
+Everything of the truth and the noise is precomputed once per source.
 """
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from scipy import sparse
 
-from ..signal.geometry import antenna_patterns
-from ..signal.harmonics import unchecked_bessel_terms
+from ..signal.background import n_bins
+from ..signal.geometry import COINCIDENT_EPS, antenna_patterns
+from ..signal.harmonics import HAMERS_COEFFS, unchecked_bessel_terms
 from ..signal.snr import exact_background_psd
 from ..signal.timing import check_timing_model, timing_grid
-from ..signal.timing_snr import signal_harmonics
 from ..signal.waveform import harmonic_series, polarisation_coefficients
 from ..validation import check_source
 
@@ -38,6 +42,11 @@ __all__ = ["TimingLikelihood", "SVD_TOL"]
 
 #: singular values of the (groups x modes) inverse-noise matrix kept, relative to the largest
 SVD_TOL = 1e-15
+
+
+def _n_peak(e):
+    """:func:`eccpta.signal.harmonics.n_peak` of a float e (the same operations on Python floats)."""
+    return 2 * (1 + sum(c * e ** (k + 1) for k, c in enumerate(HAMERS_COEFFS))) * (1 - e**2) ** -1.5
 
 
 class TimingLikelihood:
@@ -95,12 +104,14 @@ class TimingLikelihood:
             # w = U V over the groups, to SVD_TOL: the projections cost rank x m x 2 n_f, not n_groups x ...
             u, sv, vt = np.linalg.svd(w, full_matrices=False)
             rank = int(np.count_nonzero(sv > SVD_TOL * sv[0]))
-            xm = np.concatenate([grid.xm.real, grid.xm.imag])  # (2 n_f, m)
-            v2 = np.concatenate([vt[:rank], vt[:rank]], axis=1)  # (r, 2 n_f)
-            #: rows (r, j): the r-th weight vector times design column j, shape (r m, 2 n_f)
-            self._proj = (v2[:, None, :] * xm.T[None]).reshape(rank * m, -1)
-            #: L_g^T M^T C_g^-1 = sum_r L_g^T U_gr (row r of _proj): rows (g, j), columns (r, i), shape (G m, r m)
-            self._lift = np.einsum("gij,gr->gjri", chol, u[:, :rank] * sv[:rank]).reshape(n_groups * m, rank * m)
+            #: the design columns (2 n_f, m), the weight vectors V (r, 2 n_f), U S (G, r) and L_g^T
+            #: (G, m, m): L_g^T M^T C_g^-1 x = L_g^T sum_r (U S)_gr sum_i V_ri M_i x_i
+            self._xm = np.concatenate([grid.xm.real, grid.xm.imag])
+            self._v2 = np.ascontiguousarray(np.concatenate([vt[:rank], vt[:rank]], axis=1))
+            self._us = u[:, :rank] * sv[:rank]
+            self._chol_t = np.ascontiguousarray(chol.transpose(0, 2, 1))
+        self._last_bin = n_bins(pta.span, pta.cadence)
+        self._pt = np.ascontiguousarray(np.asarray(pta.unit_vectors, dtype=float).T)  # (3, n_psr)
         self._onehot = sparse.csr_matrix(
             (np.ones(pta.n_psr), (group, np.arange(pta.n_psr))), shape=(n_groups, pta.n_psr)
         )
@@ -110,9 +121,47 @@ class TimingLikelihood:
         self._f0 = np.stack(antenna_patterns(self.truth["ra"], self.truth["dec"], self.truth["psi"], pta.unit_vectors))
         self.n_calls = 0
 
+    def _n_top(self, fk, e):
+        """:func:`eccpta.signal.timing_snr.signal_harmonics` of scalars, without array overheads:
+        n = 1..min(n_max(e), the largest n with floor(n f_k T) <= N) (n f_k T rises with n)."""
+        nm = math.ceil(self._options["nmax_factor"] * _n_peak(e) - 1e-9)
+        if self._options["harmonics_above_nyquist"]:
+            return nm
+        span, top = self.pta.span, self._last_bin
+
+        def inside(n):  # the same products as signal_harmonics
+            return math.floor(n * fk * span) <= top
+
+        n = min(nm, int(top / (fk * span)) + 1)
+        while n > 0 and not inside(n):
+            n -= 1
+        while n < nm and inside(n + 1):
+            n += 1
+        return n
+
+    def _patterns(self, ra, dec, psi):
+        """:func:`eccpta.signal.geometry.antenna_patterns` of one source in the array's pulsars."""
+        st, ct, sp, cp = math.cos(dec), math.sin(dec), math.sin(ra), math.cos(ra)  # theta = pi/2 - dec
+        cs, ss = math.cos(psi), math.sin(psi)
+        u0, v0 = (ct * cp, ct * sp, -st), (sp, -cp, 0.0)
+        basis = np.array(
+            [
+                [st * cp, st * sp, ct],
+                [cs * a - ss * b for a, b in zip(u0, v0)],
+                [ss * a + cs * b for a, b in zip(u0, v0)],
+            ]
+        )
+        npr, up, vp = basis @ self._pt  # (3, n_psr)
+        denom = 1.0 - npr
+        ok = denom > COINCIDENT_EPS
+        if not ok.all():
+            denom = np.where(ok, denom, 1.0)
+            return np.where(ok, 0.5 * (up**2 - vp**2) / denom, 0.0), np.where(ok, up * vp / denom, 0.0)
+        return 0.5 * (up**2 - vp**2) / denom, up * vp / denom
+
     def _transform(self, src):
         """Real and imaginary parts of the rfft of s+ and sx, stacked: shape (2 n_f, 2) [s]."""
-        n_top = signal_harmonics(src["fk"], src["e"], self.pta.span, self.pta.cadence, **self._options)
+        n_top = self._n_top(src["fk"], src["e"])
         n_f = self.grid.weights.size
         if n_top == 0:
             return np.zeros((2 * n_f, 2))
@@ -130,9 +179,11 @@ class TimingLikelihood:
 
     def _projections(self, x):
         """L_g^T M^T C_g^-1 of the series ``x`` (shape (2 n_f, q)), shape (G, m, q)."""
-        if not self._m:
-            return np.zeros((self._w.shape[0], 0, x.shape[1]))
-        return (self._lift @ (self._proj @ x)).reshape(self._w.shape[0], self._m, x.shape[1])
+        n_groups, m, q = self._w.shape[0], self._m, x.shape[1]
+        if not m:
+            return np.zeros((n_groups, 0, q))
+        weighted = self._v2 @ (self._xm[:, :, None] * x[:, None, :]).reshape(-1, m * q)  # (r, m q)
+        return self._chol_t @ (self._us @ weighted).reshape(n_groups, m, q)
 
     def _raw(self, x, y):
         """sum_i w_gi Re(conj(X_ia) Y_ib) of the stacked transforms x, y (2 n_f, q), shape (G, q, q')."""
@@ -143,21 +194,20 @@ class TimingLikelihood:
     def gram(self, src):
         """Projected Gram matrices of (s+, sx, s0+, s0x) in every noise group, shape (G, 4, 4) [s^2 / s^2]."""
         x = self._transform(src)
-        b = self._projections(x)
-        raw_self, raw_cross = self._raw(x, x), self._raw(x, self._x0)
-        top = np.concatenate([raw_self, raw_cross], axis=2)
-        bottom = np.concatenate([np.swapaxes(raw_cross, 1, 2), self._raw00], axis=2)
-        out = np.concatenate([top, bottom], axis=1)
+        top = self._raw(x, np.concatenate([x, self._x0], axis=1))  # (G, 2, 4): with itself and the truth
+        out = np.empty((top.shape[0], 4, 4))
+        out[:, :2] = top
+        out[:, 2:, :2] = np.swapaxes(top[:, :, 2:], 1, 2)
+        out[:, 2:, 2:] = self._raw00
         if self._m:
-            bb = np.concatenate([b, self._b0], axis=2)  # (G, m, 4)
-            out = out - np.matmul(bb.transpose(0, 2, 1), bb)
+            bb = np.concatenate([self._projections(x), self._b0], axis=2)  # (G, m, 4)
+            out -= np.matmul(bb.transpose(0, 2, 1), bb)
         return out
 
     def chi2(self, src):
         """sum_k (s_k(src) - s_k(theta0) | same) of a source mapping ``src`` (unchecked keys of
         :data:`eccpta.validation.SOURCE_KEYS`) = -2 log L."""
-        fp, fx = antenna_patterns(src["ra"], src["dec"], src["psi"], self.pta.unit_vectors)
-        c = np.concatenate([np.stack([fp, fx]), -self._f0])  # (4, n_psr)
+        c = np.concatenate([np.stack(self._patterns(src["ra"], src["dec"], src["psi"])), -self._f0])  # (4, n_psr)
         pattern_sums = (self._onehot @ (c[:, None, :] * c[None, :, :]).reshape(16, -1).T).reshape(-1, 4, 4)
         return float(np.sum(self.gram(src) * pattern_sums))
 
