@@ -73,6 +73,14 @@ def tracks_files(C):
     return [results(f"populations/tracks/C~{C}_e0~{e}.h5") for e in E0]
 
 
+def robustness_tracks_files():
+    """The study's tracks files of the robustness subsample, C-major (its C and e0 lie in the grids)."""
+    rob = config["robustness"]
+    return [
+        results(f"populations/tracks/C~{label(c)}_e0~{label(e)}.h5") for c in rob["C_values"] for e in rob["e0_values"]
+    ]
+
+
 def draw_sources(pchunks=None, Cs=None):
     """The density and tracks files the draws files of model chunks ``pchunks`` at C labels ``Cs``
     (default all) were drawn from: the jobs reading the draws files draw the populations those do not

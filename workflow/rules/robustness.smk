@@ -4,14 +4,6 @@
 # comparison report reads its table (and so `all` runs it).
 
 
-def robustness_tracks_files():
-    """The study's tracks files of the robustness subsample, C-major (its C and e0 lie in the grids)."""
-    rob = config["robustness"]
-    return [
-        results(f"populations/tracks/C~{label(c)}_e0~{label(e)}.h5") for c in rob["C_values"] for e in rob["e0_values"]
-    ]
-
-
 rule robustness_study:
     input:
         pool=rules.arrays_ska_pool.output.pool,
