@@ -104,3 +104,13 @@ def test_patterns_vectorise_over_sources(rng):
         fp1, fx1 = antenna_patterns(ra[i], dec[i], psi[i], p)
         np.testing.assert_allclose(fp[i], fp1, rtol=1e-14, atol=1e-15)
         np.testing.assert_allclose(fx[i], fx1, rtol=1e-14, atol=1e-15)
+
+
+def test_one_source_basis_is_bit_for_bit_that_of_a_batch():
+    """The scalar path of polarisation_basis performs the array path's operations: the same bits."""
+    rng = np.random.default_rng(4)
+    ra, dec, psi = rng.uniform([0, -1.5, 0], [2 * np.pi, 1.5, np.pi], (200, 3)).T
+    batch = polarisation_basis(ra, dec, psi)
+    for k in range(ra.size):
+        for one, many in zip(polarisation_basis(float(ra[k]), float(dec[k]), float(psi[k])), batch, strict=True):
+            np.testing.assert_array_equal(one, many[k])

@@ -11,7 +11,6 @@ from eccpta.fisher import PARAMETERS, fisher_errors, fisher_matrix, posterior_er
 from eccpta.fisher.likelihood import TimingLikelihood
 from eccpta.fisher.posterior import CREDIBLE, SourcePrior, run_sampler, summarise
 from eccpta.fisher.selection import select_sources
-from eccpta.signal.geometry import antenna_patterns
 from eccpta.signal.timing_snr import signal_harmonics
 from eccpta.signal.waveform import residuals
 
@@ -45,28 +44,6 @@ def test_likelihood_equals_the_dense_time_domain_gls(e):
     d = res(trial) - res(truth)
     dense = float(np.einsum("kt,kts,ks->", d, proj, d))
     assert TimingLikelihood(truth, pta, bg, timing_model=TIMING).chi2(trial) == approx(dense, rel=1e-9)
-
-
-def test_scalar_harmonic_count_and_patterns_equal_the_array_functions():
-    """The likelihood's scalar n_top equals signal_harmonics exactly (also at f_k T near an integer
-    and with the harmonics above the Nyquist frequency), and its antenna patterns equal
-    antenna_patterns to rounding, zero for a pulsar at the source."""
-    pta = small_pta()
-    like = TimingLikelihood(source(6.3, 0.3), pta, timing_model=TIMING)
-    above = TimingLikelihood(source(6.3, 0.3), pta, timing_model=TIMING, harmonics_above_nyquist=True)
-    rng = np.random.default_rng(8)
-    top = pta.span / pta.cadence / 2
-    fk_t = np.concatenate([10 ** rng.uniform(-1.5, np.log10(top), 3000), top / np.arange(1, 40), np.arange(1, 40.0)])
-    for x, e in zip(fk_t, rng.choice([0.0, 0.01, 0.5, 0.9, 0.97], fk_t.size)):
-        fk = x / pta.span
-        assert like._n_top(fk, e) == signal_harmonics(fk, e, pta.span, pta.cadence)
-        assert above._n_top(fk, e) == signal_harmonics(fk, e, pta.span, pta.cadence, harmonics_above_nyquist=True)
-    for ra, dec, psi in rng.uniform([0, -1.5, 0], [2 * np.pi, 1.5, np.pi], (50, 3)):
-        for ours, theirs in zip(like._patterns(ra, dec, psi), antenna_patterns(ra, dec, psi, pta.unit_vectors)):
-            np.testing.assert_allclose(ours, theirs, rtol=1e-12, atol=1e-13)
-    ra, dec = pta.psr_ra[0], pta.psr_dec[0]
-    fp, fx = like._patterns(ra, dec, 0.3)
-    assert fp[0] == fx[0] == 0.0 and np.all(np.isfinite(fp)) and np.all(np.isfinite(fx))
 
 
 @pytest.mark.parametrize("e", [0.1, 0.5])

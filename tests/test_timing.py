@@ -15,7 +15,8 @@ from eccpta.fisher import fisher_errors, fisher_matrix
 from eccpta.fisher.derivatives import PARAMETERS
 from eccpta.resolve.iterate import resolve_one_at_a_time, resolve_sources
 from eccpta.signal import timing_snr
-from eccpta.signal.background import Background
+from eccpta.signal.background import Background, n_bins
+from eccpta.signal.harmonics import n_max
 from eccpta.signal.snr import snr, snr2_per_harmonic
 from eccpta.signal.timing import TIMING_MODELS, design_matrix, timing_grid, toa_times
 from eccpta.signal.timing_snr import TimingBatch, signal_harmonics
@@ -457,3 +458,20 @@ def test_class_response_from_moments_equals_the_sum_over_pulsars():
     cos = unit_vector(sources["ra"], sources["dec"]) @ pta.unit_vectors.T
     direct = np.array([(0.25 * (1 + cos[:, members]) ** 2).sum(axis=1) for members in classes])
     assert terms._class_response(pta, classes) == approx(direct, 1e-12)
+
+
+def test_signal_harmonics_equals_the_count_over_every_harmonic():
+    """The search of signal_harmonics gives the number of n <= n_max(e) with floor(n f_k T) <= N
+    counted over all of them, also at f_k T near an integer or a divisor of N, and n_max(e) with the
+    harmonics above the Nyquist frequency; the unchecked form gives the same."""
+    span, cadence = 10 * YR, 14 * DAY
+    last = n_bins(span, cadence)
+    rng = np.random.default_rng(8)
+    fk_t = np.concatenate([10 ** rng.uniform(-1.5, np.log10(last), 3000), last / np.arange(1, 40), np.arange(1, 40.0)])
+    for x, e in zip(fk_t, rng.choice([0.0, 0.01, 0.5, 0.9, 0.97], fk_t.size)):
+        fk, n = x / span, np.arange(1, n_max(e) + 1)
+        assert signal_harmonics(fk, e, span, cadence) == np.count_nonzero(np.floor(n * fk * span) <= last)
+        assert signal_harmonics(fk, e, span, cadence, harmonics_above_nyquist=True) == n.size
+        assert timing_snr.unchecked_signal_harmonics(fk, e, span, last) == signal_harmonics(fk, e, span, cadence)
+    with pytest.raises(ValueError, match="e must lie"):
+        signal_harmonics(1e-8, 1.0, span, cadence)

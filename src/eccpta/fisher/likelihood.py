@@ -18,23 +18,21 @@ two matrix products over the Fourier modes: the noise-weighted products (n_group
 and the timing-model projections V (r, 2 n_f) x (2 n_f, 2 m) of the design-weighted transforms, with
 the inverse noise of the groups written as a rank-r product U S V (its singular values above
 :data:`SVD_TOL` of the largest; r ~ 20 for 61 SKA noise groups, 1-2 for the MPTA, whose pulsars
-differ in white noise only), then lifted to the groups by U S and their Cholesky factors. The
-harmonic count and the antenna patterns of the trial source are formed with scalar arithmetic.
+differ in white noise only), then lifted to the groups by U S and their Cholesky factors.
 Everything of the truth and the noise is precomputed once per source.
 """
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from scipy import sparse
 
 from ..signal.background import n_bins
-from ..signal.geometry import COINCIDENT_EPS, antenna_patterns
-from ..signal.harmonics import HAMERS_COEFFS, unchecked_bessel_terms
+from ..signal.geometry import antenna_patterns
+from ..signal.harmonics import unchecked_bessel_terms
 from ..signal.snr import exact_background_psd
 from ..signal.timing import check_timing_model, timing_grid
+from ..signal.timing_snr import unchecked_signal_harmonics
 from ..signal.waveform import harmonic_series, polarisation_coefficients
 from ..validation import check_source
 
@@ -42,11 +40,6 @@ __all__ = ["TimingLikelihood", "SVD_TOL"]
 
 #: singular values of the (groups x modes) inverse-noise matrix kept, relative to the largest
 SVD_TOL = 1e-15
-
-
-def _n_peak(e):
-    """:func:`eccpta.signal.harmonics.n_peak` of a float e (the same operations on Python floats)."""
-    return 2 * (1 + sum(c * e ** (k + 1) for k, c in enumerate(HAMERS_COEFFS))) * (1 - e**2) ** -1.5
 
 
 class TimingLikelihood:
@@ -111,7 +104,6 @@ class TimingLikelihood:
             self._us = u[:, :rank] * sv[:rank]
             self._chol_t = np.ascontiguousarray(chol.transpose(0, 2, 1))
         self._last_bin = n_bins(pta.span, pta.cadence)
-        self._pt = np.ascontiguousarray(np.asarray(pta.unit_vectors, dtype=float).T)  # (3, n_psr)
         self._onehot = sparse.csr_matrix(
             (np.ones(pta.n_psr), (group, np.arange(pta.n_psr))), shape=(n_groups, pta.n_psr)
         )
@@ -121,47 +113,9 @@ class TimingLikelihood:
         self._f0 = np.stack(antenna_patterns(self.truth["ra"], self.truth["dec"], self.truth["psi"], pta.unit_vectors))
         self.n_calls = 0
 
-    def _n_top(self, fk, e):
-        """:func:`eccpta.signal.timing_snr.signal_harmonics` of scalars, without array overheads:
-        n = 1..min(n_max(e), the largest n with floor(n f_k T) <= N) (n f_k T rises with n)."""
-        nm = math.ceil(self._options["nmax_factor"] * _n_peak(e) - 1e-9)
-        if self._options["harmonics_above_nyquist"]:
-            return nm
-        span, top = self.pta.span, self._last_bin
-
-        def inside(n):  # the same products as signal_harmonics
-            return math.floor(n * fk * span) <= top
-
-        n = min(nm, int(top / (fk * span)) + 1)
-        while n > 0 and not inside(n):
-            n -= 1
-        while n < nm and inside(n + 1):
-            n += 1
-        return n
-
-    def _patterns(self, ra, dec, psi):
-        """:func:`eccpta.signal.geometry.antenna_patterns` of one source in the array's pulsars."""
-        st, ct, sp, cp = math.cos(dec), math.sin(dec), math.sin(ra), math.cos(ra)  # theta = pi/2 - dec
-        cs, ss = math.cos(psi), math.sin(psi)
-        u0, v0 = (ct * cp, ct * sp, -st), (sp, -cp, 0.0)
-        basis = np.array(
-            [
-                [st * cp, st * sp, ct],
-                [cs * a - ss * b for a, b in zip(u0, v0)],
-                [ss * a + cs * b for a, b in zip(u0, v0)],
-            ]
-        )
-        npr, up, vp = basis @ self._pt  # (3, n_psr)
-        denom = 1.0 - npr
-        ok = denom > COINCIDENT_EPS
-        if not ok.all():
-            denom = np.where(ok, denom, 1.0)
-            return np.where(ok, 0.5 * (up**2 - vp**2) / denom, 0.0), np.where(ok, up * vp / denom, 0.0)
-        return 0.5 * (up**2 - vp**2) / denom, up * vp / denom
-
     def _transform(self, src):
         """Real and imaginary parts of the rfft of s+ and sx, stacked: shape (2 n_f, 2) [s]."""
-        n_top = self._n_top(src["fk"], src["e"])
+        n_top = unchecked_signal_harmonics(src["fk"], src["e"], self.pta.span, self._last_bin, **self._options)
         n_f = self.grid.weights.size
         if n_top == 0:
             return np.zeros((2 * n_f, 2))
@@ -207,7 +161,8 @@ class TimingLikelihood:
     def chi2(self, src):
         """sum_k (s_k(src) - s_k(theta0) | same) of a source mapping ``src`` (unchecked keys of
         :data:`eccpta.validation.SOURCE_KEYS`) = -2 log L."""
-        c = np.concatenate([np.stack(self._patterns(src["ra"], src["dec"], src["psi"])), -self._f0])  # (4, n_psr)
+        fp, fx = antenna_patterns(src["ra"], src["dec"], src["psi"], self.pta.unit_vectors)
+        c = np.concatenate([np.stack([fp, fx]), -self._f0])  # (4, n_psr)
         pattern_sums = (self._onehot @ (c[:, None, :] * c[None, :, :]).reshape(16, -1).T).reshape(-1, 4, 4)
         return float(np.sum(self.gram(src) * pattern_sums))
 

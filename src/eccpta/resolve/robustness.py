@@ -264,36 +264,30 @@ def _model_tasks(settings, libraries, robustness, pool):
     return tasks, owners
 
 
-def library_populations(settings, library_models, robustness, *, scales=(1.0,), pool=None, executor=None):
-    """Draw and resolve the subsample of one library (:func:`robustness_study` draws every library at once).
+def library_populations(settings, libraries, robustness, *, pool=None, executor=None, log=None):
+    """Draw and resolve the subsample of several libraries, every library's models at once.
 
     Parameters
     ----------
     settings : StudySettings
-    library_models : list of dict
-        The library's models.csv rows (:func:`eccpta.population.model_library.build_library`).
+    libraries : list of (list of dict, sequence of float)
+        Per library, its models.csv rows (:func:`eccpta.population.model_library.build_library`)
+        and the SKA red-noise scales to resolve with (0: white noise only).
     robustness : dict
         The ``robustness`` section (models, e0_values, C_values, draws, presets).
-    scales : sequence of float
-        SKA red-noise scales to resolve with (0: white noise only).
     executor : concurrent.futures.Executor, optional
         Runs one model key per task (the result does not depend on it); default: in this process.
+    log : file, optional
+        A line per tenth of the tasks done.
 
     Returns
     -------
-    populations : pandas.DataFrame
-        Per population (model, e0, C, draw) and (preset, array, red_noise_scale): A_yr (of the
-        population's SKA background), n_res and n_candidates.
-    sources : pandas.DataFrame
-        The resolved sources: model, e0, C, draw, preset, array, red_noise_scale, mc, q, z, fk, e, f2, snr.
+    list of (populations, sources), one per library
+        populations (DataFrame): per population (model, e0, C, draw) and (preset, array,
+        red_noise_scale), A_yr (of the population's SKA background), n_res and n_candidates;
+        sources (DataFrame): the resolved sources, model, e0, C, draw, preset, array,
+        red_noise_scale, mc, q, z, fk, e, f2, snr; the rows of each library in the order of its model ids.
     """
-    return _libraries_populations(settings, [(library_models, scales)], robustness, pool, executor)[0]
-
-
-def _libraries_populations(settings, libraries, robustness, pool, executor, log=None):
-    """:func:`library_populations` of every library of ``[(models, scales)]``, all models' tasks
-    at once; the rows of each library in the order of its model ids. ``log``: a line per tenth of
-    the tasks done."""
     tasks, owners = _model_tasks(settings, libraries, robustness, pool)
     results = executor.map(_model_task, tasks) if executor is not None else map(_model_task, tasks)
     done = {}
@@ -443,12 +437,12 @@ def robustness_study(config, robustness, *, pool=None, tracks=None, workers=1, l
     ]
     if workers > 1:
         with _executor(workers, initializer=_share_tracks, initargs=(shared,)) as ex:
-            drawn = _libraries_populations(settings, libraries, robustness, pool, ex, log)
+            drawn = library_populations(settings, libraries, robustness, pool=pool, executor=ex, log=log)
     else:
         saved = dict(_TRACKS)
         _share_tracks(shared)
         try:
-            drawn = _libraries_populations(settings, libraries, robustness, pool, None, log)
+            drawn = library_populations(settings, libraries, robustness, pool=pool, log=log)
         finally:
             _TRACKS.clear()
             _TRACKS.update(saved)

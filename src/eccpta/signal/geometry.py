@@ -40,6 +40,14 @@ def polarisation_basis(ra, dec, psi):
     -------
     n, u, v : ndarray, shape (3,) or (m, 3)
     """
+    if np.ndim(ra) == np.ndim(dec) == np.ndim(psi) == 0:  # one source: the same operations on scalars
+        theta = np.pi / 2 - float(dec)
+        st, ct, sp, cp = (float(f(x)) for f, x in ((np.sin, theta), (np.cos, theta), (np.sin, ra), (np.cos, ra)))
+        cs, ss = float(np.cos(psi)), float(np.sin(psi))
+        u0, v0 = (ct * cp, ct * sp, -st), (sp, -cp, 0.0)
+        u = [cs * a - ss * b for a, b in zip(u0, v0)]
+        v = [ss * a + cs * b for a, b in zip(u0, v0)]
+        return np.array([st * cp, st * sp, ct]), np.array(u), np.array(v)
     ra, dec, psi = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (ra, dec, psi)))
     theta = np.pi / 2 - dec
     st, ct, sp, cp = np.sin(theta), np.cos(theta), np.sin(ra), np.cos(ra)

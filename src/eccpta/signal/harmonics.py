@@ -112,7 +112,12 @@ def G_e(e):
 def n_peak(e):
     """Harmonic of peak GW power, Hamers (2021) fit; n_peak(0) = 2 exactly."""
     require_eccentricity(e)
-    e = np.asarray(e, dtype=float)
+    return unchecked_n_peak(np.asarray(e, dtype=float))
+
+
+def unchecked_n_peak(e):
+    """:func:`n_peak` without the check of ``e`` (a float or an array in [0, 1)), for the inner loop
+    of a sampler whose prior already bounds it."""
     poly = 1 + sum(c * e ** (k + 1) for k, c in enumerate(HAMERS_COEFFS))
     return 2 * poly * (1 - e**2) ** -1.5
 

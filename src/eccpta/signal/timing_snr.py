@@ -15,17 +15,19 @@ so no series is evaluated on the TOAs. Every pulsar's SNR^2 is the projected qua
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from scipy import sparse
 
-from ..validation import check_sources
+from ..validation import check_sources, require_eccentricity
 from .background import n_bins
 from .geometry import antenna_patterns
 from .harmonic_terms import HarmonicTerms, white_classes
-from .harmonics import n_max
+from .harmonics import unchecked_n_peak
 from .timing import timing_grid
 
-__all__ = ["signal_harmonics", "dirichlet_transform", "TimingBatch"]
+__all__ = ["signal_harmonics", "unchecked_signal_harmonics", "dirichlet_transform", "TimingBatch"]
 
 #: numbers per block of noise groups in :meth:`TimingBatch.snr2_excluding` (its memory, 8 bytes each)
 CHANGE_BLOCK = 1 << 21
@@ -33,11 +35,28 @@ CHANGE_BLOCK = 1 << 21
 
 def signal_harmonics(fk, e, span, cadence, *, nmax_factor=4.0, harmonics_above_nyquist=False):
     """The number n_top of harmonics in the exact signal of a source: they are always n = 1..n_top
-    (every harmonic below the last bin counts)."""
-    n = np.arange(1, n_max(e, nmax_factor) + 1)
+    (every harmonic below the last bin counts): n_max(e), or the largest n <= n_max(e) with
+    floor(n f_k T) <= N (f_k [Hz], T = ``span`` [s], N = the last bin of ``cadence`` [s])."""
+    require_eccentricity(e)
+    return unchecked_signal_harmonics(fk, e, span, n_bins(span, cadence), nmax_factor, harmonics_above_nyquist)
+
+
+def unchecked_signal_harmonics(fk, e, span, last_bin, nmax_factor=4.0, harmonics_above_nyquist=False):
+    """:func:`signal_harmonics` of floats without the check of ``e``, with the last bin N given (for the
+    inner loop of a sampler): a search from N / (f_k T), as floor(n f_k T) rises with n."""
+    nm = math.ceil(nmax_factor * unchecked_n_peak(e) - 1e-9)
     if harmonics_above_nyquist:
-        return int(n.size)
-    return int(np.count_nonzero(np.floor(n * fk * span) <= n_bins(span, cadence)))
+        return nm
+
+    def inside(n):
+        return math.floor(n * fk * span) <= last_bin
+
+    n = min(nm, int(last_bin / (fk * span)) + 1)
+    while n > 0 and not inside(n):
+        n -= 1
+    while n < nm and inside(n + 1):
+        n += 1
+    return n
 
 
 def _dirichlet(theta, n_t):
