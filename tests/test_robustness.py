@@ -13,7 +13,7 @@ from helpers import approx
 from eccpta.arrays.pta import PTA
 from eccpta.constants import DAY, YR
 from eccpta.population.diagnostics import frequency_drift
-from eccpta.population.distribution import model_tracks
+from eccpta.population.distribution import Distribution, model_density, model_tracks
 from eccpta.population.model_library import build_library, table_csv
 from eccpta.resolve import robustness as rb
 from eccpta.resolve.study import resolve_population
@@ -214,3 +214,35 @@ def test_the_study_gives_the_same_table_with_the_stored_tracks_and_two_workers(q
     for ours, theirs in zip(alone, shared, strict=True):
         pd.testing.assert_frame_equal(ours, theirs, check_exact=True)
     assert list(alone[0]["variant"]) == ["baseline", *variants]
+
+
+def test_a_model_keys_faint_backgrounds_are_scaled_between_its_libraries(quick_config):
+    """The faint cells' expected backgrounds are linear in the density: the ones a key's second
+    library gets, scaled from the first library's, equal those of its own density within rounding,
+    and the first library's are its own, bit for bit."""
+    settings = StudySettings.parse(quick_config)
+    study = settings.draws
+    key = build_library(population_models_settings(quick_config["population_models"]))[1][0]["model_key"]
+    dens, tracks = model_density(key, study), model_tracks(1.0, 0.9, study)
+    first, second = (Distribution(dens * s, tracks, study) for s in (2.7, 1.0))
+    shared = {}
+    assert rb._faint_backgrounds(first, 2.7, (1.0, 0.9), shared) is first.faint_backgrounds
+    scaled = rb._faint_backgrounds(second, 1.0, (1.0, 0.9), shared)
+    for name, own in second.faint_backgrounds.items():
+        assert own.hc2.max() > 0
+        np.testing.assert_allclose(scaled[name].hc2, own.hc2, rtol=1e-12, atol=0)
+        np.testing.assert_allclose(scaled[name].sh_vp, own.sh_vp, rtol=1e-12, atol=0)
+
+
+def test_a_model_task_gives_each_library_what_it_gives_it_alone(quick_config):
+    """A task of one model key at two density scales (faint backgrounds shared) resolves each scale
+    as a task of that scale alone: the same counts, A_yr within rounding."""
+    settings = StudySettings.parse(quick_config)
+    key = build_library(population_models_settings(quick_config["population_models"]))[1][0]["model_key"]
+    common = ((0.0, 0.9), (1.0,), (0,), None)
+    instances = [(0, 2.7, (1.0,)), (0, 1.0, (1.0,))]
+    both = rb._model_task((settings, ("paper",), key, instances, *common))
+    for inst, (pops, _) in zip(instances, both, strict=True):
+        ((alone, _),) = rb._model_task((settings, ("paper",), key, [inst], *common))
+        assert [p["n_res"] for p in pops] == [p["n_res"] for p in alone]
+        assert [p["A_yr"] for p in pops] == approx([p["A_yr"] for p in alone], rel=1e-12)

@@ -40,6 +40,7 @@ from ..population.galaxies import gsmf_library, merger_timescale_library, pair_f
 from ..population.mbh_relations import mbh_relation_library
 from ..population.model_library import build_library
 from ..settings import StudySettings, population_models_settings
+from ..signal.background import Background
 from .iterate import resolved_table
 from .study import resolve_in_array
 
@@ -159,19 +160,42 @@ def _ska_arrays(settings, seed, scales, pool):
 
 def _model_task(args):
     """Draw and resolve every population of the models of one model key (a worker's job): the
-    key's merger-rate density is computed once and scaled by each library's ``density_scale``.
+    key's merger-rate density is computed once and scaled by each library's ``density_scale``,
+    and so are the faint cells' expected backgrounds (linear in the density), computed for the
+    first instance (the baseline's, when it has the key) and scaled for the others.
     Returns ``[(pops, tables)]``, one per instance of ``instances``."""
     settings, presets, model_key, instances, e0_values, C_values, draws, pool = args
     dens = model_density(model_key, settings.draws)
+    faint = {}
     return [
-        _model_populations(settings, presets, model_id, dens * float(scale), e0_values, C_values, draws, scales, pool)
+        _model_populations(
+            settings, presets, model_id, dens, float(scale), e0_values, C_values, draws, scales, pool, faint
+        )
         for model_id, scale, scales in instances
     ]
 
 
-def _model_populations(settings, presets, model_id, dens, e0_values, C_values, draws, scales, pool):
-    """Draw and resolve every population of one model of density ``dens`` (see :func:`library_populations`)."""
+def _faint_backgrounds(dist, scale, key, shared):
+    """The faint backgrounds of ``dist`` (density x ``scale``): computed, or those of ``shared[key] =
+    (scale_0, backgrounds)`` (the same density at another scale) times scale / scale_0."""
+    if key not in shared:
+        shared[key] = (scale, dist.faint_backgrounds)
+        return shared[key][1]
+    scale0, bgs = shared[key]
+    if scale == scale0:
+        return bgs
+    r = scale / scale0
+    return {k: Background(b.span, b.cadence, b.hc2 * r, b.sh_vp * r) for k, b in bgs.items()}
+
+
+def _model_populations(
+    settings, presets, model_id, dens, density_scale, e0_values, C_values, draws, scales, pool, faint
+):
+    """Draw and resolve every population of one model of density ``dens`` x ``density_scale`` (see
+    :func:`library_populations`); ``faint``: the faint backgrounds of the key's other instances
+    (:func:`_faint_backgrounds`), updated."""
     study = settings.draws
+    dens = dens * density_scale
     mpta = settings.arrays.array("mpta")
     by_preset = {p: settings.with_conventions(p) for p in presets}
     pops, tables = [], []
@@ -185,7 +209,9 @@ def _model_populations(settings, presets, model_id, dens, e0_values, C_values, d
                 dist = dists[cut]
                 seed = population_seed(study, model_id, e0, C, draw)
                 pop = dist.sample(seed, part="individual")
-                bgs = population_backgrounds(pop, study, faint=dist.faint_backgrounds)
+                bgs = population_backgrounds(
+                    pop, study, faint=_faint_backgrounds(dist, density_scale, (C, e0, cut), faint)
+                )
                 ids = {"model": int(model_id), "e0": float(e0), "C": float(C), "draw": int(draw)}
                 a_yr = a_yr_from_background(bgs["ska"], study.populations.a_yr_f_max)
                 arrays = {("mpta", 1.0): ("mpta", mpta)}
