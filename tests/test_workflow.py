@@ -66,7 +66,10 @@ def test_paper_dag_is_small(tmp_path):
     assert counts.get("total", 0) <= 500
 
 
-@pytest.mark.parametrize("overlay, n_tracks", [("robustness_reduced.yaml", 6), ("robustness_timing.yaml", 9)])
+@pytest.mark.parametrize(
+    "overlay, n_tracks",
+    [("robustness_reduced.yaml", 6), ("robustness_timing.yaml", 9), ("robustness_timing_full.yaml", 9)],
+)
 def test_robustness_overlays_run_as_documented(tmp_path, overlay, n_tracks):
     """The robustness study's shipped overlays, layered on the paper config as docs/resolve.md says,
     are valid and make the study one job (after the SKA pool and the tracks of its C and e0)."""
