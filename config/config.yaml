@@ -243,7 +243,8 @@ robustness:
   e0_values: [0.0, 0.5, 0.9]
   C_values: [0.1, 1.0, 10.0]
   draws: [0]
-  # Convention presets every population is resolved with (adding timing about doubles the time).
+  # Convention presets every population is resolved with (at the paper scale on the README's
+  # machine: paper 12.6 min, paper and timing 38.6 min; docs/resolve.md).
   presets: [paper]
   # Variants besides the baseline (eccpta.resolve.robustness.study_variants); null = all.
   variants: null
