@@ -222,7 +222,8 @@ resolve:
       mpta: 4
     max_sources: null        # at most this many sources in all; null = the whole sample
     sources_per_job: 4       # sources per posterior job
-    nlive: 500               # dynesty live points
+    nlive: 250               # dynesty live points
+    sample: rslice           # how dynesty draws a live point: rslice (random-direction slices), slice, rwalk, unif
     dlogz: 0.1               # stop when the remaining evidence is below this (in ln Z)
     maxcall: 1000000         # likelihood budget per run (a run that reaches it is not converged)
     zeta_decades: 1.5        # prior on ln zeta: the truth +- this many dex

@@ -19,7 +19,7 @@ selection = pd.read_csv(sm.input.selection, keep_default_na=False, na_values=[""
 mine = selection.iloc[job * per_job : (job + 1) * per_job]
 settings = StudySettings.parse(sm.params.sections, conventions=post["preset"])
 pool = MSPPool.from_hdf5(sm.input.pool)
-sampler = {k: post[k] for k in ("nlive", "dlogz", "maxcall", "zeta_decades", "e_max")}
+sampler = {k: post[k] for k in ("nlive", "sample", "dlogz", "maxcall", "zeta_decades", "e_max")}
 rows = []
 for _, row in mine.iterrows():
     out = posterior_row(row.to_dict(), int(row["source"]), sm.input.resolved, settings, sampler, pool=pool)

@@ -2,7 +2,7 @@
 
 The likelihood is :class:`eccpta.fisher.likelihood.TimingLikelihood` (zero-noise data at the
 truth, the timing-preset noise and timing model), sampled with dynesty's static nested sampler
-(multi-ellipsoid bounds, uniform sampling within them, no bootstrap enlargement; Speagle 2020) over flat priors on the
+(multi-ellipsoid bounds, random-direction slice sampling within them; Speagle 2020) over flat priors on the
 physical ranges (:class:`SourcePrior`):
 
     ln zeta      within +- ``zeta_decades`` dex of the truth
@@ -43,10 +43,13 @@ __all__ = [
 
 #: probability of the credible intervals and the sky area: erf(1 / sqrt 2), the Gaussian's +-1 sigma
 CREDIBLE = 0.6826894921370859
-#: dynesty settings of :func:`run_sampler`: ``nlive`` live points; the run stops when the remaining
-#: evidence estimate falls below ``dlogz`` (in ln Z), or after ``maxcall`` likelihood calls (the
-#: budget; then ``converged`` is False)
-SAMPLER_DEFAULTS = {"nlive": 500, "dlogz": 0.1, "maxcall": 1_000_000}
+#: dynesty settings of :func:`run_sampler`: ``nlive`` live points, drawn by ``sample`` (one of
+#: :data:`SAMPLE_METHODS`: random-direction slices, dynesty's default number of them); the run stops when
+#: the remaining evidence estimate falls below ``dlogz`` (in ln Z), or after ``maxcall`` likelihood calls
+#: (the budget; then ``converged`` is False)
+SAMPLER_DEFAULTS = {"nlive": 250, "sample": "rslice", "dlogz": 0.1, "maxcall": 1_000_000}
+#: dynesty's ways of drawing a new live point within the bounds
+SAMPLE_METHODS = ("rslice", "slice", "rwalk", "unif")
 #: key of the sampler's seed in its SeedSequence([seed, key])
 SAMPLER_SEED_KEY = 8104
 #: the convention keywords of the likelihood (the rest of ``posterior_errors``'s keywords go to the sampler)
@@ -153,6 +156,8 @@ def run_sampler(loglike, prior, *, seed=0, **options):
     if unknown:
         raise ValueError(f"unknown sampler options {sorted(unknown)}; known: {sorted(SAMPLER_DEFAULTS)}")
     opt = {**SAMPLER_DEFAULTS, **options}
+    if opt["sample"] not in SAMPLE_METHODS:
+        raise ValueError(f"sample must be one of {SAMPLE_METHODS}, got {opt['sample']!r}")
     rng = np.random.default_rng(np.random.SeedSequence([int(seed), SAMPLER_SEED_KEY]))
     t0 = time.perf_counter()
     sampler = dynesty.NestedSampler(
@@ -161,7 +166,7 @@ def run_sampler(loglike, prior, *, seed=0, **options):
         9,
         nlive=int(opt["nlive"]),
         bound="multi",
-        sample="unif",
+        sample=opt["sample"],
         bootstrap=0,
         periodic=prior.periodic,
         rstate=rng,

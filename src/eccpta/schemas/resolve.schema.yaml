@@ -92,7 +92,8 @@ properties:
         default: {ska: 8, mpta: 4}
       max_sources: {type: [integer, "null"], minimum: 1, default: null, description: At most this many sources in all (null = the whole sample).}
       sources_per_job: {type: integer, minimum: 1, default: 4, description: Sources per posterior job.}
-      nlive: {type: integer, minimum: 20, default: 500, description: dynesty live points.}
+      nlive: {type: integer, minimum: 20, default: 250, description: dynesty live points.}
+      sample: {enum: [rslice, slice, rwalk, unif], default: rslice, description: "How dynesty draws a new live point within its bounds (rslice: random-direction slices)."}
       dlogz: {type: number, exclusiveMinimum: 0, default: 0.1, description: Stop when the remaining evidence is below this (ln Z).}
       maxcall: {type: integer, minimum: 100, default: 1000000, description: Likelihood budget per run (then converged is false).}
       zeta_decades: {type: number, exclusiveMinimum: 0, default: 1.5, description: Prior on ln zeta within +- this many dex of the truth.}
@@ -103,7 +104,8 @@ properties:
       per_bin: {ska: 8, mpta: 4}
       max_sources: null
       sources_per_job: 4
-      nlive: 500
+      nlive: 250
+      sample: rslice
       dlogz: 0.1
       maxcall: 1000000
       zeta_decades: 1.5
