@@ -280,6 +280,29 @@ def test_bound_excess_stays_below_the_margin():
     assert timing_bound_excess(pop, bg, pta, h_threshold=1.0, **kw).size == 0
 
 
+def test_resolution_reports_its_bound_excess_and_warns_near_the_margin():
+    """Resolution.bound_excess is the largest exact floor SNR^2 over the bound of timing_bound_excess
+    (no candidate above the threshold is cut here); NaN without a timing model or without the bound; a
+    margin of which the excess is TIMING_BOUND_WARN or more warns and still resolves the same sources."""
+    from eccpta.resolve.iterate import TIMING_BOUND_WARN, TimingBoundWarning, resolve_sweep, timing_bound_excess
+
+    rng = np.random.default_rng(12)
+    pop, pta = random_population(rng, 300, fk=(5e-10, 2e-8)), small_pta(n=12, seed=5)
+    bg = Background.from_binaries(pop["zeta"], pop["fk"], pop["e"], pop["inc"], SPAN, CAD)
+    kw = dict(snr_threshold=3.0, timing_model="astrometric")
+    largest = timing_bound_excess(pop, bg, pta, h_threshold=1e-16, **kw).max()
+    (res,) = resolve_sweep(pop, bg, pta, h_thresholds=[1e-16], **kw)
+    assert res.bound_excess == approx(largest, 1e-12)
+    (full,) = resolve_sweep(pop, bg, pta, h_thresholds=[1e-16], bound_margin=np.inf, **kw)
+    (harmonic,) = resolve_sweep(pop, bg, pta, h_thresholds=[1e-16], snr_threshold=3.0)
+    assert np.isnan(full.bound_excess) and np.isnan(harmonic.bound_excess)
+    with pytest.warns(TimingBoundWarning, match="harmonic bound"):
+        (near,) = resolve_sweep(
+            pop, bg, pta, h_thresholds=[1e-16], bound_margin=0.99 * largest / TIMING_BOUND_WARN, **kw
+        )
+    assert near.index.tolist() == full.index.tolist()
+
+
 def test_for_array_regroups_the_noise_only():
     """TimingBatch.for_array: the batch of one array in another of the same pulsars with other noise
     (the SKA without its red noise) equals a batch built for it; a PTA of other pulsars is refused."""

@@ -33,6 +33,7 @@ from .likelihood import TimingLikelihood
 __all__ = [
     "CREDIBLE",
     "SAMPLER_DEFAULTS",
+    "SAMPLE_METHODS",
     "SourcePrior",
     "run_sampler",
     "summarise",

@@ -50,6 +50,11 @@ class Resolution:
         Candidates examined and passes of the fast form.
     background : Background
         The background left after subtracting every resolved source.
+    bound_excess : float
+        With a timing model: the largest exact floor SNR^2 over the harmonic bound among the
+        candidates whose exact floor SNR^2 passes the threshold (:func:`timing_bound`, without the
+        margin; 0 if there are none). A candidate is pruned wrongly only where this ratio would exceed
+        the margin (:class:`TimingBoundWarning`). NaN without a timing model or without the bound.
     """
 
     index: np.ndarray
@@ -59,6 +64,13 @@ class Resolution:
     n_candidates: int
     n_iterations: int
     background: Background
+    bound_excess: float = float("nan")
+
+
+class TimingBoundWarning(UserWarning):
+    """A timing-model resolve whose bound excess (:attr:`Resolution.bound_excess`) reached
+    :data:`TIMING_BOUND_WARN` times the harmonic bound's margin: candidates that the margin cut may
+    have been resolvable."""
 
 
 def _own_contributions(table, background, nmax_factor):
@@ -272,10 +284,13 @@ class _TimingSNR(_Evaluator):
 #: the exact signal leaks into the nearby modes, where the background is lower), a sub-band pair's
 #: power is scaled by the timing model's largest transmission at its frequency, the harmonics of a
 #: source in one bin add in amplitude (they are closer than 1/T), and the bound is multiplied by
-#: TIMING_BOUND_MARGIN. Over 180 populations of the study the exact SNR^2 stays below 1.30 times the
-#: bound (docs/resolve.md; :func:`timing_bound_excess`, benchmarks/bench_timing.py --check)
+#: TIMING_BOUND_MARGIN. Over 600 populations of the study the exact SNR^2 stays below 1.34 times the
+#: bound (docs/resolve.md; :func:`timing_bound_excess`, benchmarks/bench_timing.py --check). Every
+#: resolve measures its own excess (:attr:`Resolution.bound_excess`) and warns above
+#: TIMING_BOUND_WARN times the margin
 TIMING_BOUND_SHIFT = 1
 TIMING_BOUND_MARGIN = 4.0
+TIMING_BOUND_WARN = 0.75
 #: timing models without a spin-down fit: the harmonic bound does not hold (a sub-band harmonic's
 #: slow trend stands against white noise only), so every candidate gets the exact SNR
 _UNBOUNDED_MODELS = ("no_fit", "offset")
@@ -338,7 +353,8 @@ _CANDIDATES_MEMO = {}
 
 def _timing_candidates(terms, pta, floor, background_psd, timing_model, threshold2, bound_margin, subtract_t0):
     """The candidates of ``terms`` left by the bounds of a timing-model resolve (boolean mask, shape
-    (m,)) and their :class:`TimingBatch` in ``pta``.
+    (m,)), their :class:`TimingBatch` in ``pta`` and their harmonic bound (:func:`timing_bound`,
+    shape (k,); None where it is not used).
 
     Bounds in turn: the harmonic bound without and with the integrals (:func:`timing_bound`, times
     ``bound_margin``), then the exact SNR against the floor background with white classes and no red
@@ -359,21 +375,22 @@ def _timing_candidates(terms, pta, floor, background_psd, timing_model, threshol
         subtract_t0,
     )
     if key in _CANDIDATES_MEMO and _CANDIDATES_MEMO[key][0] is terms:
-        _, keep, batch = _CANDIDATES_MEMO[key]
-        return keep, batch.for_array(pta)
+        _, keep, batch, bound = _CANDIDATES_MEMO[key]
+        return keep, batch.for_array(pta), bound
     keep = np.ones(terms.size, dtype=bool)
-    left = terms
+    left, bound = terms, None
     if timing_model not in _UNBOUNDED_MODELS and np.isfinite(bound_margin):
         for integrals in (False, True):
             bound = timing_bound(left, pta, floor, background_psd, timing_model, integrals=integrals)
             possible = bound_margin * bound > threshold2
-            keep[keep], left = possible, left.subset(possible)
+            keep[keep], left, bound = possible, left.subset(possible), bound[possible]
     batch = TimingBatch.from_terms(left, pta, timing_model=timing_model, subtract_t0=subtract_t0)
     possible = batch.snr2_bound(_bin_levels(*floor, background_psd, terms.span)) > threshold2
     keep[keep], batch = possible, batch.subset(possible)
+    bound = None if bound is None else bound[possible]
     _CANDIDATES_MEMO.clear()
-    _CANDIDATES_MEMO[key] = (terms, keep, batch)
-    return keep, batch
+    _CANDIDATES_MEMO[key] = (terms, keep, batch, bound)
+    return keep, batch, bound
 
 
 def resolve_sources(
@@ -482,6 +499,7 @@ def resolve_sweep(
     order = _ranked(columns, np.flatnonzero(h > h_thresholds.min()))
     candidates = h[order]
     threshold2 = snr_threshold**2
+    excess = float("nan")  # the bound's excess (timing models only)
     if timing_model is None:
         if not conventions.get("harmonics_above_nyquist", False):  # the table bound first, no Bessel terms
             order = order[
@@ -506,11 +524,14 @@ def resolve_sweep(
         terms = terms.subset(viable)
     else:
         subtract_t0 = conventions.get("subtract_t0", False)
-        possible, batch = _timing_candidates(
+        possible, batch, bound = _timing_candidates(
             terms, pta, floor, background_psd, timing_model, threshold2, bound_margin, subtract_t0
         )
         order, snrs = order[possible], _TimingSNR(batch, background_psd)
-        viable = snrs.snr2(*floor) > threshold2
+        at_floor = snrs.snr2(*floor)
+        viable = at_floor > threshold2
+        if bound is not None:
+            excess = _bound_excess(at_floor[viable], bound[viable], bound_margin)
         kept = possible.copy()  # ``possible`` is memoised for the next array
         kept[possible] = viable
         terms = terms.subset(kept)
@@ -523,8 +544,23 @@ def resolve_sweep(
         keep = h[order] > h_th
         keep &= floor_snr2(snrs.batch, own, keep, background, background_psd) > threshold2
         res = _iterate(order[keep], snrs.subset(keep), (own[0][keep], own[1][keep]), background, snr_threshold)
-        out.append(replace(res, n_candidates=int((candidates > h_th).sum())))
+        out.append(replace(res, n_candidates=int((candidates > h_th).sum()), bound_excess=excess))
     return out
+
+
+def _bound_excess(exact, bound, margin):
+    """The largest ``exact`` / ``bound`` (shape (k,) each; 0 if empty); warns (:class:`TimingBoundWarning`)
+    when it reaches TIMING_BOUND_WARN times ``margin``."""
+    excess = float(np.max(exact / bound, initial=0.0))
+    if excess >= TIMING_BOUND_WARN * margin:
+        warnings.warn(
+            f"the exact floor SNR^2 reached {excess:.3g} times the harmonic bound, at least "
+            f"{TIMING_BOUND_WARN:g} of its margin {margin:g}: candidates that the margin cut may have been "
+            "resolvable (docs/resolve.md, the timing preset)",
+            TimingBoundWarning,
+            stacklevel=3,
+        )
+    return excess
 
 
 def floor_snr2(batch, own, members, background, background_psd):

@@ -129,7 +129,8 @@ def resolve_chunk(draws_h5, settings, *, draws=None, pool=None, final_draws=None
     ChunkResolution
         A named tuple of:
     nres : pandas.DataFrame
-        One row per population and array: model, e0, C, draw, array, n_res, n_candidates, n_iterations.
+        One row per population and array: model, e0, C, draw, array, n_res, n_candidates, n_iterations,
+        bound_excess (:attr:`eccpta.resolve.iterate.Resolution.bound_excess`).
     sources : pandas.DataFrame
         One row per resolved source: model, e0, C, draw, array, the population columns, snr, f2.
     harmonics : dict of ndarray
@@ -178,6 +179,7 @@ def resolve_chunk(draws_h5, settings, *, draws=None, pool=None, final_draws=None
                     "n_res": int(res.index.size),
                     "n_candidates": res.n_candidates,
                     "n_iterations": res.n_iterations,
+                    "bound_excess": res.bound_excess,
                 }
             )
             found.append((array, res))
