@@ -10,6 +10,7 @@ from test_timing import dense_projectors, powerlaw_background, small_pta, source
 from eccpta.fisher import PARAMETERS, fisher_errors, fisher_matrix, posterior_errors
 from eccpta.fisher.likelihood import TimingLikelihood
 from eccpta.fisher.posterior import CREDIBLE, SourcePrior, run_sampler, summarise
+from eccpta.fisher.posterior_study import WIDTHS, trust_limits
 from eccpta.fisher.selection import select_sources
 from eccpta.signal.timing_snr import signal_harmonics
 from eccpta.signal.waveform import residuals
@@ -180,3 +181,23 @@ def test_selection_is_seeded_per_bin_and_class():
     assert (low["e"] < 0.2).all() and (one[one["e_class"] == "high_e"]["e"] >= 0.5).all()
     top = one[one["snr_bin"] == ">15"]
     assert (top["snr"] >= 15).all()
+
+
+def test_trust_limits_are_the_lowest_bin_from_which_every_median_is_within_the_tolerance():
+    """|Fisher / posterior - 1| <= 0.2 in every bin from the limit up (posterior / Fisher in
+    [1/1.2, 1/0.8]); a last bin outside gives NaN; the bins' order in the table does not matter."""
+    bins = [">15", "5-10", "10-15"]
+    ratios = {  # per width, the medians of the bins above
+        "d_zeta_rel": [1.1, 0.5, 0.9],  # within from 10
+        "d_fk_rel": [0.7, 1.0, 1.0],  # the last bin outside: never
+        "d_e": [1.0, 1 / 1.2 + 1e-9, 1 / 0.8 - 1e-9],  # all within (edges): from 5
+        "d_inc": [1.0, 1.0, 0.5],  # a gap below the last: from 15
+    }
+    medians = pd.DataFrame({"array": "ska", "snr_bin": bins, "n": 8})
+    for w in WIDTHS:
+        medians[f"ratio_{w}"] = ratios.get(w, [np.nan] * 3)
+    trust = trust_limits(medians).set_index("width")
+    assert trust.loc["d_zeta_rel", "snr_above"] == 10 and trust.loc["d_e", "snr_above"] == 5
+    assert trust.loc["d_inc", "snr_above"] == 15 and np.isnan(trust.loc["d_fk_rel", "snr_above"])
+    assert np.isnan(trust.loc["d_psi", "snr_above"]) and trust.loc["d_inc", "bins_within"] == "2 of 3"
+    assert trust_limits(medians.iloc[:0]).empty

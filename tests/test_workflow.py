@@ -279,8 +279,8 @@ def test_robustness_study_is_its_own_target_and_the_report_cites_it(tiny_run, tm
 )
 def test_posterior_validation_runs_one_source(tiny_run, tmp_path):
     """`snakemake posterior_validation` (outside `all`) on a finished tiny run: the tiny config's one
-    source on a short budget, its row with both runs' widths beside the Fisher errors, the medians and
-    the figure."""
+    source on a short budget, its row with both runs' widths beside the Fisher errors, the medians, the
+    trust limits (one row per width) and the figure."""
     wd = tmp_path / "wd"
     shutil.copytree(tiny_run, wd, symlinks=True)
     run(["--cores", "2", "posterior_validation", *TINY], cwd=wd)
@@ -294,6 +294,8 @@ def test_posterior_validation_runs_one_source(tiny_run, tmp_path):
         assert table["ratio_d_zeta_rel"].iloc[0] == approx(ratio, rel=1e-6)
         medians = pd.read_csv(out / "posterior" / "posterior_medians.csv")
         assert medians["n"].sum() == 1
+        trust = pd.read_csv(out / "posterior" / "posterior_trust.csv")
+        assert len(trust) == 8 and set(trust["array"]) == set(selection["array"])
     assert (out / "figures" / "timing" / "posterior_validation.png").stat().st_size > 0
 
 

@@ -47,6 +47,7 @@ rule posterior_summary:
     output:
         table=results("posterior/posterior_validation.csv"),
         medians=results("posterior/posterior_medians.csv"),
+        trust=results("posterior/posterior_trust.csv"),
         png=results(f"figures/{_POST['preset']}/posterior_validation.png"),
         pdf=results(f"figures/{_POST['preset']}/posterior_validation.pdf"),
     log:

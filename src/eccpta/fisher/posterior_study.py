@@ -13,7 +13,15 @@ from ..population.store import COLUMNS
 from ..resolve.catalogue import read_final_backgrounds, read_resolved
 from .posterior import CREDIBLE, posterior_errors
 
-__all__ = ["WIDTHS", "POSTERIOR_SEED_KEY", "locate_source", "posterior_row", "median_table"]
+__all__ = [
+    "WIDTHS",
+    "POSTERIOR_SEED_KEY",
+    "TRUST_TOLERANCE",
+    "locate_source",
+    "posterior_row",
+    "median_table",
+    "trust_limits",
+]
 
 #: the compared widths: posterior key -> Fisher column (e-degenerate Fisher rows: d_l0 is l0 + gamma)
 WIDTHS = ("d_zeta_rel", "d_fk_rel", "d_e", "d_inc", "d_psi", "d_l0", "d_gamma", "sky_area_deg2")
@@ -21,6 +29,8 @@ WIDTHS = ("d_zeta_rel", "d_fk_rel", "d_e", "d_inc", "d_psi", "d_l0", "d_gamma", 
 POSTERIOR_SEED_KEY = 2122
 #: the Fisher sky area 2 pi sin(theta) sqrt(det) holds 1 - e^-1; this factor makes it the CREDIBLE area
 SKY_TO_CREDIBLE = -np.log(1 - CREDIBLE)
+#: a Fisher error is trusted where it lies within this fraction of the posterior width
+TRUST_TOLERANCE = 0.2
 
 
 def locate_source(row, resolved_paths, settings, pool=None):
@@ -132,3 +142,39 @@ def median_table(table):
     med = groups[ratios].median().reset_index()
     med.insert(2, "n", groups.size().to_numpy())
     return med
+
+
+def _lower_edge(label):
+    """The lower SNR edge of a bin label of :func:`eccpta.fisher.selection.select_sources` ("5-10", ">15")."""
+    return float(str(label).lstrip(">").split("-")[0])
+
+
+def trust_limits(medians, tolerance=TRUST_TOLERANCE):
+    """Per array and width, the SNR above which the Fisher error lies within ``tolerance`` of the
+    posterior width.
+
+    That is the lower edge of the lowest SNR bin from which, in every bin up to the last, the median
+    ratio r = posterior / Fisher of :func:`median_table` gives |1/r - 1| <= ``tolerance``; NaN where the
+    last bin does not.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns array, width, snr_above, bins_within (the bins that meet the tolerance, of all).
+    """
+    rows = []
+    for array, grp in medians.groupby("array", sort=False):
+        grp = grp.assign(edge=grp["snr_bin"].map(_lower_edge)).sort_values("edge")
+        for w in WIDTHS:
+            ratio = grp[f"ratio_{w}"].to_numpy(float)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                within = np.abs(1 / ratio - 1) <= tolerance
+            above = np.nan
+            for k in range(ratio.size - 1, -1, -1):  # from the last bin down, while they all meet it
+                if not within[k]:
+                    break
+                above = float(grp["edge"].iloc[k])
+            rows.append(
+                {"array": array, "width": w, "snr_above": above, "bins_within": f"{within.sum()} of {ratio.size}"}
+            )
+    return pd.DataFrame(rows, columns=["array", "width", "snr_above", "bins_within"])
