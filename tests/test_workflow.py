@@ -292,6 +292,8 @@ def test_posterior_validation_runs_one_source(tiny_run, tmp_path):
         assert list(table["source"]) == [0] and table["n_likelihood_calls"].iloc[0] > 0
         ratio = table["post_d_zeta_rel"].iloc[0] / table["fisher_d_zeta_rel"].iloc[0]
         assert table["ratio_d_zeta_rel"].iloc[0] == approx(ratio, rel=1e-6)
+        agree = table[[c for c in table.columns if c.startswith("agree_")]]
+        assert agree.shape[1] == 8 and table["run_agreement"].iloc[0] == approx(agree.max(axis=1).iloc[0], rel=1e-6)
         medians = pd.read_csv(out / "posterior" / "posterior_medians.csv")
         assert medians["n"].sum() == 1
         trust = pd.read_csv(out / "posterior" / "posterior_trust.csv")

@@ -98,10 +98,11 @@ def posterior_row(row, source_id, resolved_paths, settings, sampler, pool=None):
     -------
     dict
         The row's identity columns, ``post_<w>``, ``fisher_<w>`` (the sky area as the CREDIBLE
-        area) and ``ratio_<w>`` = posterior / Fisher for every width of :data:`WIDTHS`, ``n_modes``,
-        ``prior_bounded`` (";"-joined), ``converged`` (both runs), ``run_agreement`` (the largest
-        relative difference of a width between the two runs), ``ess``, ``n_likelihood_calls`` and
-        ``seconds`` (both runs).
+        area), ``ratio_<w>`` = posterior / Fisher and ``agree_<w>`` = |first run / second run - 1| for
+        every width of :data:`WIDTHS` (of the compared quantity: l0 + gamma for e-degenerate rows'
+        ``d_l0``), ``n_modes``, ``prior_bounded`` (";"-joined), ``converged`` (both runs),
+        ``run_agreement`` (the largest ``agree_<w>``), ``ess``, ``n_likelihood_calls`` and ``seconds``
+        (both runs).
     """
     src, pta, background = locate_source(row, resolved_paths, settings, pool)
     options = settings.signal.snr_options
@@ -116,11 +117,12 @@ def posterior_row(row, source_id, resolved_paths, settings, sampler, pool=None):
     out = {k: row[k] for k in ("model", "e0", "C", "draw", "array", "snr_bin", "e_class", "snr", "e")}
     out["source"] = int(source_id)
     for w in WIDTHS:
-        post = a["d_l0_plus_gamma"] if (w == "d_l0" and degenerate) else a[w]
+        compared = "d_l0_plus_gamma" if (w == "d_l0" and degenerate) else w
         fisher = float(row[w]) * (SKY_TO_CREDIBLE if w == "sky_area_deg2" else 1.0)
-        out[f"post_{w}"], out[f"fisher_{w}"] = post, fisher
-        out[f"ratio_{w}"] = post / fisher if fisher > 0 else np.nan
-    diffs = [abs(a[w] / b[w] - 1) for w in WIDTHS if b[w] > 0]
+        out[f"post_{w}"], out[f"fisher_{w}"] = a[compared], fisher
+        out[f"ratio_{w}"] = a[compared] / fisher if fisher > 0 else np.nan
+        out[f"agree_{w}"] = abs(a[compared] / b[compared] - 1) if b[compared] > 0 else np.nan
+    diffs = [out[f"agree_{w}"] for w in WIDTHS if np.isfinite(out[f"agree_{w}"])]
     out.update(
         n_modes=a["n_modes"],
         prior_bounded=";".join(a["prior_bounded"]),
