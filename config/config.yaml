@@ -228,6 +228,7 @@ resolve:
     maxcall: 1000000         # likelihood budget per run (a run that reaches it is not converged)
     zeta_decades: 1.5        # prior on ln zeta: the truth +- this many dex
     e_max: 0.99              # prior on e: [0, e_max]
+    in_report: false         # set the check's medians beside the report's Fisher claims (rule all then runs it)
   # Draws the headline preset resolves: null = every population (the study), or a list of draws.
   draws: null
 

@@ -211,6 +211,27 @@ def test_conditional_fisher_errors_and_white_noise_f2_enter_the_causes():
     assert f"against {ska:.3g} with red noise" in cause
 
 
+def test_posterior_check_enters_the_fisher_claims_causes():
+    """With the posterior check's medians, each Fisher claim of the SKA names the median posterior
+    width / Fisher error of its SNR bin and whether the Fisher error is within 20% of it; other claims
+    and unsampled bins get nothing."""
+    from eccpta.fisher.posterior_study import WIDTHS
+    from eccpta.report.comparison import PAPER_CLAIMS, posterior_cause
+
+    medians = pd.DataFrame({"array": "ska", "snr_bin": ["5-10", "10-15", ">15"], "n": [16, 16, 16]})
+    for w in WIDTHS:
+        medians[f"ratio_{w}"] = [0.5, 1.1, 0.95]
+    claims = {c.key: c for c in PAPER_CLAIMS}
+    assert "1.1 (median of 16 SKA sources at SNR 10-15" in posterior_cause(claims["l0_low_e"], medians)
+    assert posterior_cause(claims["dfk"], medians).endswith("not within 20%")  # SNR 5-10: 0.5
+    assert posterior_cause(claims["sky_15"], medians).endswith("within 20% of the posterior width")
+    assert posterior_cause(claims["nres_ska_0"], medians) == ""
+    assert posterior_cause(claims["dfk"], medians.iloc[1:]) == ""  # the bin was not sampled
+    headline = headline_table(_presets(), {"paper": _sources()}, {"paper": _fisher()}, T, subsample_draws=[0])
+    table = comparison_table(headline, {"headline_preset": "paper", "posterior": medians}).set_index("key")
+    assert "posterior check: posterior width / Fisher error 0.95" in table.loc["zeta_15", "cause"]
+
+
 def _decomposition(populations):
     """e0_decomposition rows: the paper preset's SKA and the candidates in two log10 f_k bins."""
     rows = []

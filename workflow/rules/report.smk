@@ -20,6 +20,10 @@ rule report_comparison:
         decomposition=rules.resolve_e0_decomposition.output.table,
         # the robustness study's table, only with robustness.enabled (it is its own target)
         robustness=[rules.robustness_study.output.table] if config["robustness"]["enabled"] else [],
+        # the posterior check's medians, only with resolve.posterior.in_report (it is its own target)
+        posterior=(
+            [rules.posterior_summary.output.medians] if config["resolve"]["posterior"]["in_report"] else []
+        ),
     output:
         headline=results("tables/headline.csv"),
         table=results("report/comparison.csv"),

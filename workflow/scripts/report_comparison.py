@@ -46,6 +46,8 @@ context = {
 }
 if sm.input.robustness:
     context["robustness"] = pd.read_csv(sm.input.robustness[0])
+if sm.input.posterior:
+    context["posterior"] = pd.read_csv(sm.input.posterior[0])
 table = comparison_table(headline, context, presets)
 write_csv(sm.output.table, table)
 cited = [
@@ -54,6 +56,7 @@ cited = [
     sm.input.conventions,
     sm.input.decomposition,
     *sm.input.robustness,
+    *sm.input.posterior,
     *drift_files,
     f"{n_resolved} resolved catalogues (resolve/<preset>/chunk~*.h5)",
     f"{n_fisher} Fisher tables (fisher/<preset>/fisher_chunk~*.csv)",

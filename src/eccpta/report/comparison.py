@@ -21,6 +21,7 @@ __all__ = [
     "PAPER_CLAIMS",
     "ROBUSTNESS_COLUMNS",
     "robustness_cause",
+    "posterior_cause",
     "comparison_table",
     "comparison_summary",
     "comparison_markdown",
@@ -469,6 +470,36 @@ def _trend_differs(claim, robustness, preset):
     return bool(abs(ratio - published) > 2 * se)
 
 
+#: the Fisher claims' quantity -> the posterior check's width (eccpta.fisher.posterior_study.WIDTHS)
+_POSTERIOR_WIDTH = {
+    "fisher_d_fk_rel": "d_fk_rel",
+    "fisher_d_zeta_rel": "d_zeta_rel",
+    "fisher_sky_area_deg2": "sky_area_deg2",
+    "fisher_d_l0_deg": "d_l0",
+}
+
+
+def posterior_cause(claim, medians, tolerance=0.2):
+    """The posterior check of a Fisher claim: the median posterior width / Fisher error of the claim's
+    array in its SNR bin (``medians``: posterior_medians.csv of :func:`eccpta.fisher.posterior_study.median_table`)
+    and whether the Fisher error lies within ``tolerance`` of the posterior width; '' for other claims
+    or a bin the check did not sample."""
+    width = _POSTERIOR_WIDTH.get(claim.quantity)
+    if width is None:
+        return ""
+    snr = claim.selection.split(",")[0].replace("SNR", "").replace(" ", "")  # "5-10", ">15"
+    row = medians[(medians["array"] == claim.array) & (medians["snr_bin"] == snr)]
+    if row.empty or not np.isfinite(row[f"ratio_{width}"].iloc[0]):
+        return ""
+    r = float(row[f"ratio_{width}"].iloc[0])
+    within = abs(1 / r - 1) <= tolerance
+    return (
+        f"posterior check: posterior width / Fisher error {r:.2g} (median of {int(row['n'].iloc[0])} "
+        f"{claim.array.upper()} sources at SNR {snr}, every e), so the Fisher error is "
+        + (f"within {tolerance:.0%} of the posterior width" if within else f"not within {tolerance:.0%}")
+    )
+
+
 def _cause(claim, verdict, context):
     """Cause of a difference, from the experiments in ``context``; '' where none applies."""
     notes = []
@@ -501,6 +532,9 @@ def _cause(claim, verdict, context):
         )
     if headline is not None and claim.key == "f2_ska":
         notes.append(_white_cause(claim, headline, preset))
+    checked = posterior_cause(claim, context["posterior"]) if "posterior" in context else ""
+    if checked:
+        notes.append(checked)
     moved = robustness_cause(claim.key, context["robustness"], preset) if "robustness" in context else ""
     if moved and (not verdict.startswith("agrees") or _trend_differs(claim, context["robustness"], preset)):
         notes.append(moved)
@@ -520,7 +554,7 @@ def comparison_table(headline, context, presets=("paper", "timing")):
     context : dict
         ``headline_preset`` (str) and optionally ``conventions`` (convention_summary.csv),
         ``decomposition`` (e0_decomposition.csv), ``fisher`` (the headline preset's per-source
-        Fisher errors) and ``robustness`` (robustness.csv).
+        Fisher errors), ``robustness`` (robustness.csv) and ``posterior`` (posterior_medians.csv).
     presets : sequence of str
 
     Returns

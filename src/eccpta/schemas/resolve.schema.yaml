@@ -98,6 +98,7 @@ properties:
       maxcall: {type: integer, minimum: 100, default: 1000000, description: Likelihood budget per run (then converged is false).}
       zeta_decades: {type: number, exclusiveMinimum: 0, default: 1.5, description: Prior on ln zeta within +- this many dex of the truth.}
       e_max: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.99, description: "Prior on e: [0, e_max]."}
+      in_report: {type: boolean, default: false, description: "The comparison report sets the posterior check beside the Fisher claims (then rule all runs the check)."}
     default:
       preset: timing
       snr_edges: {ska: [5.0, 10.0, 15.0], mpta: [3.0, 10.0, 15.0]}
@@ -110,6 +111,7 @@ properties:
       maxcall: 1000000
       zeta_decades: 1.5
       e_max: 0.99
+      in_report: false
   draws:
     type: [array, "null"]
     items: {type: integer, minimum: 0}
