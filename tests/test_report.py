@@ -227,9 +227,10 @@ def test_posterior_check_enters_the_fisher_claims_causes():
     assert posterior_cause(claims["sky_15"], medians).endswith("within 20% of the posterior width")
     assert posterior_cause(claims["nres_ska_0"], medians) == ""
     assert posterior_cause(claims["dfk"], medians.iloc[1:]) == ""  # the bin was not sampled
+    assert posterior_cause(claims["dfk"], medians.assign(ratio_d_fk_rel=0.0)).endswith("not within 20%")
     headline = headline_table(_presets(), {"paper": _sources()}, {"paper": _fisher()}, T, subsample_draws=[0])
     table = comparison_table(headline, {"headline_preset": "paper", "posterior": medians}).set_index("key")
-    assert "posterior check: posterior width / Fisher error 0.95" in table.loc["zeta_15", "cause"]
+    assert "posterior check (timing preset): posterior width / Fisher error 0.95" in table.loc["zeta_15", "cause"]
 
 
 def _decomposition(populations):

@@ -280,7 +280,8 @@ def test_robustness_study_is_its_own_target_and_the_report_cites_it(tiny_run, tm
 def test_posterior_validation_runs_one_source(tiny_run, tmp_path):
     """`snakemake posterior_validation` (outside `all`) on a finished tiny run: the tiny config's one
     source on a short budget, its row with both runs' widths beside the Fisher errors, the medians, the
-    trust limits (one row per width) and the figure."""
+    trust limits (one row per width) and the figure; with resolve.posterior.in_report the comparison
+    report reads the medians."""
     wd = tmp_path / "wd"
     shutil.copytree(tiny_run, wd, symlinks=True)
     run(["--cores", "2", "posterior_validation", *TINY], cwd=wd)
@@ -299,6 +300,12 @@ def test_posterior_validation_runs_one_source(tiny_run, tmp_path):
         trust = pd.read_csv(out / "posterior" / "posterior_trust.csv")
         assert len(trust) == 8 and set(trust["array"]) == set(selection["array"])
     assert (out / "figures" / "timing" / "posterior_validation.png").stat().st_size > 0
+    # with resolve.posterior.in_report the comparison report reads the medians: only it reruns
+    (wd / "config" / "post.yaml").write_text(yaml.safe_dump({"resolve": {"posterior": {"in_report": True}}}))
+    counts = job_counts([*TINY, "config/post.yaml"], wd)
+    assert counts.get("report_comparison") == 1 and set(counts) <= {"report_comparison", "provenance", "all", "total"}
+    run(["--cores", "2", *TINY, "config/post.yaml"], cwd=wd)
+    assert "results/tiny/posterior/posterior_medians.csv" in (out / "report" / "comparison.md").read_text()
 
 
 def test_corrupted_or_truncated_draws_file_stops_the_job_naming_it(tiny_run, tmp_path):

@@ -7,6 +7,8 @@ _POST_MAX = sum(_POST["per_bin"][a] * len(_POST["snr_edges"][a]) * 2 for a in ("
 if _POST["max_sources"] is not None:
     _POST_MAX = min(_POST_MAX, _POST["max_sources"])
 POSTERIOR_JOBS = range(max(1, -(-_POST_MAX // _POST["sources_per_job"])))
+# the check's own settings: resolve.posterior.in_report changes only the report, never the check
+_POST_CHECK = {k: v for k, v in _POST.items() if k != "in_report"}
 
 
 rule posterior_selection:
@@ -17,7 +19,7 @@ rule posterior_selection:
     log:
         results("logs/posterior/selection.log"),
     params:
-        posterior=_POST,
+        posterior=_POST_CHECK,
         seed=config["seed"],
     script:
         "../scripts/posterior_selection.py"
@@ -36,7 +38,7 @@ rule posterior_chunk:
         results("benchmarks/posterior_chunk/chunk~{job}.tsv")
     params:
         sections=_RESOLVE_SECTIONS,
-        posterior=_POST,
+        posterior=_POST_CHECK,
     script:
         "../scripts/posterior_chunk.py"
 

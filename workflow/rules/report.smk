@@ -21,9 +21,7 @@ rule report_comparison:
         # the robustness study's table, only with robustness.enabled (it is its own target)
         robustness=[rules.robustness_study.output.table] if config["robustness"]["enabled"] else [],
         # the posterior check's medians, only with resolve.posterior.in_report (it is its own target)
-        posterior=(
-            [rules.posterior_summary.output.medians] if config["resolve"]["posterior"]["in_report"] else []
-        ),
+        posterior=([results("posterior/posterior_medians.csv")] if config["resolve"]["posterior"]["in_report"] else []),
     output:
         headline=results("tables/headline.csv"),
         table=results("report/comparison.csv"),
@@ -37,6 +35,7 @@ rule report_comparison:
         subsample_draws=config["resolve"]["subsample"]["draws"],
         span_yr=SPAN_YR,
         custom_snr_threshold={name: c["snr_threshold"] for name, c in CUSTOM.items()},
+        posterior_preset=config["resolve"]["posterior"]["preset"],
     script:
         "../scripts/report_comparison.py"
 

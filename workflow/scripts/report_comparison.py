@@ -48,6 +48,7 @@ if sm.input.robustness:
     context["robustness"] = pd.read_csv(sm.input.robustness[0])
 if sm.input.posterior:
     context["posterior"] = pd.read_csv(sm.input.posterior[0])
+    context["posterior_preset"] = sm.params.posterior_preset
 table = comparison_table(headline, context, presets)
 write_csv(sm.output.table, table)
 cited = [

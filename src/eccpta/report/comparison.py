@@ -479,11 +479,12 @@ _POSTERIOR_WIDTH = {
 }
 
 
-def posterior_cause(claim, medians, tolerance=0.2):
+def posterior_cause(claim, medians, preset="timing", tolerance=0.2):
     """The posterior check of a Fisher claim: the median posterior width / Fisher error of the claim's
-    array in its SNR bin (``medians``: posterior_medians.csv of :func:`eccpta.fisher.posterior_study.median_table`)
-    and whether the Fisher error lies within ``tolerance`` of the posterior width; '' for other claims
-    or a bin the check did not sample."""
+    array in its SNR bin (``medians``: posterior_medians.csv of
+    :func:`eccpta.fisher.posterior_study.median_table`, both in ``preset``) and whether the Fisher error
+    lies within ``tolerance`` of the posterior width; '' for other claims or a bin the check did not
+    sample."""
     width = _POSTERIOR_WIDTH.get(claim.quantity)
     if width is None:
         return ""
@@ -492,9 +493,9 @@ def posterior_cause(claim, medians, tolerance=0.2):
     if row.empty or not np.isfinite(row[f"ratio_{width}"].iloc[0]):
         return ""
     r = float(row[f"ratio_{width}"].iloc[0])
-    within = abs(1 / r - 1) <= tolerance
+    within = r > 0 and abs(1 / r - 1) <= tolerance
     return (
-        f"posterior check: posterior width / Fisher error {r:.2g} (median of {int(row['n'].iloc[0])} "
+        f"posterior check ({preset} preset): posterior width / Fisher error {r:.2g} (median of {int(row['n'].iloc[0])} "
         f"{claim.array.upper()} sources at SNR {snr}, every e), so the Fisher error is "
         + (f"within {tolerance:.0%} of the posterior width" if within else f"not within {tolerance:.0%}")
     )
@@ -532,7 +533,11 @@ def _cause(claim, verdict, context):
         )
     if headline is not None and claim.key == "f2_ska":
         notes.append(_white_cause(claim, headline, preset))
-    checked = posterior_cause(claim, context["posterior"]) if "posterior" in context else ""
+    checked = (
+        posterior_cause(claim, context["posterior"], context.get("posterior_preset", "timing"))
+        if "posterior" in context
+        else ""
+    )
     if checked:
         notes.append(checked)
     moved = robustness_cause(claim.key, context["robustness"], preset) if "robustness" in context else ""
@@ -554,7 +559,8 @@ def comparison_table(headline, context, presets=("paper", "timing")):
     context : dict
         ``headline_preset`` (str) and optionally ``conventions`` (convention_summary.csv),
         ``decomposition`` (e0_decomposition.csv), ``fisher`` (the headline preset's per-source
-        Fisher errors), ``robustness`` (robustness.csv) and ``posterior`` (posterior_medians.csv).
+        Fisher errors), ``robustness`` (robustness.csv), ``posterior`` (posterior_medians.csv) and
+        ``posterior_preset`` (its preset, default "timing").
     presets : sequence of str
 
     Returns
