@@ -17,6 +17,7 @@ __all__ = [
     "WIDTHS",
     "POSTERIOR_SEED_KEY",
     "TRUST_TOLERANCE",
+    "fisher_within",
     "locate_source",
     "posterior_row",
     "median_table",
@@ -146,6 +147,15 @@ def median_table(table):
     return med
 
 
+def fisher_within(ratio, tolerance=TRUST_TOLERANCE):
+    """Whether a Fisher error lies within ``tolerance`` of the posterior width, from ``ratio`` =
+    posterior width / Fisher error (array_like): |1/ratio - 1| <= tolerance; False for a ratio that is
+    not positive or NaN. Same shape as ``ratio`` (bool)."""
+    r = np.asarray(ratio, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return (r > 0) & (np.abs(1 / r - 1) <= tolerance)
+
+
 def _lower_edge(label):
     """The lower SNR edge of a bin label of :func:`eccpta.fisher.selection.select_sources` ("5-10", ">15")."""
     return float(str(label).lstrip(">").split("-")[0])
@@ -156,8 +166,8 @@ def trust_limits(medians, tolerance=TRUST_TOLERANCE):
     posterior width.
 
     That is the lower edge of the lowest SNR bin from which, in every bin up to the last, the median
-    ratio r = posterior / Fisher of :func:`median_table` gives |1/r - 1| <= ``tolerance``; NaN where the
-    last bin does not.
+    ratio posterior / Fisher of :func:`median_table` passes :func:`fisher_within`; NaN where the last
+    bin does not.
 
     Returns
     -------
@@ -169,8 +179,7 @@ def trust_limits(medians, tolerance=TRUST_TOLERANCE):
         grp = grp.assign(edge=grp["snr_bin"].map(_lower_edge)).sort_values("edge")
         for w in WIDTHS:
             ratio = grp[f"ratio_{w}"].to_numpy(float)
-            with np.errstate(divide="ignore", invalid="ignore"):
-                within = np.abs(1 / ratio - 1) <= tolerance
+            within = fisher_within(ratio, tolerance)
             above = np.nan
             for k in range(ratio.size - 1, -1, -1):  # from the last bin down, while they all meet it
                 if not within[k]:

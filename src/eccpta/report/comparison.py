@@ -15,6 +15,7 @@ import pandas as pd
 
 from .. import paper
 from ..arrays.pta import ARRAY_NAMES
+from ..fisher.posterior_study import TRUST_TOLERANCE, fisher_within
 
 __all__ = [
     "Claim",
@@ -479,12 +480,12 @@ _POSTERIOR_WIDTH = {
 }
 
 
-def posterior_cause(claim, medians, preset="timing", tolerance=0.2):
+def posterior_cause(claim, medians, preset="timing", tolerance=TRUST_TOLERANCE):
     """The posterior check of a Fisher claim: the median posterior width / Fisher error of the claim's
     array in its SNR bin (``medians``: posterior_medians.csv of
     :func:`eccpta.fisher.posterior_study.median_table`, both in ``preset``) and whether the Fisher error
-    lies within ``tolerance`` of the posterior width; '' for other claims or a bin the check did not
-    sample."""
+    lies within ``tolerance`` of the posterior width (:func:`eccpta.fisher.posterior_study.fisher_within`);
+    '' for other claims or a bin the check did not sample."""
     width = _POSTERIOR_WIDTH.get(claim.quantity)
     if width is None:
         return ""
@@ -493,7 +494,7 @@ def posterior_cause(claim, medians, preset="timing", tolerance=0.2):
     if row.empty or not np.isfinite(row[f"ratio_{width}"].iloc[0]):
         return ""
     r = float(row[f"ratio_{width}"].iloc[0])
-    within = r > 0 and abs(1 / r - 1) <= tolerance
+    within = bool(fisher_within(r, tolerance))
     return (
         f"posterior check ({preset} preset): posterior width / Fisher error {r:.2g} (median of {int(row['n'].iloc[0])} "
         f"{claim.array.upper()} sources at SNR {snr}, every e), so the Fisher error is "
