@@ -14,8 +14,8 @@ and the projected Gram matrix G_g of the four series (s+, sx, s0+, s0x) in noise
 
 One evaluation is the two polarisations on the TOAs (:func:`eccpta.signal.waveform.harmonic_series`
 of the coefficients of :func:`eccpta.signal.waveform.polarisation_coefficients`), their rfft, and
-two matrix products over the Fourier modes: the noise-weighted products (n_groups, n_f) x (n_f, 8)
-and the timing-model projections V (r, 2 n_f) x (2 n_f, 2 m) of the design-weighted transforms, with
+two matrix products over the Fourier modes: the noise-weighted products (8, n_f) x (n_f, n_groups)
+and the timing-model projections (2 m, 2 n_f) x (2 n_f, r) of the design-weighted transforms, with
 the inverse noise of the groups written as a rank-r product U S V (its singular values above
 :data:`SVD_TOL` of the largest; r ~ 20 for 61 SKA noise groups, 1-2 for the MPTA, whose pulsars
 differ in white noise only), then lifted to the groups by U S and their Cholesky factors.
@@ -97,28 +97,28 @@ class TimingLikelihood:
             # w = U V over the groups, to SVD_TOL: the projections cost rank x m x 2 n_f, not n_groups x ...
             u, sv, vt = np.linalg.svd(w, full_matrices=False)
             rank = int(np.count_nonzero(sv > SVD_TOL * sv[0]))
-            #: the design columns (2 n_f, m), the weight vectors V (r, 2 n_f), U S (G, r) and L_g^T
-            #: (G, m, m): L_g^T M^T C_g^-1 x = L_g^T sum_r (U S)_gr sum_i V_ri M_i x_i
-            self._xm = np.concatenate([grid.xm.real, grid.xm.imag])
-            self._v2 = np.ascontiguousarray(np.concatenate([vt[:rank], vt[:rank]], axis=1))
+            #: the design rows (m, 2 n_f), the weight vectors V^T (2 n_f, r), U S (G, r) and L_g
+            #: (G, m, m): x^T C_g^-1 M L_g = sum_r (U S)_gr sum_i x_i M_i V_ri L_g
+            self._xm = np.ascontiguousarray(np.concatenate([grid.xm.real, grid.xm.imag]).T)
+            self._v2 = np.ascontiguousarray(np.concatenate([vt[:rank], vt[:rank]], axis=1).T)
             self._us = u[:, :rank] * sv[:rank]
-            self._chol_t = np.ascontiguousarray(chol.transpose(0, 2, 1))
+            self._chol = chol
         self._last_bin = n_bins(pta.span, pta.cadence)
         self._onehot = sparse.csr_matrix(
             (np.ones(pta.n_psr), (group, np.arange(pta.n_psr))), shape=(n_groups, pta.n_psr)
         )
-        self._x0 = self._transform(self.truth)  # (2 n_f, 2)
-        self._b0 = self._projections(self._x0)  # (G, m, 2)
+        self._x0 = self._transform(self.truth)  # (2, 2 n_f)
+        self._b0 = self._projections(self._x0)  # (G, 2, m)
         self._raw00 = self._raw(self._x0, self._x0)  # (G, 2, 2)
         self._f0 = np.stack(antenna_patterns(self.truth["ra"], self.truth["dec"], self.truth["psi"], pta.unit_vectors))
         self.n_calls = 0
 
     def _transform(self, src):
-        """Real and imaginary parts of the rfft of s+ and sx, stacked: shape (2 n_f, 2) [s]."""
+        """Real and imaginary parts of the rfft of s+ and sx, side by side: shape (2, 2 n_f) [s]."""
         n_top = unchecked_signal_harmonics(src["fk"], src["e"], self.pta.span, self._last_bin, **self._options)
         n_f = self.grid.weights.size
         if n_top == 0:
-            return np.zeros((2 * n_f, 2))
+            return np.zeros((2, 2 * n_f))
         n = np.arange(1, n_top + 1)
         coef = polarisation_coefficients(
             src["zeta"], src["fk"], src["e"], src["inc"], src["gamma"], n, *unchecked_bessel_terms(n, src["e"])
@@ -129,33 +129,33 @@ class TimingLikelihood:
         if self._subtract_t0:
             series = series - series[:, :1]
         x = np.fft.rfft(series, axis=-1)
-        return np.concatenate([x.real.T, x.imag.T])
+        return np.concatenate([x.real, x.imag], axis=1)
 
     def _projections(self, x):
-        """L_g^T M^T C_g^-1 of the series ``x`` (shape (2 n_f, q)), shape (G, m, q)."""
-        n_groups, m, q = self._w.shape[0], self._m, x.shape[1]
+        """x^T C_g^-1 M L_g of the series ``x`` (shape (q, 2 n_f)), shape (G, q, m)."""
+        n_groups, m, q = self._w.shape[0], self._m, x.shape[0]
         if not m:
-            return np.zeros((n_groups, 0, q))
-        weighted = self._v2 @ (self._xm[:, :, None] * x[:, None, :]).reshape(-1, m * q)  # (r, m q)
-        return self._chol_t @ (self._us @ weighted).reshape(n_groups, m, q)
+            return np.zeros((n_groups, q, 0))
+        weighted = (x[:, None, :] * self._xm[None, :, :]).reshape(q * m, -1) @ self._v2  # (q m, r)
+        return np.matmul((self._us @ weighted.T).reshape(n_groups, q, m), self._chol)
 
     def _raw(self, x, y):
-        """sum_i w_gi Re(conj(X_ia) Y_ib) of the stacked transforms x, y (2 n_f, q), shape (G, q, q')."""
+        """sum_i w_gi Re(conj(X_ai) Y_bi) of the transforms x (q, 2 n_f), y (q', 2 n_f), shape (G, q, q')."""
         n_f = self._w.shape[1]
-        prod = x[:n_f, :, None] * y[:n_f, None, :] + x[n_f:, :, None] * y[n_f:, None, :]
-        return (self._w @ prod.reshape(n_f, -1)).reshape(-1, x.shape[1], y.shape[1])
+        prod = x[:, None, :n_f] * y[None, :, :n_f] + x[:, None, n_f:] * y[None, :, n_f:]  # (q, q', n_f)
+        return (prod.reshape(-1, n_f) @ self._w.T).T.reshape(-1, x.shape[0], y.shape[0])
 
     def gram(self, src):
         """Projected Gram matrices of (s+, sx, s0+, s0x) in every noise group, shape (G, 4, 4) [s^2 / s^2]."""
         x = self._transform(src)
-        top = self._raw(x, np.concatenate([x, self._x0], axis=1))  # (G, 2, 4): with itself and the truth
+        top = self._raw(x, np.concatenate([x, self._x0]))  # (G, 2, 4): with itself and the truth
         out = np.empty((top.shape[0], 4, 4))
         out[:, :2] = top
         out[:, 2:, :2] = np.swapaxes(top[:, :, 2:], 1, 2)
         out[:, 2:, 2:] = self._raw00
         if self._m:
-            bb = np.concatenate([self._projections(x), self._b0], axis=2)  # (G, m, 4)
-            out -= np.matmul(bb.transpose(0, 2, 1), bb)
+            bb = np.concatenate([self._projections(x), self._b0], axis=1)  # (G, 4, m)
+            out -= np.matmul(bb, bb.transpose(0, 2, 1))
         return out
 
     def chi2(self, src):
