@@ -201,3 +201,30 @@ def test_trust_limits_are_the_lowest_bin_from_which_every_median_is_within_the_t
     assert trust.loc["d_inc", "snr_above"] == 15 and np.isnan(trust.loc["d_fk_rel", "snr_above"])
     assert np.isnan(trust.loc["d_psi", "snr_above"]) and trust.loc["d_inc", "bins_within"] == "2 of 3"
     assert trust_limits(medians.iloc[:0]).empty
+
+
+def test_figure_draws_every_source_hollow_where_its_parameter_reaches_a_prior_edge():
+    """Each panel shows every source with a finite ratio once: filled, or hollow where that panel's
+    parameter is in ``prior_bounded``; the shaded band is the trust tolerance's range of ratios."""
+    from eccpta.figures.posterior import plot_posterior_ratios
+
+    table = pd.DataFrame(
+        {
+            "array": ["ska", "ska", "mpta"],
+            "snr": [6.0, 20.0, 4.0],
+            "e": [0.1, 0.7, 0.0],
+            "prior_bounded": ["e;sky", "", "e"],
+        }
+    )
+    for w in WIDTHS:
+        table[f"ratio_{w}"] = [0.5, 1.0, 2.0]
+    axes = plot_posterior_ratios(table).axes
+    panel = axes[WIDTHS.index("d_e")]
+    points = [
+        (c.get_offsets().shape[0], len(c.get_facecolors()) == 0) for c in panel.collections if len(c.get_offsets())
+    ]
+    assert sorted(points) == [(1, False), (1, True), (1, True)]  # the two e-bounded sources hollow
+    zeta = axes[WIDTHS.index("d_zeta_rel")]
+    assert sum(len(c.get_offsets()) for c in zeta.collections if len(c.get_facecolors())) == 3  # none bounded
+    band = zeta.patches[0]
+    assert [band.get_y(), band.get_y() + band.get_height()] == approx([1 / 1.2, 1 / 0.8], rel=1e-12)

@@ -233,6 +233,28 @@ def test_posterior_check_enters_the_fisher_claims_causes():
     assert "posterior check (timing preset): posterior width / Fisher error 0.95" in table.loc["zeta_15", "cause"]
 
 
+def test_posterior_section_states_each_parameters_trust_limit_and_the_share_of_sources_above_it():
+    """The report's posterior section: per parameter and array, the SNR above which the Fisher error is
+    trusted (the lowest bin edge from which every median ratio passes), the share of the Fisher table's
+    sources above it, 'never' where the highest bin fails, and the medians per bin."""
+    from eccpta.fisher.posterior_study import WIDTHS
+    from eccpta.report.posterior_check import posterior_section
+
+    medians = pd.DataFrame({"array": "ska", "snr_bin": ["5-10", "10-15", ">15"], "n": [8, 8, 8]})
+    for w in WIDTHS:
+        medians[f"ratio_{w}"] = [0.5, 1.1, 0.95]
+    medians["ratio_d_e"] = [1.0, 1.05, 2.0]  # the highest bin fails: never
+    medians["ratio_d_inc"] = [0.9, 1.0, 1.0]  # every bin passes: from the threshold
+    fisher = pd.DataFrame({"array": ["ska"] * 4 + ["mpta"], "snr": [6.0, 8.0, 12.0, 30.0, 4.0]})
+    lines = posterior_section(medians, fisher, "timing")
+    rows = {line.split(" | ")[0].lstrip("| "): line for line in lines if line.startswith("| Δ")}
+    assert rows["Δf_k/f_k"] == "| Δf_k/f_k | 10 | 50% of 4 |"
+    assert rows["Δe"] == "| Δe | never | 0% |"
+    assert rows["Δι"] == "| Δι | 5 | 100% of 4 |"
+    assert "| SKA | >15 | 8 | 0.95 | 0.95 | 2 | 1 | 0.95 | 0.95 | 0.95 | 0.95 |" in lines
+    assert "| Δf_k/f_k | 10 | – |" in posterior_section(medians)  # no Fisher table: no share
+
+
 def _decomposition(populations):
     """e0_decomposition rows: the paper preset's SKA and the candidates in two log10 f_k bins."""
     rows = []

@@ -80,12 +80,17 @@ def test_robustness_overlays_run_as_documented(tmp_path, overlay, n_tracks):
     assert counts.get("total") == 2 + n_tracks, counts
 
 
-def test_with_robustness_puts_the_study_in_the_full_run(tmp_path):
-    """config/with_robustness.yaml: `rule all` runs the robustness study once, for the report."""
+@pytest.mark.parametrize(
+    "overlay, rule, n_jobs",
+    [("with_robustness.yaml", "robustness_study", 1), ("with_posterior.yaml", "posterior_chunk", 18)],
+)
+def test_with_overlays_put_their_study_in_the_full_run(tmp_path, overlay, rule, n_jobs):
+    """config/with_robustness.yaml and with_posterior.yaml: `rule all` then runs the robustness study
+    once, or the posterior check's 72 sources in 18 jobs, for the report."""
     wd = workdir(tmp_path)
-    shutil.copy(ROOT / "config" / "with_robustness.yaml", wd / "config" / "with_robustness.yaml")
-    assert "robustness_study" not in job_counts([], wd)
-    assert job_counts(["--configfile", "config/with_robustness.yaml"], wd).get("robustness_study") == 1
+    shutil.copy(ROOT / "config" / overlay, wd / "config" / overlay)
+    assert rule not in job_counts([], wd)
+    assert job_counts(["--configfile", f"config/{overlay}"], wd).get(rule) == n_jobs
 
 
 #: bad configurations and the key each message must name

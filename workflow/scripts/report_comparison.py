@@ -10,6 +10,7 @@ from eccpta.constants import YR
 from eccpta.provenance import atomic_output, write_csv
 from eccpta.report.comparison import comparison_markdown, comparison_summary, comparison_table
 from eccpta.report.headline import headline_table
+from eccpta.report.posterior_check import posterior_section
 from eccpta.resolve.catalogue import read_resolved
 
 sm = snakemake
@@ -46,9 +47,13 @@ context = {
 }
 if sm.input.robustness:
     context["robustness"] = pd.read_csv(sm.input.robustness[0])
+sections = []
 if sm.input.posterior:
     context["posterior"] = pd.read_csv(sm.input.posterior[0])
     context["posterior_preset"] = sm.params.posterior_preset
+    sections = posterior_section(
+        context["posterior"], fisher.get(sm.params.posterior_preset), sm.params.posterior_preset
+    )
 table = comparison_table(headline, context, presets)
 write_csv(sm.output.table, table)
 cited = [
@@ -65,7 +70,11 @@ cited = [
 with atomic_output(sm.output.markdown) as tmp:
     tmp.write_text(
         comparison_markdown(
-            table, headline_preset=presets[0], sources=cited, summary=comparison_summary(headline, presets, conventions)
+            table,
+            headline_preset=presets[0],
+            sources=cited,
+            summary=comparison_summary(headline, presets, conventions),
+            sections=sections,
         )
     )
 print(table[["key", *(c for c in table.columns if c.startswith("verdict_"))]].to_string(index=False), file=sys.stderr)

@@ -649,8 +649,9 @@ def comparison_summary(headline, presets, conventions=None):
     return lines
 
 
-def comparison_markdown(table, *, headline_preset, sources, summary=()):
-    """The comparison as Markdown: the summary lines, a table and the files each line can be checked against."""
+def comparison_markdown(table, *, headline_preset, sources, summary=(), sections=()):
+    """The comparison as Markdown: the summary lines, a table, further ``sections`` (Markdown lines) and the
+    files each line can be checked against."""
     presets = [c.removeprefix("ours_") for c in table.columns if c.startswith("ours_")]
     lines = [
         "# Headline numbers: the paper beside this run",
@@ -678,5 +679,7 @@ def comparison_markdown(table, *, headline_preset, sources, summary=()):
             f"| {r['claim']} ({r['where']}) | {r['published']} | {ours} | {verdicts} | {r['difference']} | "
             f"{r['cause'] or '–'} |"
         )
+    if sections:
+        lines += ["", *sections]
     lines += ["", "## Files", ""] + [f"- `{s}`" for s in sources] + [""]
     return "\n".join(lines)

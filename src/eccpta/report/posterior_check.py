@@ -1,0 +1,86 @@
+"""The comparison report's section on the posterior check of the Fisher errors (docs/fisher.md,
+"Posterior check"): per parameter, the SNR above which the Fisher error can be quoted and the share of
+the resolved sources above it, and the median ratios per SNR bin."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..fisher.posterior_study import TRUST_TOLERANCE, WIDTHS, trust_limits
+
+__all__ = ["WIDTH_LABELS", "posterior_section"]
+
+#: Markdown names of the compared widths (:data:`eccpta.fisher.posterior_study.WIDTHS`)
+WIDTH_LABELS = {
+    "d_zeta_rel": "Δζ/ζ",
+    "d_fk_rel": "Δf_k/f_k",
+    "d_e": "Δe",
+    "d_inc": "Δι",
+    "d_psi": "Δψ",
+    "d_l0": "Δl_0",
+    "d_gamma": "Δγ",
+    "sky_area_deg2": "ΔΩ",
+}
+
+
+def _share_above(fisher, array, snr):
+    """'p% of n' of the Fisher table's ``array`` sources with SNR > ``snr``; '–' without a table."""
+    if fisher is None:
+        return "–"
+    s = fisher.loc[fisher["array"] == array, "snr"].to_numpy(float)
+    if not s.size:
+        return "–"
+    return f"{np.mean(s > snr):.0%} of {s.size}"
+
+
+def posterior_section(medians, fisher=None, preset="timing", tolerance=TRUST_TOLERANCE):
+    """Markdown lines of the posterior check.
+
+    Parameters
+    ----------
+    medians : pandas.DataFrame
+        posterior_medians.csv (:func:`eccpta.fisher.posterior_study.median_table`).
+    fisher : pandas.DataFrame, optional
+        The per-source Fisher table of ``preset`` (columns array, snr): the share of its sources above
+        each trust limit.
+    preset : str
+        The preset of the check.
+    tolerance : float
+        A Fisher error is trusted within this fraction of the posterior width.
+
+    Returns
+    -------
+    list of str
+    """
+    limits = trust_limits(medians, tolerance)
+    arrays = list(dict.fromkeys(medians["array"]))
+    lines = [
+        f"## The posterior check of the Fisher errors ({preset} preset)",
+        "",
+        "Posterior 68% half-widths of a seeded sample of resolved sources (two dynesty runs each, the likelihood "
+        'whose curvature is the Fisher matrix; docs/fisher.md, "Posterior check") against their Fisher 1σ. '
+        f"*Trusted above SNR*: the lowest SNR bin edge from which every sampled bin's median posterior width / "
+        f"Fisher error has the Fisher error within {tolerance:.0%} of the posterior width ('never': not even "
+        "the highest bin). *Share*: the resolved sources of the Fisher tables above that SNR, whose Fisher error "
+        "of this parameter can be quoted.",
+        "",
+        "| parameter | " + " | ".join(f"{a.upper()}: trusted above SNR | {a.upper()}: share" for a in arrays) + " |",
+        "|---|" + "---|---|" * len(arrays),
+    ]
+    for w in WIDTHS:
+        cells = []
+        for a in arrays:
+            above = limits.loc[(limits["array"] == a) & (limits["width"] == w), "snr_above"].iloc[0]
+            cells += ["never", "0%"] if not np.isfinite(above) else [f"{above:g}", _share_above(fisher, a, above)]
+        lines.append(f"| {WIDTH_LABELS[w]} | " + " | ".join(cells) + " |")
+    lines += [
+        "",
+        "Median posterior width / Fisher error per SNR bin (n: sources):",
+        "",
+        "| array | SNR | n | " + " | ".join(WIDTH_LABELS[w] for w in WIDTHS) + " |",
+        "|---|---|---|" + "---|" * len(WIDTHS),
+    ]
+    for r in medians.to_dict("records"):
+        ratios = " | ".join(f"{r[f'ratio_{w}']:.2g}" for w in WIDTHS)
+        lines.append(f"| {r['array'].upper()} | {r['snr_bin']} | {int(r['n'])} | {ratios} |")
+    return lines
