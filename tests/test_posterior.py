@@ -228,3 +228,21 @@ def test_figure_draws_every_source_hollow_where_its_parameter_reaches_a_prior_ed
     assert sum(len(c.get_offsets()) for c in zeta.collections if len(c.get_facecolors())) == 3  # none bounded
     band = zeta.patches[0]
     assert [band.get_y(), band.get_y() + band.get_height()] == approx([1 / 1.2, 1 / 0.8], rel=1e-12)
+
+
+def test_source_mask_picks_the_one_source_of_its_row_among_its_populations_sources():
+    """f_k and zeta (~1e-9 Hz, ~1e-10) are matched to a relative 1e-5 with no absolute tolerance:
+    numpy's default atol of 1e-8 would match every source of the population."""
+    from eccpta.fisher.posterior_study import source_mask
+
+    pop = {"model": 52, "draw": 0, "array": "ska", "e0": 0.8, "C": 10.0}
+    sources = pd.DataFrame(
+        [dict(pop, fk=8.013897e-09, zeta=7.612273e-11), dict(pop, fk=3.946684e-10, zeta=1.125939e-10)]
+        + [
+            dict(pop, fk=3.946684e-10, zeta=1.125939e-10, array="mpta"),
+            dict(pop, fk=3.946684e-10, zeta=1.126e-10, C=1.0),
+        ]
+    )
+    row = dict(pop, fk=3.9466841e-10, zeta=1.1259392e-10)  # as a Fisher table prints them
+    assert source_mask(sources, row).tolist() == [False, True, False, False]
+    assert not source_mask(sources, dict(row, fk=3.9467e-10 * 1.001)).any()

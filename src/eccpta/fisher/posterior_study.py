@@ -18,6 +18,7 @@ __all__ = [
     "POSTERIOR_SEED_KEY",
     "TRUST_TOLERANCE",
     "fisher_within",
+    "source_mask",
     "locate_source",
     "posterior_row",
     "median_table",
@@ -32,6 +33,22 @@ POSTERIOR_SEED_KEY = 2122
 SKY_TO_CREDIBLE = -np.log(1 - CREDIBLE)
 #: a Fisher error is trusted where it lies within this fraction of the posterior width
 TRUST_TOLERANCE = 0.2
+
+
+def source_mask(sources, row):
+    """The rows of a resolve catalogue (``sources``, :func:`eccpta.resolve.catalogue.read_resolved`) that
+    are the source of a Fisher-table ``row``: its population (model, draw, array, e0, C) and its f_k and
+    zeta to a relative 1e-5 (the tables print 7 digits) with no absolute tolerance (both are far below
+    numpy's default of 1e-8, which would match every source). Boolean Series."""
+    return (
+        (sources["model"] == int(row["model"]))
+        & (sources["draw"] == int(row["draw"]))
+        & (sources["array"] == str(row["array"]))
+        & np.isclose(sources["e0"], row["e0"])
+        & np.isclose(sources["C"], row["C"])
+        & np.isclose(sources["fk"], row["fk"], rtol=1e-5, atol=0.0)
+        & np.isclose(sources["zeta"], row["zeta"], rtol=1e-5, atol=0.0)
+    )
 
 
 def locate_source(row, resolved_paths, settings, pool=None):
@@ -59,15 +76,12 @@ def locate_source(row, resolved_paths, settings, pool=None):
         sources, _ = read_resolved(path)
         if sources.empty:
             continue
-        match = (
-            (sources["model"] == model)
-            & (sources["draw"] == draw)
-            & (sources["array"] == array)
-            & np.isclose(sources["e0"], row["e0"])
-            & np.isclose(sources["C"], row["C"])
-            & np.isclose(sources["fk"], row["fk"], rtol=1e-5)
-            & np.isclose(sources["zeta"], row["zeta"], rtol=1e-5)
-        )
+        match = source_mask(sources, row)
+        if match.sum() > 1:
+            raise LookupError(
+                f"{int(match.sum())} resolved sources of {path} match f_k = {row['fk']} Hz, zeta = {row['zeta']} "
+                f"in model {model}, draw {draw}, e0 = {row['e0']}, C = {row['C']}, array {array}"
+            )
         if match.any():
             hit = sources[match].iloc[0]
             key = (array, model, float(hit["e0"]), float(hit["C"]), draw)
