@@ -253,6 +253,7 @@ def test_posterior_section_states_each_parameters_trust_limit_and_the_share_of_s
     assert rows["Δι"] == "| Δι | 5 | 100% of 4 |"
     assert "| SKA | >15 | 8 | 0.95 | 0.95 | 2 | 1 | 0.95 | 0.95 | 0.95 | 0.95 |" in lines
     assert "| Δf_k/f_k | 10 | – |" in posterior_section(medians)  # no Fisher table: no share
+    assert posterior_section(medians.iloc[:0])[-1] == "The check's selection holds no resolved source."
 
 
 def _decomposition(populations):

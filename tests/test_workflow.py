@@ -310,7 +310,9 @@ def test_posterior_validation_runs_one_source(tiny_run, tmp_path):
     counts = job_counts([*TINY, "config/post.yaml"], wd)
     assert counts.get("report_comparison") == 1 and set(counts) <= {"report_comparison", "provenance", "all", "total"}
     run(["--cores", "2", *TINY, "config/post.yaml"], cwd=wd)
-    assert "results/tiny/posterior/posterior_medians.csv" in (out / "report" / "comparison.md").read_text()
+    report = (out / "report" / "comparison.md").read_text()
+    assert "results/tiny/posterior/posterior_medians.csv" in report
+    assert "## The posterior check of the Fisher errors (timing preset)" in report
 
 
 def test_corrupted_or_truncated_draws_file_stops_the_job_naming_it(tiny_run, tmp_path):

@@ -52,11 +52,13 @@ def posterior_section(medians, fisher=None, preset="timing", tolerance=TRUST_TOL
     -------
     list of str
     """
+    title = [f"## The posterior check of the Fisher errors ({preset} preset)", ""]
+    if medians.empty:
+        return title + ["The check's selection holds no resolved source."]
     limits = trust_limits(medians, tolerance)
     arrays = list(dict.fromkeys(medians["array"]))
     lines = [
-        f"## The posterior check of the Fisher errors ({preset} preset)",
-        "",
+        *title,
         "Posterior 68% half-widths of a seeded sample of resolved sources (two dynesty runs each, the likelihood "
         'whose curvature is the Fisher matrix; docs/fisher.md, "Posterior check") against their Fisher 1σ. '
         f"*Trusted above SNR*: the lowest SNR bin edge from which every sampled bin's median posterior width / "
