@@ -9,9 +9,9 @@ from matplotlib.cm import ScalarMappable
 from matplotlib.colors import Normalize
 from matplotlib.ticker import FixedLocator, NullFormatter, ScalarFormatter
 
-from ..fisher.posterior_study import TRUST_TOLERANCE, WIDTHS
+from ..fisher.posterior_study import TRUST_TOLERANCE, WIDTH_PARAMETER, WIDTHS
 
-__all__ = ["BOUNDED_NAME", "LABELS", "plot_posterior_ratios"]
+__all__ = ["LABELS", "plot_posterior_ratios"]
 
 #: panel titles of the widths
 LABELS = {
@@ -26,10 +26,6 @@ LABELS = {
 }
 
 
-#: the prior_bounded name of each width's parameter
-BOUNDED_NAME = {w: w.removeprefix("d_").removesuffix("_rel") for w in WIDTHS} | {"sky_area_deg2": "sky"}
-
-
 def plot_posterior_ratios(table, tolerance=TRUST_TOLERANCE):
     """One panel per width of :data:`eccpta.fisher.posterior_study.WIDTHS`: ratio_<w> against the SNR
     (log-log), SKA circles and MPTA triangles coloured by e, hollow where that parameter's posterior
@@ -41,7 +37,7 @@ def plot_posterior_ratios(table, tolerance=TRUST_TOLERANCE):
     for ax, w in zip(axes.flat, WIDTHS):
         ax.axhspan(1 / (1 + tolerance), 1 / (1 - tolerance), color="0.9", zorder=0)
         ax.axhline(1.0, color="0.5", lw=0.8)
-        at_edge = np.array([BOUNDED_NAME[w] in names for names in bounded]) if bounded is not None else None
+        at_edge = np.array([WIDTH_PARAMETER[w] in names for names in bounded]) if bounded is not None else None
         for array, marker in (("ska", "o"), ("mpta", "^")) if not table.empty else ():
             for edge in (False, True):
                 part = table[(table["array"] == array) & np.isfinite(table[f"ratio_{w}"]) & (at_edge == edge)]

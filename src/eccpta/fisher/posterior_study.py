@@ -11,10 +11,12 @@ import pandas as pd
 from ..population.distribution import population_seed
 from ..population.store import COLUMNS
 from ..resolve.catalogue import read_final_backgrounds, read_resolved
+from .derivatives import PARAMETERS
 from .posterior import CREDIBLE, posterior_errors
 
 __all__ = [
     "WIDTHS",
+    "WIDTH_PARAMETER",
     "POSTERIOR_SEED_KEY",
     "TRUST_TOLERANCE",
     "fisher_within",
@@ -27,6 +29,8 @@ __all__ = [
 
 #: the compared widths: posterior key -> Fisher column (e-degenerate Fisher rows: d_l0 is l0 + gamma)
 WIDTHS = ("d_zeta_rel", "d_fk_rel", "d_e", "d_inc", "d_psi", "d_l0", "d_gamma", "sky_area_deg2")
+#: the parameter of each width, as ``prior_bounded`` names it (:func:`eccpta.fisher.posterior.summarise`)
+WIDTH_PARAMETER = dict(zip(WIDTHS, (*PARAMETERS[:7], "sky")))
 #: key of the posterior runs' seeds in SeedSequence([seed, key, source, run])
 POSTERIOR_SEED_KEY = 2122
 #: the Fisher sky area 2 pi sin(theta) sqrt(det) holds 1 - e^-1; this factor makes it the CREDIBLE area
