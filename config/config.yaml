@@ -221,7 +221,7 @@ resolve:
       ska: 8
       mpta: 4
     max_sources: null        # at most this many sources in all; null = the whole sample
-    sources_per_job: 4       # sources per posterior job
+    sources_per_job: 2       # sources per posterior job
     nlive: 250               # dynesty live points
     sample: rslice           # how dynesty draws a live point: rslice (random-direction slices), slice, rwalk, unif
     dlogz: 0.1               # stop when the remaining evidence is below this (in ln Z)

@@ -82,11 +82,11 @@ def test_robustness_overlays_run_as_documented(tmp_path, overlay, n_tracks):
 
 @pytest.mark.parametrize(
     "overlay, rule, n_jobs",
-    [("with_robustness.yaml", "robustness_study", 1), ("with_posterior.yaml", "posterior_chunk", 18)],
+    [("with_robustness.yaml", "robustness_study", 1), ("with_posterior.yaml", "posterior_chunk", 36)],
 )
 def test_with_overlays_put_their_study_in_the_full_run(tmp_path, overlay, rule, n_jobs):
     """config/with_robustness.yaml and with_posterior.yaml: `rule all` then runs the robustness study
-    once, or the posterior check's 72 sources in 18 jobs, for the report."""
+    once, or the posterior check's 72 sources in 36 jobs, for the report."""
     wd = workdir(tmp_path)
     shutil.copy(ROOT / "config" / overlay, wd / "config" / overlay)
     assert rule not in job_counts([], wd)

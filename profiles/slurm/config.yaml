@@ -53,9 +53,9 @@ set-resources:
   fisher_chunk:                  # peak 723 MB (sampled, 45 of the 54 jobs; time -v of the job with the most sources: 513 MB); longest 453 s
     mem_mb: "2500 * attempt"
     runtime: "23 * attempt"
-  posterior_chunk:               # not yet measured in a study run: sources_per_job = 4 sources x 2 runs x <= 5 min
+  posterior_chunk:               # sources_per_job = 2 sources, each run twice: at most 440 s per source (validation sample, 9b0ed41)
     mem_mb: "2000 * attempt"
-    runtime: "60 * attempt"
+    runtime: "30 * attempt"
   resolve_threshold_study:       # peak 3008 MB (sampled); longest 1090 s
     mem_mb: "7000 * attempt"
     runtime: "55 * attempt"

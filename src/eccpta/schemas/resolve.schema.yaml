@@ -91,7 +91,7 @@ properties:
           mpta: {type: integer, minimum: 0, default: 4, description: MPTA sources per bin and class.}
         default: {ska: 8, mpta: 4}
       max_sources: {type: [integer, "null"], minimum: 1, default: null, description: At most this many sources in all (null = the whole sample).}
-      sources_per_job: {type: integer, minimum: 1, default: 4, description: Sources per posterior job.}
+      sources_per_job: {type: integer, minimum: 1, default: 2, description: Sources per posterior job.}
       nlive: {type: integer, minimum: 20, default: 250, description: dynesty live points.}
       sample: {enum: [rslice, slice, rwalk, unif], default: rslice, description: "How dynesty draws a new live point within its bounds (rslice: random-direction slices)."}
       dlogz: {type: number, exclusiveMinimum: 0, default: 0.1, description: Stop when the remaining evidence is below this (ln Z).}
@@ -104,7 +104,7 @@ properties:
       snr_edges: {ska: [5.0, 10.0, 15.0], mpta: [3.0, 10.0, 15.0]}
       per_bin: {ska: 8, mpta: 4}
       max_sources: null
-      sources_per_job: 4
+      sources_per_job: 2
       nlive: 250
       sample: rslice
       dlogz: 0.1
