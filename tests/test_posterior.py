@@ -10,7 +10,7 @@ from test_timing import dense_projectors, powerlaw_background, small_pta, source
 from eccpta.fisher import PARAMETERS, fisher_errors, fisher_matrix, posterior_errors
 from eccpta.fisher.likelihood import TimingLikelihood
 from eccpta.fisher.posterior import CREDIBLE, SourcePrior, run_sampler, summarise
-from eccpta.fisher.posterior_study import WIDTHS, trust_limits
+from eccpta.fisher.posterior_study import WIDTHS, median_table, trust_limits
 from eccpta.fisher.selection import select_sources
 from eccpta.signal.timing_snr import signal_harmonics
 from eccpta.signal.waveform import residuals
@@ -181,6 +181,20 @@ def test_selection_is_seeded_per_bin_and_class():
     assert (low["e"] < 0.2).all() and (one[one["e_class"] == "high_e"]["e"] >= 0.5).all()
     top = one[one["snr_bin"] == ">15"]
     assert (top["snr"] >= 15).all()
+
+
+def test_median_table_gives_each_bins_median_ratio_and_run_difference():
+    """Per array and SNR bin (in the table's order): the sources, the median of every ratio_<w> and
+    agree_<w>."""
+    table = pd.DataFrame({"array": ["ska", "ska", "ska", "mpta"], "snr_bin": ["5-10", "5-10", "5-10", "3-10"]})
+    for k, w in enumerate(WIDTHS):
+        table[f"ratio_{w}"] = [1.0 + k, 3.0 + k, 2.0 + k, 0.5]
+        table[f"agree_{w}"] = [0.3, 0.1, np.nan, 0.2]
+    med = median_table(table).set_index(["array", "snr_bin"])
+    assert list(med.index) == [("ska", "5-10"), ("mpta", "3-10")] and list(med["n"]) == [3, 1]
+    assert med.loc[("ska", "5-10"), "ratio_d_e"] == 4.0 and med.loc[("ska", "5-10"), "agree_d_e"] == approx(0.2)
+    assert med.loc[("mpta", "3-10"), "agree_sky_area_deg2"] == 0.2
+    assert list(median_table(table.iloc[:0]).columns) == list(med.reset_index().columns)
 
 
 def test_trust_limits_are_the_lowest_bin_from_which_every_median_is_within_the_tolerance():

@@ -245,13 +245,18 @@ def test_posterior_section_states_each_parameters_trust_limit_and_the_share_of_s
         medians[f"ratio_{w}"] = [0.5, 1.1, 0.95]
     medians["ratio_d_e"] = [1.0, 1.05, 2.0]  # the highest bin fails: never
     medians["ratio_d_inc"] = [0.9, 1.0, 1.0]  # every bin passes: from the threshold
+    for w in WIDTHS:
+        medians[f"agree_{w}"] = [0.1, 0.05, 0.02]
+    medians["agree_d_psi"] = [0.4, np.nan, 0.03]  # the largest width's difference, NaN ignored
     fisher = pd.DataFrame({"array": ["ska"] * 4 + ["mpta"], "snr": [6.0, 8.0, 12.0, 30.0, 4.0]})
     lines = posterior_section(medians, fisher, "timing")
     rows = {line.split(" | ")[0].lstrip("| "): line for line in lines if line.startswith("| Δ")}
     assert rows["Δf_k/f_k"] == "| Δf_k/f_k | 10 | 50% of 4 |"
     assert rows["Δe"] == "| Δe | never | 0% |"
     assert rows["Δι"] == "| Δι | 5 | 100% of 4 |"
-    assert "| SKA | >15 | 8 | 0.95 | 0.95 | 2 | 1 | 0.95 | 0.95 | 0.95 | 0.95 |" in lines
+    assert "| SKA | >15 | 8 | 0.95 | 0.95 | 2 | 1 | 0.95 | 0.95 | 0.95 | 0.95 | 3% |" in lines
+    assert "| SKA | 5-10 | 8 | 0.5 | 0.5 | 1 | 0.9 | 0.5 | 0.5 | 0.5 | 0.5 | 40% |" in lines
+    assert "| SKA | 10-15 | 8 | 1.1 | 1.1 | 1.1 | 1 | 1.1 | 1.1 | 1.1 | 1.1 | 5% |" in lines
     assert "| Δf_k/f_k | 10 | – |" in posterior_section(medians)  # no Fisher table: no share
     assert posterior_section(medians.iloc[:0])[-1] == "The check's selection holds no resolved source."
 

@@ -155,12 +155,13 @@ def posterior_row(row, source_id, resolved_paths, settings, sampler, pool=None):
 
 
 def median_table(table):
-    """Median ratio of every width per array and SNR bin, with the number of sources (``n``)."""
-    ratios = [f"ratio_{w}" for w in WIDTHS]
+    """Per array and SNR bin: the number of sources (``n``), the median ratio posterior / Fisher of every
+    width (``ratio_<w>``) and the median relative difference of its two runs (``agree_<w>``)."""
+    columns = [f"{kind}_{w}" for kind in ("ratio", "agree") for w in WIDTHS]
     if table.empty:
-        return pd.DataFrame(columns=["array", "snr_bin", "n", *ratios])
+        return pd.DataFrame(columns=["array", "snr_bin", "n", *columns])
     groups = table.groupby(["array", "snr_bin"], sort=False)
-    med = groups[ratios].median().reset_index()
+    med = groups[columns].median().reset_index()
     med.insert(2, "n", groups.size().to_numpy())
     return med
 

@@ -77,12 +77,14 @@ def posterior_section(medians, fisher=None, preset="timing", tolerance=TRUST_TOL
         lines.append(f"| {WIDTH_LABELS[w]} | " + " | ".join(cells) + " |")
     lines += [
         "",
-        "Median posterior width / Fisher error per SNR bin (n: sources):",
+        "Median posterior width / Fisher error per SNR bin (n: sources; *runs differ*: the largest, over the "
+        "widths, of the median relative difference between a source's two runs):",
         "",
-        "| array | SNR | n | " + " | ".join(WIDTH_LABELS[w] for w in WIDTHS) + " |",
-        "|---|---|---|" + "---|" * len(WIDTHS),
+        "| array | SNR | n | " + " | ".join(WIDTH_LABELS[w] for w in WIDTHS) + " | runs differ |",
+        "|---|---|---|" + "---|" * len(WIDTHS) + "---|",
     ]
     for r in medians.to_dict("records"):
         ratios = " | ".join(f"{r[f'ratio_{w}']:.2g}" for w in WIDTHS)
-        lines.append(f"| {r['array'].upper()} | {r['snr_bin']} | {int(r['n'])} | {ratios} |")
+        differ = np.nanmax([r[f"agree_{w}"] for w in WIDTHS])
+        lines.append(f"| {r['array'].upper()} | {r['snr_bin']} | {int(r['n'])} | {ratios} | {differ:.0%} |")
     return lines
