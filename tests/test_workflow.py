@@ -86,11 +86,13 @@ def test_robustness_overlays_run_as_documented(tmp_path, overlay, n_tracks):
 )
 def test_with_overlays_put_their_study_in_the_full_run(tmp_path, overlay, rule, n_jobs):
     """config/with_robustness.yaml and with_posterior.yaml: `rule all` then runs the robustness study
-    once, or the posterior check's 72 sources in 36 jobs, for the report."""
+    once, or the posterior check's 72 sources in 36 jobs, for the report, and the gallery shows its
+    figure."""
     wd = workdir(tmp_path)
     shutil.copy(ROOT / "config" / overlay, wd / "config" / overlay)
-    assert rule not in job_counts([], wd)
+    assert rule not in job_counts([], wd) and rule not in job_counts(["gallery"], wd)
     assert job_counts(["--configfile", f"config/{overlay}"], wd).get(rule) == n_jobs
+    assert job_counts(["gallery", "--configfile", f"config/{overlay}"], wd).get(rule) == n_jobs
 
 
 #: bad configurations and the key each message must name

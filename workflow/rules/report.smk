@@ -2,7 +2,7 @@
 # (docs/figures.md): results_dir/tables/headline.csv, results_dir/report/comparison.{md,csv}; the gallery.
 import os
 
-from eccpta.report.gallery import GALLERY_FIGURES, ROBUSTNESS_FIGURE
+from eccpta.report.gallery import GALLERY_FIGURES, POSTERIOR_FIGURE, ROBUSTNESS_FIGURE
 
 
 rule report_comparison:
@@ -51,6 +51,8 @@ _GALLERY_FIGURES = [
     for stem, title in GALLERY_FIGURES
     for p in (PRESETS if "{preset}" in stem else [None])
 ] + ([ROBUSTNESS_FIGURE] if config["robustness"]["enabled"] else [])
+if config["resolve"]["posterior"]["in_report"]:
+    _GALLERY_FIGURES.append(tuple(s.format(preset=config["resolve"]["posterior"]["preset"]) for s in POSTERIOR_FIGURE))
 
 
 rule gallery:

@@ -14,6 +14,7 @@ from PIL import Image
 __all__ = [
     "GALLERY_FIGURES",
     "ROBUSTNESS_FIGURE",
+    "POSTERIOR_FIGURE",
     "MAX_PNG_BYTES",
     "shrink_png",
     "nres_markdown",
@@ -41,6 +42,12 @@ GALLERY_FIGURES = (
 )
 #: the robustness study's figure, in the gallery of a run with ``robustness.enabled``
 ROBUSTNESS_FIGURE = ("robustness", "Which claims are robust: each claim per variant, beside the paper's value")
+#: the posterior check's figure (its preset in place of ``{preset}``), in the gallery of a run with
+#: ``resolve.posterior.in_report``
+POSTERIOR_FIGURE = (
+    "{preset}/posterior_validation",
+    "The posterior check: posterior 68% half-width / Fisher error against SNR ({preset} preset)",
+)
 
 
 def shrink_png(source, target, max_bytes=MAX_PNG_BYTES):
