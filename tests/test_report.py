@@ -257,6 +257,8 @@ def test_posterior_section_states_each_parameters_trust_limit_and_the_share_of_s
     assert "| SKA | >15 | 8 | 0.95 | 0.95 | 2 | 1 | 0.95 | 0.95 | 0.95 | 0.95 | 3% |" in lines
     assert "| SKA | 5-10 | 8 | 0.5 | 0.5 | 1 | 0.9 | 0.5 | 0.5 | 0.5 | 0.5 | 40% |" in lines
     assert "| SKA | 10-15 | 8 | 1.1 | 1.1 | 1.1 | 1 | 1.1 | 1.1 | 1.1 | 1.1 | 5% |" in lines
+    no_runs = posterior_section(medians.assign(**{f"agree_{w}": np.nan for w in WIDTHS}))
+    assert "| SKA | >15 | 8 | 0.95 | 0.95 | 2 | 1 | 0.95 | 0.95 | 0.95 | 0.95 | – |" in no_runs
     assert "| Δf_k/f_k | 10 | – |" in posterior_section(medians)  # no Fisher table: no share
     assert posterior_section(medians.iloc[:0])[-1] == "The check's selection holds no resolved source."
 

@@ -85,6 +85,7 @@ def posterior_section(medians, fisher=None, preset="timing", tolerance=TRUST_TOL
     ]
     for r in medians.to_dict("records"):
         ratios = " | ".join(f"{r[f'ratio_{w}']:.2g}" for w in WIDTHS)
-        differ = np.nanmax([r[f"agree_{w}"] for w in WIDTHS])
-        lines.append(f"| {r['array'].upper()} | {r['snr_bin']} | {int(r['n'])} | {ratios} | {differ:.0%} |")
+        agree = np.array([r[f"agree_{w}"] for w in WIDTHS], dtype=float)
+        differ = f"{np.max(agree[np.isfinite(agree)]):.0%}" if np.isfinite(agree).any() else "–"
+        lines.append(f"| {r['array'].upper()} | {r['snr_bin']} | {int(r['n'])} | {ratios} | {differ} |")
     return lines
