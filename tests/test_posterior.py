@@ -195,6 +195,12 @@ def test_median_table_gives_each_bins_median_ratio_and_run_difference():
     assert med.loc[("ska", "5-10"), "ratio_d_e"] == 4.0 and med.loc[("ska", "5-10"), "agree_d_e"] == approx(0.2)
     assert med.loc[("mpta", "3-10"), "agree_sky_area_deg2"] == 0.2
     assert list(median_table(table.iloc[:0]).columns) == list(med.reset_index().columns)
+    # split by e class: each class of a bin on its own
+    table["e_class"] = ["low_e", "high_e", "low_e", "low_e"]
+    by_e = median_table(table, by=("array", "e_class", "snr_bin")).set_index(["array", "e_class", "snr_bin"])
+    assert list(by_e.index) == [("ska", "low_e", "5-10"), ("ska", "high_e", "5-10"), ("mpta", "low_e", "3-10")]
+    assert list(by_e["n"]) == [2, 1, 1] and by_e.loc[("ska", "low_e", "5-10"), "ratio_d_e"] == 3.5
+    assert by_e.loc[("ska", "high_e", "5-10"), "ratio_d_e"] == 5.0
 
 
 def test_trust_limits_are_the_lowest_bin_from_which_every_median_is_within_the_tolerance():
@@ -215,6 +221,14 @@ def test_trust_limits_are_the_lowest_bin_from_which_every_median_is_within_the_t
     assert trust.loc["d_inc", "snr_above"] == 15 and np.isnan(trust.loc["d_fk_rel", "snr_above"])
     assert np.isnan(trust.loc["d_psi", "snr_above"]) and trust.loc["d_inc", "bins_within"] == "2 of 3"
     assert trust_limits(medians.iloc[:0]).empty
+    # with an e class, each (array, class) has its own limits
+    high = medians.assign(e_class="high_e", ratio_d_zeta_rel=[0.5, 1.0, 1.0])
+    by_e = trust_limits(pd.concat([medians.assign(e_class="low_e"), high], ignore_index=True))
+    assert list(by_e.columns) == ["array", "e_class", "width", "snr_above", "bins_within"] and len(by_e) == 16
+    limit = by_e.set_index(["e_class", "width"])["snr_above"]
+    assert limit["low_e", "d_zeta_rel"] == 10 and np.isnan(limit["high_e", "d_zeta_rel"])
+    assert limit["high_e", "d_e"] == 5
+    assert list(trust_limits(medians.iloc[:0].assign(e_class=[])).columns)[1] == "e_class"
 
 
 def test_figure_draws_every_source_hollow_where_its_parameter_reaches_a_prior_edge():

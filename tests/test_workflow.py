@@ -306,6 +306,10 @@ def test_posterior_validation_runs_one_source(tiny_run, tmp_path):
         assert medians["n"].sum() == 1
         trust = pd.read_csv(out / "posterior" / "posterior_trust.csv")
         assert len(trust) == 8 and set(trust["array"]) == set(selection["array"])
+        by_e = pd.read_csv(out / "posterior" / "posterior_medians_by_e.csv")
+        assert by_e["n"].sum() == 1 and list(by_e["e_class"]) == list(selection["e_class"])
+        trust_by_e = pd.read_csv(out / "posterior" / "posterior_trust_by_e.csv")
+        assert len(trust_by_e) == 8 and set(trust_by_e["e_class"]) == set(selection["e_class"])
     assert (out / "figures" / "timing" / "posterior_validation.png").stat().st_size > 0
     # with resolve.posterior.in_report the comparison report reads the medians: only it reruns
     (wd / "config" / "post.yaml").write_text(yaml.safe_dump({"resolve": {"posterior": {"in_report": True}}}))

@@ -50,6 +50,8 @@ rule posterior_summary:
         table=results("posterior/posterior_validation.csv"),
         medians=results("posterior/posterior_medians.csv"),
         trust=results("posterior/posterior_trust.csv"),
+        medians_by_e=results("posterior/posterior_medians_by_e.csv"),
+        trust_by_e=results("posterior/posterior_trust_by_e.csv"),
         png=results(f"figures/{_POST['preset']}/posterior_validation.png"),
         pdf=results(f"figures/{_POST['preset']}/posterior_validation.pdf"),
     log:

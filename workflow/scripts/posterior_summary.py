@@ -1,6 +1,6 @@
 """Rule posterior_summary: the posterior check's per-source table, the medians per array and SNR bin, the
-SNR above which each Fisher error is within 20% of the posterior width, and the figure of posterior
-width / Fisher error against SNR."""
+SNR above which each Fisher error is within 20% of the posterior width, both again per e class, and the
+figure of posterior width / Fisher error against SNR."""
 
 import sys
 
@@ -26,9 +26,13 @@ sm = snakemake
 table = pd.concat([read(p) for p in sm.input.csv], ignore_index=True)
 medians = median_table(table)
 trust = trust_limits(medians)
+medians_by_e = median_table(table, by=("array", "e_class", "snr_bin"))
+trust_by_e = trust_limits(medians_by_e)
 write_csv(sm.output.table, table, float_format="%.7g")
-write_csv(sm.output.medians, medians, float_format="%.4g")
-write_csv(sm.output.trust, trust, float_format="%.4g")
-print(medians.to_string(index=False), trust.to_string(index=False), sep="\n\n", file=sys.stderr)
+for path, frame in ((sm.output.medians, medians), (sm.output.trust, trust)):
+    write_csv(path, frame, float_format="%.4g")
+for path, frame in ((sm.output.medians_by_e, medians_by_e), (sm.output.trust_by_e, trust_by_e)):
+    write_csv(path, frame, float_format="%.4g")
+print(*(f.to_string(index=False) for f in (medians, trust, medians_by_e, trust_by_e)), sep="\n\n", file=sys.stderr)
 with atomic_output(sm.output.png) as png, atomic_output(sm.output.pdf) as pdf:
     save(plot_posterior_ratios(table), png, pdf)

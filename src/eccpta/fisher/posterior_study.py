@@ -19,6 +19,7 @@ __all__ = [
     "WIDTH_PARAMETER",
     "POSTERIOR_SEED_KEY",
     "TRUST_TOLERANCE",
+    "TRUST_GROUPS",
     "fisher_within",
     "source_mask",
     "locate_source",
@@ -154,15 +155,18 @@ def posterior_row(row, source_id, resolved_paths, settings, sampler, pool=None):
     return out
 
 
-def median_table(table):
-    """Per array and SNR bin: the number of sources (``n``), the median ratio posterior / Fisher of every
-    width (``ratio_<w>``) and the median relative difference of its two runs (``agree_<w>``)."""
+def median_table(table, by=("array", "snr_bin")):
+    """Per group of the columns ``by`` (default: array and SNR bin; ``("array", "e_class", "snr_bin")``
+    splits each bin by e class), in the table's order: the number of sources (``n``), the median ratio
+    posterior / Fisher of every width (``ratio_<w>``) and the median relative difference of its two
+    runs (``agree_<w>``)."""
+    by = list(by)
     columns = [f"{kind}_{w}" for kind in ("ratio", "agree") for w in WIDTHS]
     if table.empty:
-        return pd.DataFrame(columns=["array", "snr_bin", "n", *columns])
-    groups = table.groupby(["array", "snr_bin"], sort=False)
+        return pd.DataFrame(columns=[*by, "n", *columns])
+    groups = table.groupby(by, sort=False)
     med = groups[columns].median().reset_index()
-    med.insert(2, "n", groups.size().to_numpy())
+    med.insert(len(by), "n", groups.size().to_numpy())
     return med
 
 
@@ -180,9 +184,13 @@ def _lower_edge(label):
     return float(str(label).lstrip(">").split("-")[0])
 
 
+#: the columns of a :func:`median_table` that :func:`trust_limits` keeps apart (all but the SNR bin)
+TRUST_GROUPS = ("array", "e_class")
+
+
 def trust_limits(medians, tolerance=TRUST_TOLERANCE):
-    """Per array and width, the SNR above which the Fisher error lies within ``tolerance`` of the
-    posterior width.
+    """Per array (and e class, where ``medians`` has one) and width, the SNR above which the Fisher
+    error lies within ``tolerance`` of the posterior width.
 
     That is the lower edge of the lowest SNR bin from which, in every bin up to the last, the median
     ratio posterior / Fisher of :func:`median_table` passes :func:`fisher_within`; NaN where the last
@@ -191,10 +199,12 @@ def trust_limits(medians, tolerance=TRUST_TOLERANCE):
     Returns
     -------
     pandas.DataFrame
-        Columns array, width, snr_above, bins_within (the bins that meet the tolerance, of all).
+        Columns array, [e_class,] width, snr_above, bins_within (the bins that meet the tolerance, of all).
     """
+    keys = [c for c in TRUST_GROUPS if c in medians.columns]
     rows = []
-    for array, grp in medians.groupby("array", sort=False):
+    for key, grp in medians.groupby(keys, sort=False):
+        key = key if isinstance(key, tuple) else (key,)
         grp = grp.assign(edge=grp["snr_bin"].map(_lower_edge)).sort_values("edge")
         for w in WIDTHS:
             ratio = grp[f"ratio_{w}"].to_numpy(float)
@@ -204,7 +214,6 @@ def trust_limits(medians, tolerance=TRUST_TOLERANCE):
                 if not within[k]:
                     break
                 above = float(grp["edge"].iloc[k])
-            rows.append(
-                {"array": array, "width": w, "snr_above": above, "bins_within": f"{within.sum()} of {ratio.size}"}
-            )
-    return pd.DataFrame(rows, columns=["array", "width", "snr_above", "bins_within"])
+            within_text = f"{within.sum()} of {ratio.size}"
+            rows.append({**dict(zip(keys, key)), "width": w, "snr_above": above, "bins_within": within_text})
+    return pd.DataFrame(rows, columns=[*keys, "width", "snr_above", "bins_within"])
