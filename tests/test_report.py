@@ -231,6 +231,27 @@ def test_posterior_check_enters_the_fisher_claims_causes():
     headline = headline_table(_presets(), {"paper": _sources()}, {"paper": _fisher()}, T, subsample_draws=[0])
     table = comparison_table(headline, {"headline_preset": "paper", "posterior": medians}).set_index("key")
     assert "posterior check (timing preset): posterior width / Fisher error 0.95" in table.loc["zeta_15", "cause"]
+    # a claim on an e range takes the median of the e class that holds it, where the table is given
+    by_e = pd.concat([medians.assign(e_class="low_e", n=8), medians.assign(e_class="high_e", n=8)], ignore_index=True)
+    by_e.loc[by_e["e_class"] == "high_e", "ratio_d_l0"] = 0.3
+    low = posterior_cause(claims["l0_low_e"], medians, by_e=by_e)
+    assert "1.1 (median of 8 SKA sources at SNR 10-15, e < 0.2)" in low
+    high = posterior_cause(claims["l0_high_e"], medians, by_e=by_e)
+    assert "0.3 (median of 8 SKA sources at SNR 10-15, e ≥ 0.5)" in high and high.endswith("not within 20%")
+    assert "e < 0.2" in posterior_cause(claims["zeta_15_low_e"], medians, by_e=by_e)  # e < 0.1 lies in e < 0.2
+    assert "16 SKA sources at SNR 5-10, every e" in posterior_cause(claims["dfk"], medians, by_e=by_e)
+    context = {"headline_preset": "paper", "posterior": medians, "posterior_by_e": by_e}
+    table = comparison_table(headline, context).set_index("key")
+    assert "Fisher error 0.3 (median of 8 SKA sources at SNR 10-15, e ≥ 0.5)" in table.loc["l0_high_e", "cause"]
+
+
+def test_claim_e_class_is_the_posterior_class_that_holds_the_claims_e_range():
+    from eccpta.report.comparison import claim_e_class
+
+    assert claim_e_class("SNR > 15, e < 0.1") == "low_e" and claim_e_class("SNR 10-15, e < 0.2") == "low_e"
+    assert claim_e_class("SNR 10-15, e > 0.6") == "high_e" and claim_e_class("SNR > 15, e > 0.5") == "high_e"
+    assert claim_e_class("SNR 5-10") is None and claim_e_class("SNR > 15, e < 0.3") is None
+    assert claim_e_class("SNR > 15, e > 0.4") is None
 
 
 def test_posterior_section_states_each_parameters_trust_limit_and_the_share_of_sources_above_it():

@@ -20,8 +20,13 @@ rule report_comparison:
         decomposition=rules.resolve_e0_decomposition.output.table,
         # the robustness study's table, only with robustness.enabled (it is its own target)
         robustness=[rules.robustness_study.output.table] if config["robustness"]["enabled"] else [],
-        # the posterior check's medians, only with resolve.posterior.in_report (it is its own target)
-        posterior=([results("posterior/posterior_medians.csv")] if config["resolve"]["posterior"]["in_report"] else []),
+        # the posterior check's medians (all e, then per e class), only with resolve.posterior.in_report
+        # (it is its own target)
+        posterior=(
+            [results("posterior/posterior_medians.csv"), results("posterior/posterior_medians_by_e.csv")]
+            if config["resolve"]["posterior"]["in_report"]
+            else []
+        ),
     output:
         headline=results("tables/headline.csv"),
         table=results("report/comparison.csv"),

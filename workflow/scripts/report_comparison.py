@@ -49,7 +49,7 @@ if sm.input.robustness:
     context["robustness"] = pd.read_csv(sm.input.robustness[0])
 sections = []
 if sm.input.posterior:
-    context["posterior"] = pd.read_csv(sm.input.posterior[0])
+    context["posterior"], context["posterior_by_e"] = (pd.read_csv(path) for path in sm.input.posterior)
     context["posterior_preset"] = sm.params.posterior_preset
     sections = posterior_section(
         context["posterior"], fisher.get(sm.params.posterior_preset), sm.params.posterior_preset

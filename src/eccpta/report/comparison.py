@@ -8,6 +8,7 @@ bin) and the Fisher degeneracy flags. A difference no experiment isolates is rep
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -16,12 +17,14 @@ import pandas as pd
 from .. import paper
 from ..arrays.pta import ARRAY_NAMES
 from ..fisher.posterior_study import TRUST_TOLERANCE, fisher_within
+from ..fisher.selection import E_CLASSES
 
 __all__ = [
     "Claim",
     "PAPER_CLAIMS",
     "ROBUSTNESS_COLUMNS",
     "robustness_cause",
+    "claim_e_class",
     "posterior_cause",
     "comparison_table",
     "comparison_summary",
@@ -480,24 +483,44 @@ _POSTERIOR_WIDTH = {
 }
 
 
-def posterior_cause(claim, medians, preset="timing", tolerance=TRUST_TOLERANCE):
+def claim_e_class(selection):
+    """The posterior check's e class (:data:`eccpta.fisher.selection.E_CLASSES`) that holds the e range
+    of a claim's ``selection`` ("SNR > 15, e < 0.1": low_e; "..., e > 0.6": high_e), or None."""
+    match = re.search(r"\be ([<>]) ([0-9.]+)", selection)
+    if match is None:
+        return None
+    below, bound = match.group(1) == "<", float(match.group(2))
+    for name, (lo, hi) in E_CLASSES.items():
+        if (below and lo == 0.0 and bound <= hi) or (not below and hi == 1.0 and bound >= lo):
+            return name
+    return None
+
+
+def posterior_cause(claim, medians, preset="timing", tolerance=TRUST_TOLERANCE, by_e=None):
     """The posterior check of a Fisher claim: the median posterior width / Fisher error of the claim's
     array in its SNR bin (``medians``: posterior_medians.csv of
     :func:`eccpta.fisher.posterior_study.median_table`, both in ``preset``) and whether the Fisher error
     lies within ``tolerance`` of the posterior width (:func:`eccpta.fisher.posterior_study.fisher_within`);
-    '' for other claims or a bin the check did not sample."""
+    '' for other claims or a bin the check did not sample. A claim on an e range that an e class holds
+    (:func:`claim_e_class`) takes that class's median from ``by_e`` (posterior_medians_by_e.csv), if given."""
     width = _POSTERIOR_WIDTH.get(claim.quantity)
     if width is None:
         return ""
     snr = claim.selection.split(",")[0].replace("SNR", "").replace(" ", "")  # "5-10", ">15"
-    row = medians[(medians["array"] == claim.array) & (medians["snr_bin"] == snr)]
+    e_class = claim_e_class(claim.selection) if by_e is not None else None
+    if e_class is None:
+        table, which = medians, "every e"
+    else:
+        lo, hi = E_CLASSES[e_class]
+        table, which = by_e[by_e["e_class"] == e_class], (f"e < {hi:g}" if lo == 0.0 else f"e ≥ {lo:g}")
+    row = table[(table["array"] == claim.array) & (table["snr_bin"] == snr)]
     if row.empty or not np.isfinite(row[f"ratio_{width}"].iloc[0]):
         return ""
     r = float(row[f"ratio_{width}"].iloc[0])
     within = bool(fisher_within(r, tolerance))
     return (
         f"posterior check ({preset} preset): posterior width / Fisher error {r:.2g} (median of {int(row['n'].iloc[0])} "
-        f"{claim.array.upper()} sources at SNR {snr}, every e), so the Fisher error is "
+        f"{claim.array.upper()} sources at SNR {snr}, {which}), so the Fisher error is "
         + (f"within {tolerance:.0%} of the posterior width" if within else f"not within {tolerance:.0%}")
     )
 
@@ -535,7 +558,9 @@ def _cause(claim, verdict, context):
     if headline is not None and claim.key == "f2_ska":
         notes.append(_white_cause(claim, headline, preset))
     checked = (
-        posterior_cause(claim, context["posterior"], context.get("posterior_preset", "timing"))
+        posterior_cause(
+            claim, context["posterior"], context.get("posterior_preset", "timing"), by_e=context.get("posterior_by_e")
+        )
         if "posterior" in context
         else ""
     )
@@ -560,8 +585,9 @@ def comparison_table(headline, context, presets=("paper", "timing")):
     context : dict
         ``headline_preset`` (str) and optionally ``conventions`` (convention_summary.csv),
         ``decomposition`` (e0_decomposition.csv), ``fisher`` (the headline preset's per-source
-        Fisher errors), ``robustness`` (robustness.csv), ``posterior`` (posterior_medians.csv) and
-        ``posterior_preset`` (its preset, default "timing").
+        Fisher errors), ``robustness`` (robustness.csv), ``posterior`` (posterior_medians.csv),
+        ``posterior_by_e`` (posterior_medians_by_e.csv) and ``posterior_preset`` (their preset, default
+        "timing").
     presets : sequence of str
 
     Returns
