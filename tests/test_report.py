@@ -282,6 +282,13 @@ def test_posterior_section_states_each_parameters_trust_limit_and_the_share_of_s
     assert "| SKA | >15 | 8 | 0.95 | 0.95 | 2 | 1 | 0.95 | 0.95 | 0.95 | 0.95 | – |" in no_runs
     assert "| Δf_k/f_k | 10 | – |" in posterior_section(medians)  # no Fisher table: no share
     assert posterior_section(medians.iloc[:0])[-1] == "The check's selection holds no resolved source."
+    # with the medians per e class: a table of the limits per array and class
+    high = medians.assign(e_class="high_e", ratio_d_inc=[0.9, 1.0, 0.5])  # the highest bin fails: never
+    by_e = pd.concat([medians.assign(e_class="low_e"), high], ignore_index=True)
+    lines = posterior_section(medians, fisher, "timing", by_e=by_e)
+    assert "| parameter | SKA, e < 0.2 | SKA, e ≥ 0.5 |" in lines
+    assert "| Δι | 5 | never |" in lines and "| Δe | never | never |" in lines and "| Δf_k/f_k | 10 | 10 |" in lines
+    assert not any("e < 0.2" in line for line in posterior_section(medians, fisher, "timing"))
 
 
 def _decomposition(populations):

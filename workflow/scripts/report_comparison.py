@@ -52,7 +52,10 @@ if sm.input.posterior:
     context["posterior"], context["posterior_by_e"] = (pd.read_csv(path) for path in sm.input.posterior)
     context["posterior_preset"] = sm.params.posterior_preset
     sections = posterior_section(
-        context["posterior"], fisher.get(sm.params.posterior_preset), sm.params.posterior_preset
+        context["posterior"],
+        fisher.get(sm.params.posterior_preset),
+        sm.params.posterior_preset,
+        by_e=context["posterior_by_e"],
     )
 table = comparison_table(headline, context, presets)
 write_csv(sm.output.table, table)

@@ -7,6 +7,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..fisher.posterior_study import TRUST_TOLERANCE, WIDTHS, trust_limits
+from ..fisher.selection import E_CLASSES
 
 __all__ = ["WIDTH_LABELS", "posterior_section"]
 
@@ -33,7 +34,31 @@ def _share_above(fisher, array, snr):
     return f"{np.mean(s > snr):.0%} of {s.size}"
 
 
-def posterior_section(medians, fisher=None, preset="timing", tolerance=TRUST_TOLERANCE):
+def _class_label(name):
+    """'e < 0.2' or 'e ≥ 0.5' of an e class of :data:`eccpta.fisher.selection.E_CLASSES`."""
+    lo, hi = E_CLASSES[name]
+    return f"e < {hi:g}" if lo == 0.0 else f"e ≥ {lo:g}"
+
+
+def _by_e_lines(by_e, tolerance):
+    """The trust limits per array and e class (``by_e``: posterior_medians_by_e.csv), as Markdown lines."""
+    limits = trust_limits(by_e, tolerance)
+    groups = list(dict.fromkeys(zip(limits["array"], limits["e_class"])))
+    lines = [
+        "",
+        "Trusted above SNR, per e class (the same test on the medians of each class's sources per bin):",
+        "",
+        "| parameter | " + " | ".join(f"{a.upper()}, {_class_label(c)}" for a, c in groups) + " |",
+        "|---|" + "---|" * len(groups),
+    ]
+    for w in WIDTHS:
+        above = limits[limits["width"] == w].set_index(["array", "e_class"])["snr_above"]
+        cells = [f"{above[g]:g}" if np.isfinite(above[g]) else "never" for g in groups]
+        lines.append(f"| {WIDTH_LABELS[w]} | " + " | ".join(cells) + " |")
+    return lines
+
+
+def posterior_section(medians, fisher=None, preset="timing", tolerance=TRUST_TOLERANCE, by_e=None):
     """Markdown lines of the posterior check.
 
     Parameters
@@ -47,6 +72,9 @@ def posterior_section(medians, fisher=None, preset="timing", tolerance=TRUST_TOL
         The preset of the check.
     tolerance : float
         A Fisher error is trusted within this fraction of the posterior width.
+    by_e : pandas.DataFrame, optional
+        posterior_medians_by_e.csv (the medians per array, e class and SNR bin): adds the trust limits
+        per e class.
 
     Returns
     -------
@@ -75,6 +103,8 @@ def posterior_section(medians, fisher=None, preset="timing", tolerance=TRUST_TOL
             above = limits.loc[(limits["array"] == a) & (limits["width"] == w), "snr_above"].iloc[0]
             cells += ["never", "0%"] if not np.isfinite(above) else [f"{above:g}", _share_above(fisher, a, above)]
         lines.append(f"| {WIDTH_LABELS[w]} | " + " | ".join(cells) + " |")
+    if by_e is not None and not by_e.empty:
+        lines += _by_e_lines(by_e, tolerance)
     lines += [
         "",
         "Median posterior width / Fisher error per SNR bin (n: sources; *runs differ*: the largest, over the "
