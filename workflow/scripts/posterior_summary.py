@@ -29,10 +29,9 @@ trust = trust_limits(medians)
 medians_by_e = median_table(table, by=("array", "e_class", "snr_bin"))
 trust_by_e = trust_limits(medians_by_e)
 write_csv(sm.output.table, table, float_format="%.7g")
-for path, frame in ((sm.output.medians, medians), (sm.output.trust, trust)):
-    write_csv(path, frame, float_format="%.4g")
-for path, frame in ((sm.output.medians_by_e, medians_by_e), (sm.output.trust_by_e, trust_by_e)):
-    write_csv(path, frame, float_format="%.4g")
-print(*(f.to_string(index=False) for f in (medians, trust, medians_by_e, trust_by_e)), sep="\n\n", file=sys.stderr)
+summaries = {"medians": medians, "trust": trust, "medians_by_e": medians_by_e, "trust_by_e": trust_by_e}
+for name, frame in summaries.items():
+    write_csv(getattr(sm.output, name), frame, float_format="%.4g")
+print(*(f.to_string(index=False) for f in summaries.values()), sep="\n\n", file=sys.stderr)
 with atomic_output(sm.output.png) as png, atomic_output(sm.output.pdf) as pdf:
     save(plot_posterior_ratios(table), png, pdf)
