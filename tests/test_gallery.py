@@ -4,7 +4,7 @@ import numpy as np
 import pandas as pd
 from PIL import Image
 
-from eccpta.report.gallery import headline_markdown, nres_markdown, shrink_png, summary_lines
+from eccpta.report.gallery import config_label, headline_markdown, nres_markdown, shrink_png, summary_lines
 
 
 def test_a_large_png_is_reduced_below_the_limit_deterministically(tmp_path):
@@ -54,3 +54,11 @@ def test_headline_table_keeps_the_requested_e0_and_the_rows_without_one():
 def test_summary_is_the_text_between_the_title_and_the_table_notes():
     md = "# Title\n\nN_res line\n- published\n\nIn the table, ...\n| a |"
     assert summary_lines(md) == "N_res line\n- published"
+
+
+def test_config_label_names_the_base_config_first_and_joins_the_overlays():
+    assert config_label(["config/config.yaml"]) == "`config/config.yaml`"
+    two = config_label(["config/with_posterior.yaml", "config/config.yaml"])
+    assert two == "`config/config.yaml` with `config/with_posterior.yaml`"
+    three = config_label(["config/config.yaml", "config/with_robustness.yaml", "config/with_posterior.yaml"])
+    assert three == "`config/config.yaml` with `config/with_robustness.yaml` and `config/with_posterior.yaml`"

@@ -2,7 +2,7 @@
 # (docs/figures.md): results_dir/tables/headline.csv, results_dir/report/comparison.{md,csv}; the gallery.
 import os
 
-from eccpta.report.gallery import GALLERY_FIGURES, POSTERIOR_FIGURE, ROBUSTNESS_FIGURE
+from eccpta.report.gallery import GALLERY_FIGURES, POSTERIOR_FIGURE, ROBUSTNESS_FIGURE, config_label
 
 
 rule report_comparison:
@@ -75,11 +75,6 @@ rule gallery:
         titles=[title for _, title in _GALLERY_FIGURES],
         e0=[min(E0.values()), max(E0.values())],
         # the config files of the run: config/config.yaml and any --configfile merged on top of it
-        config_name=" with ".join(
-            f"`{f}`"
-            for f in sorted(
-                (os.path.relpath(f) for f in workflow.configfiles), key=lambda f: f != "config/config.yaml"
-            )
-        ),
+        config_name=config_label(os.path.relpath(f) for f in workflow.configfiles),
     script:
         "../scripts/report_gallery.py"

@@ -21,6 +21,7 @@ __all__ = [
     "headline_markdown",
     "summary_lines",
     "gallery_markdown",
+    "config_label",
     "read_headline",
 ]
 
@@ -117,6 +118,13 @@ def summary_lines(comparison_md):
     body = comparison_md.splitlines()[1:]
     end = next(i for i, line in enumerate(body) if line.startswith("In the table,"))
     return "\n".join(body[:end]).strip()
+
+
+def config_label(paths, base="config/config.yaml"):
+    """The config files of a run in words: ``base`` first, then the overlays merged on top of it
+    ("`config/config.yaml` with `a.yaml` and `b.yaml`")."""
+    names = [f"`{p}`" for p in sorted(paths, key=lambda p: p != base)]
+    return " with ".join([names[0], " and ".join(names[1:])]) if len(names) > 1 else "".join(names)
 
 
 def gallery_markdown(*, provenance, provenance_path, config_name, summary, nres, headline, figures):
