@@ -11,7 +11,7 @@ from eccpta.fisher import PARAMETERS, fisher_errors, fisher_matrix, posterior_er
 from eccpta.fisher.likelihood import TimingLikelihood
 from eccpta.fisher.posterior import CREDIBLE, SourcePrior, run_sampler, summarise
 from eccpta.fisher.posterior_study import WIDTHS, median_table, trust_limits
-from eccpta.fisher.selection import select_sources
+from eccpta.fisher.selection import e_class_label, select_sources
 from eccpta.signal.timing_snr import signal_harmonics
 from eccpta.signal.waveform import residuals
 
@@ -181,6 +181,11 @@ def test_selection_is_seeded_per_bin_and_class():
     assert (low["e"] < 0.2).all() and (one[one["e_class"] == "high_e"]["e"] >= 0.5).all()
     top = one[one["snr_bin"] == ">15"]
     assert (top["snr"] >= 15).all()
+
+
+def test_e_class_label_states_each_class_range():
+    assert e_class_label("low_e") == "e < 0.2" and e_class_label("high_e") == "e ≥ 0.5"
+    assert e_class_label("mid", {"mid": (0.2, 0.5)}) == "0.2 ≤ e < 0.5"
 
 
 def test_median_table_gives_each_bins_median_ratio_and_run_difference():

@@ -53,7 +53,7 @@ set-resources:
   fisher_chunk:                  # peak 723 MB (sampled, 45 of the 54 jobs; time -v of the job with the most sources: 513 MB); longest 453 s
     mem_mb: "2500 * attempt"
     runtime: "23 * attempt"
-  posterior_chunk:               # sources_per_job = 2 sources, each run twice: longest job 1130 s (26 of the 36 jobs, 2a5ed6c)
+  posterior_chunk:               # sources_per_job = 2 sources, each run twice: longest job 1130 s (the 36 jobs, 2a5ed6c)
     mem_mb: "2000 * attempt"
     runtime: "30 * attempt"
   resolve_threshold_study:       # peak 3008 MB (sampled); longest 1090 s

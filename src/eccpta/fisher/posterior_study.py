@@ -204,7 +204,6 @@ def trust_limits(medians, tolerance=TRUST_TOLERANCE):
     keys = [c for c in TRUST_GROUPS if c in medians.columns]
     rows = []
     for key, grp in medians.groupby(keys, sort=False):
-        key = key if isinstance(key, tuple) else (key,)
         grp = grp.assign(edge=grp["snr_bin"].map(_lower_edge)).sort_values("edge")
         for w in WIDTHS:
             ratio = grp[f"ratio_{w}"].to_numpy(float)

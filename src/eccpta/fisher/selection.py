@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-__all__ = ["SELECTION_SEED_KEY", "E_CLASSES", "select_sources"]
+__all__ = ["SELECTION_SEED_KEY", "E_CLASSES", "e_class_label", "select_sources"]
 
 #: key of the draws in SeedSequence([seed, key, ...])
 SELECTION_SEED_KEY = 2121
@@ -18,6 +18,15 @@ SELECTION_SEED_KEY = 2121
 E_CLASSES = {"low_e": (0.0, 0.2), "high_e": (0.5, 1.0)}
 _ORDER = ["model", "e0", "C", "draw", "fk", "zeta"]
 _ARRAY_ID = {"ska": 0, "mpta": 1}
+
+
+def e_class_label(name, e_classes=E_CLASSES):
+    """The e range of class ``name`` of ``e_classes`` in words: 'e < 0.2' (from 0), 'e ≥ 0.5' (to 1)
+    or '0.2 ≤ e < 0.5'."""
+    lo, hi = e_classes[name]
+    if lo == 0.0:
+        return f"e < {hi:g}"
+    return f"e ≥ {lo:g}" if hi >= 1.0 else f"{lo:g} ≤ e < {hi:g}"
 
 
 def select_sources(table, array, snr_edges, per_bin, seed, *, e_classes=E_CLASSES):

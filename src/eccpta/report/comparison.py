@@ -17,7 +17,7 @@ import pandas as pd
 from .. import paper
 from ..arrays.pta import ARRAY_NAMES
 from ..fisher.posterior_study import TRUST_TOLERANCE, fisher_within
-from ..fisher.selection import E_CLASSES
+from ..fisher.selection import E_CLASSES, e_class_label
 
 __all__ = [
     "Claim",
@@ -511,8 +511,7 @@ def posterior_cause(claim, medians, preset="timing", tolerance=TRUST_TOLERANCE, 
     if e_class is None:
         table, which = medians, "every e"
     else:
-        lo, hi = E_CLASSES[e_class]
-        table, which = by_e[by_e["e_class"] == e_class], (f"e < {hi:g}" if lo == 0.0 else f"e ≥ {lo:g}")
+        table, which = by_e[by_e["e_class"] == e_class], e_class_label(e_class)
     row = table[(table["array"] == claim.array) & (table["snr_bin"] == snr)]
     if row.empty or not np.isfinite(row[f"ratio_{width}"].iloc[0]):
         return ""

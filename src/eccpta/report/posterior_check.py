@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..fisher.posterior_study import TRUST_TOLERANCE, WIDTHS, trust_limits
-from ..fisher.selection import E_CLASSES
+from ..fisher.selection import e_class_label
 
 __all__ = ["WIDTH_LABELS", "posterior_section"]
 
@@ -34,12 +34,6 @@ def _share_above(fisher, array, snr):
     return f"{np.mean(s > snr):.0%} of {s.size}"
 
 
-def _class_label(name):
-    """'e < 0.2' or 'e ≥ 0.5' of an e class of :data:`eccpta.fisher.selection.E_CLASSES`."""
-    lo, hi = E_CLASSES[name]
-    return f"e < {hi:g}" if lo == 0.0 else f"e ≥ {lo:g}"
-
-
 def _by_e_lines(by_e, tolerance):
     """The trust limits per array and e class (``by_e``: posterior_medians_by_e.csv), as Markdown lines."""
     limits = trust_limits(by_e, tolerance)
@@ -48,7 +42,7 @@ def _by_e_lines(by_e, tolerance):
         "",
         "Trusted above SNR, per e class (the same test on the medians of each class's sources per bin):",
         "",
-        "| parameter | " + " | ".join(f"{a.upper()}, {_class_label(c)}" for a, c in groups) + " |",
+        "| parameter | " + " | ".join(f"{a.upper()}, {e_class_label(c)}" for a, c in groups) + " |",
         "|---|" + "---|" * len(groups),
     ]
     for w in WIDTHS:
