@@ -15,6 +15,7 @@ from eccpta.fisher import fisher_errors, fisher_matrix
 from eccpta.fisher.derivatives import PARAMETERS
 from eccpta.resolve.iterate import resolve_one_at_a_time, resolve_sources
 from eccpta.signal import timing_snr
+from eccpta.signal.amplitude import threshold_amplitude
 from eccpta.signal.background import Background, n_bins
 from eccpta.signal.harmonics import n_max
 from eccpta.signal.snr import snr, snr2_per_harmonic
@@ -280,10 +281,39 @@ def test_bound_excess_stays_below_the_margin():
     assert timing_bound_excess(pop, bg, pta, h_threshold=1.0, **kw).size == 0
 
 
+def test_harmonic_bound_sees_a_bin_the_subtraction_emptied():
+    """Loud candidates alone in bin 3, between bins 2 and 4 filled by binaries below h_th: the floor
+    background of bin 3 is empty, so the exact SNR of a candidate there stands against white noise.
+    The harmonic bound takes the lowest level within TIMING_BOUND_SHIFT bins (with bin 4's level the
+    exact floor SNR^2 reaches 36 times the bound) and prunes no candidate the exact SNR resolves."""
+    from eccpta.resolve.iterate import TIMING_BOUND_MARGIN, resolve_sweep, timing_bound_excess
+
+    rng = np.random.default_rng(21)
+    pta = small_pta(red=False, n=12, seed=5)
+    filler = random_population(rng, 2000, log_zeta=(-11.3, -11.0), e_max=1e-9)
+    filler["fk"] = np.where(np.arange(2000) % 2, 2.5, 4.5) / (2 * SPAN) * rng.uniform(0.95, 1.05, 2000)
+    loud = random_population(rng, 30, log_zeta=(-10.6, -10.0), e_max=1e-9)
+    loud["fk"] = rng.uniform(3.2, 3.8, 30) / (2 * SPAN)
+    pop = pd.concat([filler, loud], ignore_index=True)
+    pop["e"], pop["h"] = 0.0, threshold_amplitude(pop["zeta"], pop["fk"])
+    filler, loud = pop.iloc[:2000], pop.iloc[2000:]
+    bg = Background.from_binaries(pop["zeta"], pop["fk"], pop["e"], pop["inc"], SPAN, CAD)
+    h_th = 0.9 * loud["h"].min()
+    assert filler["h"].max() < h_th
+    kw = dict(snr_threshold=3.0, timing_model="astrometric")
+    ratios = timing_bound_excess(pop, bg, pta, h_threshold=h_th, **kw)
+    assert ratios.size >= 5 and ratios.max() < 1.5
+    (pruned,) = resolve_sweep(pop, bg, pta, h_thresholds=[h_th], **kw)
+    (full,) = resolve_sweep(pop, bg, pta, h_thresholds=[h_th], bound_margin=np.inf, **kw)
+    assert pruned.index.tolist() == full.index.tolist() and len(full.index) >= 3
+    assert pruned.bound_excess < TIMING_BOUND_MARGIN
+
+
 def test_resolution_reports_its_bound_excess_and_warns_near_the_margin():
     """Resolution.bound_excess is the largest exact floor SNR^2 over the bound of timing_bound_excess
     (no candidate above the threshold is cut here); NaN without a timing model or without the bound; a
-    margin of which the excess is TIMING_BOUND_WARN or more warns and still resolves the same sources."""
+    margin of which the excess is TIMING_BOUND_WARN or more warns and resolves again without the bound:
+    with a margin of 0.1, which alone prunes one of the six sources, it still finds all six."""
     from eccpta.resolve.iterate import TIMING_BOUND_WARN, TimingBoundWarning, resolve_sweep, timing_bound_excess
 
     rng = np.random.default_rng(12)
@@ -301,6 +331,10 @@ def test_resolution_reports_its_bound_excess_and_warns_near_the_margin():
             pop, bg, pta, h_thresholds=[1e-16], bound_margin=0.99 * largest / TIMING_BOUND_WARN, **kw
         )
     assert near.index.tolist() == full.index.tolist()
+    with pytest.warns(TimingBoundWarning, match="resolved again"):
+        (cut,) = resolve_sweep(pop, bg, pta, h_thresholds=[1e-16], bound_margin=0.1, **kw)
+    assert cut.index.tolist() == full.index.tolist() and len(full.index) == 6
+    assert cut.bound_excess >= TIMING_BOUND_WARN * 0.1
 
 
 def test_for_array_regroups_the_noise_only():

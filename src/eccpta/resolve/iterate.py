@@ -22,6 +22,7 @@ import warnings
 from dataclasses import dataclass, replace
 
 import numpy as np
+from scipy.ndimage import minimum_filter1d
 
 from ..signal.amplitude import hc2_harmonic
 from ..signal.background import PSD_MODES, Background, harmonic_contributions, residual_psd
@@ -54,7 +55,9 @@ class Resolution:
         With a timing model: the largest exact floor SNR^2 over the harmonic bound among the
         candidates whose exact floor SNR^2 passes the threshold (:func:`timing_bound`, without the
         margin; 0 if there are none). A candidate is pruned wrongly only where this ratio would exceed
-        the margin (:class:`TimingBoundWarning`). NaN without a timing model or without the bound.
+        the margin; from :data:`TIMING_BOUND_WARN` times the margin on, the resolve warns
+        (:class:`TimingBoundWarning`) and is done again without the bound, so its sources are those of
+        every candidate's exact SNR. NaN without a timing model or without the bound.
     """
 
     index: np.ndarray
@@ -70,7 +73,7 @@ class Resolution:
 class TimingBoundWarning(UserWarning):
     """A timing-model resolve whose bound excess (:attr:`Resolution.bound_excess`) reached
     :data:`TIMING_BOUND_WARN` times the harmonic bound's margin: candidates that the margin cut may
-    have been resolvable."""
+    have been resolvable, so it was done again without the bound."""
 
 
 def _own_contributions(table, background, nmax_factor):
@@ -280,14 +283,15 @@ class _TimingSNR(_Evaluator):
 
 
 #: the harmonic bound that prunes the candidates of a timing-model resolve before the exact SNRs:
-#: each pair's noise is the floor background TIMING_BOUND_SHIFT bins above its own (at least bin 1;
-#: the exact signal leaks into the nearby modes, where the background is lower), a sub-band pair's
+#: each pair's noise is the lowest floor background within TIMING_BOUND_SHIFT bins of its own (at
+#: least bin 1; the exact signal leaks into the nearby modes, where the background can be lower: the
+#: next bin up, or a bin the candidates' subtraction emptied), a sub-band pair's
 #: power is scaled by the timing model's largest transmission at its frequency, the harmonics of a
 #: source in one bin add in amplitude (they are closer than 1/T), and the bound is multiplied by
 #: TIMING_BOUND_MARGIN. Over 600 populations of the study the exact SNR^2 stays below 1.34 times the
 #: bound (docs/resolve.md; :func:`timing_bound_excess`, benchmarks/bench_timing.py --check). Every
-#: resolve measures its own excess (:attr:`Resolution.bound_excess`) and warns above
-#: TIMING_BOUND_WARN times the margin
+#: resolve measures its own excess (:attr:`Resolution.bound_excess`); from TIMING_BOUND_WARN times
+#: the margin on it warns and resolves again with every candidate's exact SNR
 TIMING_BOUND_SHIFT = 1
 TIMING_BOUND_MARGIN = 4.0
 TIMING_BOUND_WARN = 0.75
@@ -301,8 +305,10 @@ def timing_bound(terms, pta, floor, background_psd, timing_model, *, integrals=T
     the background ``floor = (hc2, sh_vp)`` (module constants above, without the margin); shape (m,):
     each class's I_n summed over its pulsars (``patterns``). ``integrals=False``: the looser form
     without the integrals I_n, from lambda_max |F|^2 (:meth:`HarmonicTerms.snr2_bound`)."""
-    levels = _bin_levels(*floor, background_psd, terms.span)
-    shifted = levels[np.minimum(np.maximum(terms.bins, 1) + TIMING_BOUND_SHIFT, levels.size) - 1]
+    levels = minimum_filter1d(
+        _bin_levels(*floor, background_psd, terms.span), 2 * TIMING_BOUND_SHIFT + 1, mode="nearest"
+    )
+    shifted = levels[np.minimum(np.maximum(terms.bins, 1), levels.size) - 1]
     shifted = np.where(terms.bins <= levels.size, shifted, 0.0)
     grid = timing_grid(pta.span, pta.cadence, timing_model)
     return terms.snr2_bound(
@@ -532,6 +538,20 @@ def resolve_sweep(
         viable = at_floor > threshold2
         if bound is not None:
             excess = _bound_excess(at_floor[viable], bound[viable], bound_margin)
+            if excess >= TIMING_BOUND_WARN * bound_margin:  # the bound came near failing: resolve without it
+                every = resolve_sweep(
+                    binaries,
+                    background,
+                    pta,
+                    snr_threshold=snr_threshold,
+                    h_thresholds=h_thresholds,
+                    background_psd=background_psd,
+                    nmax_factor=nmax_factor,
+                    timing_model=timing_model,
+                    bound_margin=np.inf,
+                    **conventions,
+                )
+                return [replace(res, bound_excess=excess) for res in every]
         kept = possible.copy()  # ``possible`` is memoised for the next array
         kept[possible] = viable
         terms = terms.subset(kept)
@@ -550,13 +570,13 @@ def resolve_sweep(
 
 def _bound_excess(exact, bound, margin):
     """The largest ``exact`` / ``bound`` (shape (k,) each; 0 if empty); warns (:class:`TimingBoundWarning`)
-    when it reaches TIMING_BOUND_WARN times ``margin``."""
+    when it reaches TIMING_BOUND_WARN times ``margin``, where the resolve is done again without the bound."""
     excess = float(np.max(exact / bound, initial=0.0))
     if excess >= TIMING_BOUND_WARN * margin:
         warnings.warn(
             f"the exact floor SNR^2 reached {excess:.3g} times the harmonic bound, at least "
-            f"{TIMING_BOUND_WARN:g} of its margin {margin:g}: candidates that the margin cut may have been "
-            "resolvable (docs/resolve.md, the timing preset)",
+            f"{TIMING_BOUND_WARN:g} of its margin {margin:g}: resolved again with every candidate's exact SNR "
+            "(docs/resolve.md, the timing preset)",
             TimingBoundWarning,
             stacklevel=3,
         )
