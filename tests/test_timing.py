@@ -284,7 +284,7 @@ def test_bound_excess_stays_below_the_margin():
 def test_harmonic_bound_sees_a_bin_the_subtraction_emptied():
     """Loud candidates alone in bin 3, between bins 2 and 4 filled by binaries below h_th: the floor
     background of bin 3 is empty, so the exact SNR of a candidate there stands against white noise.
-    The harmonic bound takes the lowest level within TIMING_BOUND_SHIFT bins (with bin 4's level the
+    The harmonic bound takes the lower level of the own bin and the one above (with bin 4's alone the
     exact floor SNR^2 reaches 36 times the bound) and prunes no candidate the exact SNR resolves."""
     from eccpta.resolve.iterate import TIMING_BOUND_MARGIN, resolve_sweep, timing_bound_excess
 
@@ -351,6 +351,24 @@ def test_for_array_regroups_the_noise_only():
     assert batch.snr2(sh) == approx(TimingBatch(sources, pta, timing_model="astrometric").snr2(sh), 1e-13)
     with pytest.raises(ValueError, match="same span, cadence and pulsar positions"):
         batch.for_array(small_pta(n=12, seed=4))
+
+
+def test_a_subset_keeps_the_pair_products_of_its_sources():
+    """TimingBatch keeps its series' pair products (TimingGrid.pair_products) for the projected parts of
+    every evaluation; a subset's are those of its own series, and the SNRs equal those computed from the
+    series alone, bit for bit."""
+    rng = np.random.default_rng(9)
+    pta = small_pta(n=12, seed=3)
+    sources = pd.DataFrame([source(v, e) for v, e in zip(10 ** rng.uniform(-0.5, 1.5, 9), rng.uniform(0, 0.9, 9))])
+    batch = TimingBatch(sources, pta, timing_model="astrometric").subset(np.arange(9) % 3 != 1)
+    grid, sh = batch.grid, powerlaw_background(pta).bin_psd()[1:]
+    np.testing.assert_array_equal(batch.pair_products, grid.pair_products(batch.stacked))
+    s = batch.stacked
+    assert batch.pair_products.shape == (3,) + s.shape[2:]
+    np.testing.assert_array_equal(batch.pair_products[1], s[0, 0] * s[1, 0] + s[0, 1] * s[1, 1])
+    inverse = grid.inverse_noise(batch.white, batch.red, sh)
+    from_series = batch._combine(grid.finish_gram(grid.projected_parts(batch.stacked, inverse)))
+    np.testing.assert_array_equal(batch.snr2(sh), from_series)
 
 
 def test_resolve_without_red_noise_shares_the_bounds_of_the_array_with_it():

@@ -22,7 +22,6 @@ import warnings
 from dataclasses import dataclass, replace
 
 import numpy as np
-from scipy.ndimage import minimum_filter1d
 
 from ..signal.amplitude import hc2_harmonic
 from ..signal.background import PSD_MODES, Background, harmonic_contributions, residual_psd
@@ -277,15 +276,18 @@ class _TimingSNR(_Evaluator):
         return self.batch.snr2_excluding(common, source, bins, level)
 
     def final(self, hc2, sh_vp, rows):
-        total = np.clip(self.snr2(hc2, sh_vp)[rows], 0.0, None)
+        chosen = np.zeros(self.batch.size, dtype=bool)  # only the rows' exact SNRs
+        chosen[rows] = True
+        total = np.clip(self.subset(chosen).snr2(hc2, sh_vp)[np.searchsorted(np.flatnonzero(chosen), rows)], 0.0, None)
         harmonics = [np.arange(1, self.batch.n_top[j] + 1) for j in rows]
         return np.sqrt(total), harmonics, [np.full(h.size, np.nan) for h in harmonics]
 
 
 #: the harmonic bound that prunes the candidates of a timing-model resolve before the exact SNRs:
-#: each pair's noise is the lowest floor background within TIMING_BOUND_SHIFT bins of its own (at
-#: least bin 1; the exact signal leaks into the nearby modes, where the background can be lower: the
-#: next bin up, or a bin the candidates' subtraction emptied), a sub-band pair's
+#: each pair's noise is the lower floor background of its own bin and the bin TIMING_BOUND_SHIFT above
+#: (at least bin 1; a harmonic of bin b lies between the Fourier modes b and b + 1, which carry the
+#: noise of bins b and b + 1, and its power goes to both; the background usually falls with
+#: frequency, but the candidates' subtraction can empty a bin), a sub-band pair's
 #: power is scaled by the timing model's largest transmission at its frequency, the harmonics of a
 #: source in one bin add in amplitude (they are closer than 1/T), and the bound is multiplied by
 #: TIMING_BOUND_MARGIN. Over 600 populations of the study the exact SNR^2 stays below 1.34 times the
@@ -305,10 +307,9 @@ def timing_bound(terms, pta, floor, background_psd, timing_model, *, integrals=T
     the background ``floor = (hc2, sh_vp)`` (module constants above, without the margin); shape (m,):
     each class's I_n summed over its pulsars (``patterns``). ``integrals=False``: the looser form
     without the integrals I_n, from lambda_max |F|^2 (:meth:`HarmonicTerms.snr2_bound`)."""
-    levels = minimum_filter1d(
-        _bin_levels(*floor, background_psd, terms.span), 2 * TIMING_BOUND_SHIFT + 1, mode="nearest"
-    )
-    shifted = levels[np.minimum(np.maximum(terms.bins, 1), levels.size) - 1]
+    levels = _bin_levels(*floor, background_psd, terms.span)
+    own = np.minimum(np.maximum(terms.bins, 1), levels.size) - 1
+    shifted = np.minimum(levels[own], levels[np.minimum(own + TIMING_BOUND_SHIFT, levels.size - 1)])
     shifted = np.where(terms.bins <= levels.size, shifted, 0.0)
     grid = timing_grid(pta.span, pta.cadence, timing_model)
     return terms.snr2_bound(

@@ -179,16 +179,26 @@ class TimingGrid:
         xt = np.moveaxis(np.asarray(x), (2, 1, 0), (0, 1, 2))  # (q, n_f, n_src)
         return np.ascontiguousarray(np.stack([xt.real, xt.imag], axis=1))
 
-    def projected_parts(self, stacked, inverse_noise):
+    @staticmethod
+    def pair_products(stacked):
+        """Re(conj(a_i) b_i) of every pair (a, b) of the series ``stacked`` (:meth:`stack`, shape (q, 2, n_f,
+        n_src)), pairs (0, 0), (0, 1), ..., (q - 1, q - 1) in order; shape (q (q + 1) / 2, n_f, n_src)."""
+        q = stacked.shape[0]
+        return np.stack(
+            [stacked[i, 0] * stacked[j, 0] + stacked[i, 1] * stacked[j, 1] for i in range(q) for j in range(i, q)]
+        )
+
+    def projected_parts(self, stacked, inverse_noise, products=None):
         """The three products of :meth:`projected_gram` of the series ``stacked`` (:meth:`stack`, shape
         (q, 2, n_f, n_src)): ``raw`` = sum_i w_i Re(conj(a_i) b_i) of every pair of series (n_src, n_groups,
         q, q), ``b`` = the same between the design matrix's columns and the series (n_src, n_groups, m,
-        q), ``a`` = between the columns ((n_groups, m, m) for a common noise, else (n_src, n_groups, m, m))."""
+        q), ``a`` = between the columns ((n_groups, m, m) for a common noise, else (n_src, n_groups, m, m)).
+        ``products``: the series' :meth:`pair_products`, if computed already."""
         q, _, n_f, n_src = stacked.shape
         m = self.n_model
         xm = np.concatenate([self.xm.real, self.xm.imag])  # (2 n_f, m): Re(conj(xm) x) = xm.re x.re + xm.im x.im
         pairs = [(i, j) for i in range(q) for j in range(i, q)]
-        products = [stacked[i, 0] * stacked[j, 0] + stacked[i, 1] * stacked[j, 1] for i, j in pairs]  # (n_f, n_src)
+        products = self.pair_products(stacked) if products is None else products  # (n_pairs, n_f, n_src)
         series = stacked.reshape(q, 2 * n_f, n_src)
         if inverse_noise.ndim == 2:  # one noise for every source
             w = inverse_noise

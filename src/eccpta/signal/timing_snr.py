@@ -168,6 +168,8 @@ class TimingBatch:
         Harmonics 1..n_top of each source in its signal.
     stacked : ndarray, shape (2, 2, n_f, m)
         Real and imaginary parts of the rfft of s+ and sx on the TOAs (:meth:`TimingGrid.stack`).
+    pair_products : ndarray, shape (3, n_f, m)
+        Their :meth:`TimingGrid.pair_products`.
     pattern_sums : ndarray, shape (3, m, n_groups)
         Sums of F+^2, F+ Fx and Fx^2 over the pulsars of each noise group.
     """
@@ -227,6 +229,7 @@ class TimingBatch:
             )
             x[:, 0, :] -= n_t * s0
         self.stacked = grid.stack(x)
+        self.pair_products = grid.pair_products(self.stacked)
         fplus, fcross = antenna_patterns(src["ra"], src["dec"], src["psi"], pta.unit_vectors)
         fplus, fcross = np.atleast_2d(fplus), np.atleast_2d(fcross)  # (m, n_psr)
         #: F+^2, F+ Fx, Fx^2 of every source and pulsar, shape (3, m, n_psr)
@@ -270,6 +273,7 @@ class TimingBatch:
         out = object.__new__(type(self))
         out.__dict__.update(self.__dict__)
         out.size, out.n_top, out.stacked = int(keep.sum()), self.n_top[keep], self.stacked[..., keep]
+        out.pair_products = self.pair_products[..., keep]
         out.pattern_sums, out.products = self.pattern_sums[:, keep], self.products[:, keep]
         return out
 
@@ -284,7 +288,8 @@ class TimingBatch:
         for k, members in enumerate(classes):
             member_of[members] = k
         white = np.array([self.pulsar_white[members].min() for members in classes])
-        gram = self.grid.finish_gram(self.grid.projected_parts(self.stacked, self.grid.inverse_noise(white, None, sh)))
+        inverse = self.grid.inverse_noise(white, None, sh)
+        gram = self.grid.finish_gram(self.grid.projected_parts(self.stacked, inverse, self.pair_products))
         return self._combine(gram, self._sums(member_of, len(classes)))
 
     def _combine(self, gram, pattern_sums=None):
@@ -304,7 +309,9 @@ class TimingBatch:
         if self.size == 0:
             return np.zeros(0)
         inverse = self.grid.inverse_noise(self.white, self.red, sh)
-        return self._combine(self.grid.finish_gram(self.grid.projected_parts(self.stacked, inverse)))
+        return self._combine(
+            self.grid.finish_gram(self.grid.projected_parts(self.stacked, inverse, self.pair_products))
+        )
 
     def snr2_excluding(self, sh, source, bins, sh_own):
         """SNR^2 of every source against the common background ``sh`` (shape (N,)) changed to
@@ -329,7 +336,7 @@ class TimingBatch:
             return np.zeros(0)
         grid, m = self.grid, self.grid.n_model
         base = grid.inverse_noise(self.white, self.red, sh)  # (n_groups, n_f)
-        gram = grid.projected_parts(self.stacked, base)
+        gram = grid.projected_parts(self.stacked, base, self.pair_products)
         gram["a"] = np.broadcast_to(gram["a"], (self.size,) + gram["a"].shape).copy()
         if source.size:
             by_source = np.argsort(source, kind="stable")
