@@ -290,12 +290,13 @@ class _TimingSNR(_Evaluator):
 #: frequency, but the candidates' subtraction can empty a bin), a sub-band pair's
 #: power is scaled by the timing model's largest transmission at its frequency, the harmonics of a
 #: source in one bin add in amplitude (they are closer than 1/T), and the bound is multiplied by
-#: TIMING_BOUND_MARGIN. Over 600 populations of the study the exact SNR^2 stays below 1.34 times the
-#: bound (docs/resolve.md; :func:`timing_bound_excess`, benchmarks/bench_timing.py --check). Every
+#: TIMING_BOUND_MARGIN. Over the 9720 timing-preset resolutions of the study's subsample the exact SNR^2
+#: stays below 1.37 times the bound but in one population with an emptied bin, which falls back
+#: (docs/resolve.md; :func:`timing_bound_excess`, benchmarks/bench_timing.py --check). Every
 #: resolve measures its own excess (:attr:`Resolution.bound_excess`); from TIMING_BOUND_WARN times
 #: the margin on it warns and resolves again with every candidate's exact SNR
 TIMING_BOUND_SHIFT = 1
-TIMING_BOUND_MARGIN = 4.0
+TIMING_BOUND_MARGIN = 2.0
 TIMING_BOUND_WARN = 0.75
 #: timing models without a spin-down fit: the harmonic bound does not hold (a sub-band harmonic's
 #: slow trend stands against white noise only), so every candidate gets the exact SNR
