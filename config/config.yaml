@@ -246,8 +246,8 @@ robustness:
   C_values: [0.1, 1.0, 10.0]
   draws: [0]
   # Convention presets every population is resolved with (at the paper scale on the README's
-  # machine: paper 12.6 min, paper and timing 38.6 min; docs/resolve.md).
-  presets: [paper]
+  # machine: both 23.2 min, the paper preset alone 12.6 min; docs/resolve.md).
+  presets: [paper, timing]
   # Variants besides the baseline (eccpta.resolve.robustness.study_variants); null = all.
   variants: null
   # Factor on the SKA red-noise amplitudes of the scaled-red-noise variant.

@@ -216,6 +216,30 @@ def test_the_study_gives_the_same_table_with_the_stored_tracks_and_two_workers(q
     assert list(alone[0]["variant"]) == ["baseline", *variants]
 
 
+def _blas_threads():
+    from threadpoolctl import threadpool_info
+
+    return [p["num_threads"] for p in threadpool_info() if p["user_api"] == "blas"]
+
+
+def _worker_state():
+    return _blas_threads(), dict(rb._TRACKS)
+
+
+def test_the_study_workers_run_one_blas_thread_and_their_initializer(monkeypatch):
+    """Whatever BLAS thread count the job's environment sets (Snakemake: the job's threads), each of
+    the study's worker processes runs one BLAS thread, and the initializer it is given."""
+    from threadpoolctl import threadpool_limits
+
+    with threadpool_limits(limits=2, user_api="blas"):  # as OPENBLAS_NUM_THREADS=2 would
+        if not _blas_threads() or max(_blas_threads()) < 2:
+            pytest.skip("this BLAS runs one thread here")
+        with rb._executor(2, initializer=rb._share_tracks, initargs=({"key": "tracks"},)) as ex:
+            states = [ex.submit(_worker_state).result() for _ in range(4)]
+    assert all(threads == [1] * len(threads) and threads for threads, _ in states)
+    assert all(tracks.get("key") == "tracks" for _, tracks in states)
+
+
 def test_a_model_keys_faint_backgrounds_are_scaled_between_its_libraries(quick_config):
     """The faint cells' expected backgrounds are linear in the density: the ones a key's second
     library gets, scaled from the first library's, equal those of its own density within rounding,

@@ -68,7 +68,7 @@ def test_paper_dag_is_small(tmp_path):
 
 @pytest.mark.parametrize(
     "overlay, n_tracks",
-    [("robustness_reduced.yaml", 6), ("robustness_timing.yaml", 9), ("robustness_timing_full.yaml", 9)],
+    [("robustness_reduced.yaml", 6), ("robustness_timing.yaml", 9)],
 )
 def test_robustness_overlays_run_as_documented(tmp_path, overlay, n_tracks):
     """The robustness study's shipped overlays, layered on the paper config as docs/resolve.md says,
@@ -260,11 +260,11 @@ def test_robustness_study_is_its_own_target_and_the_report_cites_it(tiny_run, tm
     run(["--cores", "2", "robustness_study", *TINY], cwd=wd)
     out = wd / "results" / "tiny"
     table = pd.read_csv(out / "tables" / "robustness.csv")
-    assert list(table["variant"]) == ["baseline", "calibration_by_mbh_mass"] and set(table["preset"]) == {"paper"}
-    assert [json.loads(d) for d in table["config_diff"]] == [
-        {},
-        {"population_models.calibration_by": ["density", "mbh_mass"]},
-    ]
+    assert list(table["variant"]) == ["baseline"] * 2 + ["calibration_by_mbh_mass"] * 2
+    assert list(table["preset"]) == ["paper", "timing"] * 2  # the default presets
+    assert [json.loads(d) for d in table["config_diff"]] == [{}] * 2 + [
+        {"population_models.calibration_by": ["density", "mbh_mass"]}
+    ] * 2
     assert (table["n_populations"] == 4).all()
     population_columns = [c for c in table if c.startswith(("nres_", "n_", "A_yr", "candidates"))]
     assert table[population_columns].notna().all().all()

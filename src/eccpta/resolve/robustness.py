@@ -26,6 +26,7 @@ from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 import pandas as pd
+from threadpoolctl import threadpool_limits
 
 from ..population.diagnostics import frequency_drift
 from ..population.distribution import (
@@ -487,6 +488,23 @@ def robustness_study(config, robustness, *, pool=None, tracks=None, workers=1, l
     return table.reset_index(drop=True), (pd.concat(all_sources, ignore_index=True) if all_sources else pd.DataFrame())
 
 
-def _executor(workers, **kwargs):
-    """A process pool of ``workers`` (> 1), else a context holding None (work in this process)."""
-    return ProcessPoolExecutor(max_workers=int(workers), **kwargs) if workers > 1 else contextlib.nullcontext()
+def _executor(workers, initializer=None, initargs=()):
+    """A process pool of ``workers`` (> 1) whose processes each run ``initializer(*initargs)`` and
+    one BLAS thread (:func:`_single_blas_thread`), else a context holding None (work in this process)."""
+    if workers <= 1:
+        return contextlib.nullcontext()
+    return ProcessPoolExecutor(
+        max_workers=int(workers), initializer=_single_blas_thread, initargs=(initializer, initargs)
+    )
+
+
+def _single_blas_thread(initializer, initargs):
+    """Worker initializer: one BLAS thread per process, then ``initializer(*initargs)``.
+
+    The workers are the study's parallelism: Snakemake gives the job's thread count to BLAS too
+    (OPENBLAS_NUM_THREADS), and two processes of two BLAS threads on two cores spend more time
+    waiting for each other than computing (the timing preset's SNRs are mostly BLAS). One thread
+    also makes a worker's results independent of the machine's core count."""
+    threadpool_limits(limits=1, user_api="blas")
+    if initializer is not None:
+        initializer(*initargs)
