@@ -21,7 +21,7 @@ from eccpta.schema import schema_defaults
 from eccpta.settings import StudySettings, population_models_settings
 
 ROOT = Path(__file__).resolve().parents[1]
-ROB = {**schema_defaults("robustness"), "red_noise_factor": 3.0}
+ROB = {**schema_defaults("robustness"), "red_noise_factor": 3.0, "presets": ["paper"]}  # one preset: fast
 
 
 def test_every_variant_differs_from_the_baseline_in_exactly_one_switch():

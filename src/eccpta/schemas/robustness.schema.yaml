@@ -41,8 +41,8 @@ properties:
     items: {enum: [paper, corrected, timing]}
     minItems: 1
     uniqueItems: true
-    default: [paper]
-    description: Convention presets every population is resolved with (timing costs about 3x paper).
+    default: [paper, timing]
+    description: Convention presets every population is resolved with (timing adds about 80% to paper's cost).
   variants:
     type: [array, "null"]
     items: {type: string}
