@@ -121,7 +121,7 @@ def _synthetic():
 
 def test_variant_rows_match_direct_statistics():
     lib, pops, srcs = _synthetic()
-    rob = {**ROB, "e0_values": [0.0, 0.9], "C_values": [0.1, 1.0], "presets": ["paper"]}
+    rob = {**ROB, "e0_values": [0.0, 0.9], "C_values": [0.1, 1.0]}
     base = rb.baseline_switches({}, rob)
     spans = {"mpta": 10 * YR, "ska": 30 * YR}
     for switches, models, cs, scale in (
@@ -226,7 +226,7 @@ def _worker_state():
     return _blas_threads(), dict(rb._TRACKS)
 
 
-def test_the_study_workers_run_one_blas_thread_and_their_initializer(monkeypatch):
+def test_the_study_workers_run_one_blas_thread_and_their_initializer():
     """Whatever BLAS thread count the job's environment sets (Snakemake: the job's threads), each of
     the study's worker processes runs one BLAS thread, and the initializer it is given."""
     from threadpoolctl import threadpool_limits

@@ -72,6 +72,11 @@ def design_matrix(t, span, timing_model):
     return np.stack([columns[c] for c in names], axis=1) if names else np.zeros((t.size, 0))
 
 
+def _pairs(q):
+    """The pairs (i, j), i <= j, of q series in the order of :meth:`TimingGrid.pair_products`."""
+    return [(i, j) for i in range(q) for j in range(i, q)]
+
+
 class TimingGrid:
     """What the exact inner products share for one span, cadence and timing model: the TOAs, the
     weights of the real discrete Fourier transform and the transform of the (orthonormalised)
@@ -183,10 +188,8 @@ class TimingGrid:
     def pair_products(stacked):
         """Re(conj(a_i) b_i) of every pair (a, b) of the series ``stacked`` (:meth:`stack`, shape (q, 2, n_f,
         n_src)), pairs (0, 0), (0, 1), ..., (q - 1, q - 1) in order; shape (q (q + 1) / 2, n_f, n_src)."""
-        q = stacked.shape[0]
-        return np.stack(
-            [stacked[i, 0] * stacked[j, 0] + stacked[i, 1] * stacked[j, 1] for i in range(q) for j in range(i, q)]
-        )
+        s = stacked
+        return np.stack([s[i, 0] * s[j, 0] + s[i, 1] * s[j, 1] for i, j in _pairs(len(s))])
 
     def projected_parts(self, stacked, inverse_noise, products=None):
         """The three products of :meth:`projected_gram` of the series ``stacked`` (:meth:`stack`, shape
@@ -197,7 +200,6 @@ class TimingGrid:
         q, _, n_f, n_src = stacked.shape
         m = self.n_model
         xm = np.concatenate([self.xm.real, self.xm.imag])  # (2 n_f, m): Re(conj(xm) x) = xm.re x.re + xm.im x.im
-        pairs = [(i, j) for i in range(q) for j in range(i, q)]
         products = self.pair_products(stacked) if products is None else products  # (n_pairs, n_f, n_src)
         series = stacked.reshape(q, 2 * n_f, n_src)
         if inverse_noise.ndim == 2:  # one noise for every source
@@ -217,7 +219,7 @@ class TimingGrid:
             b = np.stack([np.einsum("sgk,km,ks->sgm", w2, xm, series[i], optimize=True) for i in range(q)], axis=-1)
             a = (w @ self.mm).reshape(n_src, n_groups, m, m)
         raw = np.empty((n_src, n_groups, q, q))
-        for (i, j), r in zip(pairs, raw_pairs):
+        for (i, j), r in zip(_pairs(q), raw_pairs, strict=True):
             raw[:, :, i, j] = raw[:, :, j, i] = r.T
         return {"raw": raw, "b": b, "a": a}
 
